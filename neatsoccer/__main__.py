@@ -1,0 +1,3 @@
+from neatsoccer.cli import main
+
+raise SystemExit(main())

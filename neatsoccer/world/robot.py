@@ -1,0 +1,145 @@
+"""A differential-drive robot in pymunk: body, bumper, kicker, gripper and stuck reflex.
+
+Driving follows pymunk's ``tank.py`` example: a kinematic *control body* carries the commanded
+velocity, and a pivot joint and a gear joint with ``max_bias = 0`` tie the robot's real body to
+it in velocity only. Their ``max_force`` is the wheels' traction, so the robot accelerates
+physically, pushes the ball, and stops against a wall or another robot instead of passing
+through it. Nothing ever sets the robot body's velocity directly.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pymunk
+
+from neatsoccer.world.spec import RobotSpec
+from neatsoccer.world.state import Action
+
+ROBOT_FRICTION = 0.7
+ROBOT_ELASTICITY = 0.2
+
+
+def _clip(value: float) -> float:
+    if value != value:  # NaN
+        return 0.0
+    return -1.0 if value < -1.0 else 1.0 if value > 1.0 else float(value)
+
+
+class Robot:
+    """One robot's pymunk bodies and the state its devices keep between control ticks."""
+
+    def __init__(self, spec: RobotSpec, space: pymunk.Space, pose: tuple[float, float, float],
+                 collision_type: int) -> None:
+        self.spec = spec
+        self.name = spec.name
+        x, y, heading = pose
+        body = pymunk.Body(spec.mass, pymunk.moment_for_box(spec.mass, (spec.length, spec.width)))
+        body.position = (x, y)
+        body.angle = heading
+        half_l, half_w = spec.length / 2, spec.width / 2
+        shapes = [pymunk.Poly.create_box(body, (spec.length, spec.width), radius=0.0)]
+        gripper = spec.gripper
+        if gripper.enabled:
+            reach = half_l + gripper.paddle_length
+            inner = gripper.opening / 2
+            outer = inner + gripper.paddle_thickness
+            for sign in (-1.0, 1.0):
+                ys = (sign * inner, sign * outer)
+                shapes.append(pymunk.Poly(body, [(half_l, ys[0]), (reach, ys[0]),
+                                                 (reach, ys[1]), (half_l, ys[1])]))
+        for shape in shapes:
+            shape.friction = ROBOT_FRICTION
+            shape.elasticity = ROBOT_ELASTICITY
+            shape.collision_type = collision_type
+        self.shapes = shapes
+
+        control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        control.position = (x, y)
+        control.angle = heading
+        pivot = pymunk.PivotJoint(control, body, (0, 0), (0, 0))
+        pivot.max_bias = 0.0
+        pivot.max_force = spec.traction
+        gear = pymunk.GearJoint(control, body, 0.0, 1.0)
+        gear.max_bias = 0.0
+        gear.max_force = spec.turn_torque
+        space.add(body, *shapes, control, pivot, gear)
+        self.body = body
+        self.control = control
+
+        self.front = half_l
+        self.half_wheel_base = spec.wheel_base / 2
+        self.left = 0.0
+        self.right = 0.0
+        self.forward_speed = 0.0
+        self.kick_cooldown = 0
+        self.stalled = False
+        self.stalled_ticks = 0
+        self.recovery_left = 0
+        self.ball_contacts = 0
+
+    # -- commands -------------------------------------------------------------------------
+
+    def command(self, action: Action) -> bool:
+        """Take this tick's wheel commands (through the stuck reflex); returns the kick flag."""
+        left, right, kick = _clip(action.left), _clip(action.right), bool(action.kick)
+        recovery = self.spec.recovery
+        if recovery.enabled:
+            if self.recovery_left == 0 and self.stalled_ticks >= recovery.blocked_ticks:
+                self.recovery_left = recovery.backoff_ticks + recovery.turn_ticks
+                self.stalled_ticks = 0
+            if self.recovery_left > 0:
+                backing = self.recovery_left > recovery.turn_ticks
+                left, right, kick = (-1.0, -1.0, False) if backing else (1.0, -1.0, False)
+                self.recovery_left -= 1
+        self.left, self.right = left, right
+        top = self.spec.max_wheel_speed
+        self.forward_speed = 0.5 * (left + right) * top
+        self.control.angular_velocity = (right - left) * top / self.spec.wheel_base
+        return kick
+
+    def drive(self) -> None:
+        """Point the control body's velocity along the current heading (every physics step)."""
+        rotation = self.body.rotation_vector
+        speed = self.forward_speed
+        self.control.velocity = (rotation.x * speed, rotation.y * speed)
+
+    # -- sensing --------------------------------------------------------------------------
+
+    def to_local(self, x: float, y: float) -> tuple[float, float]:
+        """A world point in this robot's frame: +x forward from its centre, +y to its left."""
+        position = self.body.position
+        rotation = self.body.rotation_vector
+        dx, dy = x - position.x, y - position.y
+        return dx * rotation.x + dy * rotation.y, -dx * rotation.y + dy * rotation.x
+
+    def ball_in_kick_zone(self, ball_x: float, ball_y: float, radius: float) -> bool:
+        kicker = self.spec.kicker
+        lx, ly = self.to_local(ball_x, ball_y)
+        return (lx > self.front and lx - radius <= self.front + kicker.zone_depth
+                and abs(ly) <= kicker.zone_width / 2)
+
+    def breakbeam(self, ball_x: float, ball_y: float, radius: float) -> bool:
+        gripper = self.spec.gripper
+        if not gripper.enabled:
+            return False
+        lx, ly = self.to_local(ball_x, ball_y)
+        half = gripper.opening / 2
+        nearest_y = -half if ly < -half else half if ly > half else ly
+        return math.hypot(lx - (self.front + gripper.beam_depth), ly - nearest_y) < radius
+
+    def update_stall(self) -> bool:
+        """Update the stall flag at the end of a control tick; returns it."""
+        stall = self.spec.stall
+        commanded = max(abs(self.left), abs(self.right))
+        if commanded <= stall.min_command:
+            self.stalled = False
+        else:
+            rotation = self.body.rotation_vector
+            velocity = self.body.velocity
+            forward = velocity.x * rotation.x + velocity.y * rotation.y
+            spin = self.body.angular_velocity * self.half_wheel_base
+            achieved = max(abs(forward - spin), abs(forward + spin)) / self.spec.max_wheel_speed
+            self.stalled = achieved < stall.speed_fraction * commanded
+        self.stalled_ticks = self.stalled_ticks + 1 if self.stalled else 0
+        return self.stalled

@@ -1,0 +1,250 @@
+"""The World: one trial's pymunk Space with field, goals, ball and robots.
+
+Build a fresh World for every trial (restoring positions into an old Space does not reproduce
+pymunk's contact caches). ``step`` advances one control tick: it takes each robot's Action,
+runs ``spec.physics.substeps`` physics steps, and returns the tick's events.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+import numpy as np
+import pymunk
+
+from neatsoccer.world.geometry import FieldGeometry, field_geometry
+from neatsoccer.world.robot import Robot
+from neatsoccer.world.scenario import Scenario, draw_scenario
+from neatsoccer.world.spec import WorldSpec
+from neatsoccer.world.state import STOP, Action, BallState, Event, RobotState, WorldView
+
+WALL, BALL, ROBOT, GOAL_SENSOR = 1, 2, 3, 4
+COLLISION_SLOP = 0.002
+"""Metres of allowed overlap. pymunk's default (0.1) assumes pixels; in metres it is a hand."""
+
+
+class World:
+    """A soccer world built from a WorldSpec and a Scenario (start poses)."""
+
+    def __init__(self, spec: WorldSpec, scenario: Scenario) -> None:
+        self.spec = spec
+        self.scenario = scenario
+        self.geometry: FieldGeometry = field_geometry(spec)
+        self.tick = 0
+        self._substeps = spec.physics.substeps
+        self._physics_dt = spec.physics.physics_dt
+
+        space = pymunk.Space()
+        space.iterations = spec.physics.iterations
+        space.collision_slop = COLLISION_SLOP
+        space.damping = 1.0
+        self.space = space
+        self._add_walls()
+        self._add_goal_sensors()
+        self._add_ball(scenario.ball)
+
+        self.robots: dict[str, Robot] = {}
+        self._robot_of_shape: dict[pymunk.Shape, str] = {}
+        missing = [r.name for r in spec.robots if r.name not in scenario.robots]
+        if missing:
+            raise ValueError(f"scenario has no pose for robots {missing}")
+        for robot_spec in spec.robots:
+            robot = Robot(robot_spec, space, scenario.robots[robot_spec.name], ROBOT)
+            self.robots[robot.name] = robot
+            for shape in robot.shapes:
+                self._robot_of_shape[shape] = robot.name
+
+        self.last_touch: str | None = None
+        self._events: list[Event] = []
+        self._seen_this_tick: set[tuple] = set()
+        self._goal_scored = False
+        self._view: WorldView | None = None
+        space.on_collision(BALL, ROBOT, begin=self._ball_robot_begin,
+                           separate=self._ball_robot_separate)
+        space.on_collision(ROBOT, ROBOT, begin=self._robot_robot_begin)
+        space.on_collision(ROBOT, WALL, begin=self._robot_wall_begin)
+        space.on_collision(BALL, GOAL_SENSOR, begin=self._ball_goal_begin)
+
+    @classmethod
+    def from_rng(cls, spec: WorldSpec, rng: np.random.Generator) -> World:
+        """A world whose start poses are drawn from the world file's distributions with rng."""
+        return cls(spec, draw_scenario(spec, rng))
+
+    # -- construction ---------------------------------------------------------------------
+
+    def _add_walls(self) -> None:
+        fld = self.spec.field
+        static = self.space.static_body
+        for wall in self.geometry.walls:
+            shape = pymunk.Segment(static, (wall.x0, wall.y0), (wall.x1, wall.y1),
+                                   wall.thickness / 2)
+            shape.elasticity = fld.wall_elasticity
+            shape.friction = fld.wall_friction
+            shape.collision_type = WALL
+            self.space.add(shape)
+
+    def _add_goal_sensors(self) -> None:
+        """A sensor inside each goal recess that the ball touches only once wholly past the
+        line, so the begin callback is the goal."""
+        radius = self.spec.ball.radius
+        self._goal_of_sensor: dict[pymunk.Shape, str] = {}
+        for side, goal in self.geometry.goals.items():
+            near = goal.line_x - goal.inward * 2 * radius
+            far = goal.back_x
+            m = goal.mouth_half_width
+            sensor = pymunk.Poly(self.space.static_body,
+                                 [(near, -m), (far, -m), (far, m), (near, m)])
+            sensor.sensor = True
+            sensor.collision_type = GOAL_SENSOR
+            self.space.add(sensor)
+            self._goal_of_sensor[sensor] = side
+
+    def _add_ball(self, position: tuple[float, float]) -> None:
+        spec = self.spec.ball
+        body = pymunk.Body(spec.mass, pymunk.moment_for_circle(spec.mass, 0, spec.radius))
+        body.position = position
+        shape = pymunk.Circle(body, spec.radius)
+        shape.elasticity = spec.elasticity
+        shape.friction = spec.friction
+        shape.collision_type = BALL
+        decay = math.exp(-spec.rolling_damping * self._physics_dt)
+        max_speed_sq = spec.max_speed ** 2
+        max_speed = spec.max_speed
+        update_velocity = pymunk.Body.update_velocity
+
+        def rolling_friction(ball: pymunk.Body, gravity, _damping: float, dt: float) -> None:
+            # Per-body damping stands in for rolling friction; the Space's damping stays 1.
+            update_velocity(ball, gravity, decay, dt)
+            vx, vy = ball.velocity
+            speed_sq = vx * vx + vy * vy
+            if speed_sq > max_speed_sq:
+                scale = max_speed / math.sqrt(speed_sq)
+                ball.velocity = (vx * scale, vy * scale)
+
+        body.velocity_func = rolling_friction
+        self.space.add(body, shape)
+        self.ball = body
+        self.ball_shape = shape
+
+    # -- collision callbacks (run inside space.step) ---------------------------------------
+
+    def _once(self, key: tuple, event: Event) -> None:
+        if key not in self._seen_this_tick:
+            self._seen_this_tick.add(key)
+            self._events.append(event)
+
+    def _ball_robot_begin(self, arbiter: pymunk.Arbiter, _space, _data) -> None:
+        name = self._robot_of_shape[arbiter.shapes[1]]
+        self.robots[name].ball_contacts += 1
+        self.last_touch = name
+        self._once(("touch", name), Event("touch", self.tick, robot=name))
+
+    def _ball_robot_separate(self, arbiter: pymunk.Arbiter, _space, _data) -> None:
+        name = self._robot_of_shape.get(arbiter.shapes[1])
+        if name is not None:
+            robot = self.robots[name]
+            robot.ball_contacts = max(0, robot.ball_contacts - 1)
+
+    def _robot_robot_begin(self, arbiter: pymunk.Arbiter, _space, _data) -> None:
+        a, b = (self._robot_of_shape[s] for s in arbiter.shapes)
+        if a == b:
+            return
+        first, second = sorted((a, b))
+        self._once(("collision", first, second),
+                   Event("collision", self.tick, robot=first, other=second))
+
+    def _robot_wall_begin(self, arbiter: pymunk.Arbiter, _space, _data) -> None:
+        name = self._robot_of_shape[arbiter.shapes[0]]
+        self._once(("collision", name, "wall"),
+                   Event("collision", self.tick, robot=name, other="wall"))
+
+    def _ball_goal_begin(self, arbiter: pymunk.Arbiter, _space, _data) -> None:
+        side = self._goal_of_sensor[arbiter.shapes[1]]
+        self._once(("goal", side), Event("goal", self.tick, robot=self.last_touch, goal=side))
+
+    # -- stepping -------------------------------------------------------------------------
+
+    def step(self, actions: Mapping[str, Action]) -> list[Event]:
+        """Advance one control tick. Robots missing from ``actions`` stand still.
+
+        Returns the events of this tick, in the order they happened.
+        """
+        self._events = events = []
+        self._seen_this_tick = set()
+        self._view = None
+        ball = self.ball
+        ball_radius = self.spec.ball.radius
+        for name, robot in self.robots.items():
+            kick = robot.command(actions.get(name, STOP))
+            if robot.kick_cooldown > 0:
+                robot.kick_cooldown -= 1
+            elif kick and robot.spec.kicker.enabled:
+                robot.kick_cooldown = robot.spec.kicker.cooldown_ticks
+                position = ball.position
+                hit = robot.ball_in_kick_zone(position.x, position.y, ball_radius)
+                if hit:
+                    rotation = robot.body.rotation_vector
+                    impulse = robot.spec.kicker.impulse
+                    ball.apply_impulse_at_world_point(
+                        (rotation.x * impulse, rotation.y * impulse), position)
+                    self._cap_ball_speed()
+                events.append(Event("kick", self.tick, robot=name, hit=hit))
+
+        robots = tuple(self.robots.values())
+        step = self.space.step
+        dt = self._physics_dt
+        for _ in range(self._substeps):
+            for robot in robots:
+                robot.drive()
+            step(dt)
+
+        for name, robot in self.robots.items():
+            if robot.update_stall():
+                events.append(Event("stall", self.tick, robot=name))
+        self.tick += 1
+        return events
+
+    def _cap_ball_speed(self) -> None:
+        vx, vy = self.ball.velocity
+        speed = math.hypot(vx, vy)
+        top = self.spec.ball.max_speed
+        if speed > top:
+            self.ball.velocity = (vx * top / speed, vy * top / speed)
+
+    # -- reading --------------------------------------------------------------------------
+
+    @property
+    def time(self) -> float:
+        """Seconds since the start of the trial."""
+        return self.tick * self.spec.physics.control_dt
+
+    def view(self) -> WorldView:
+        """A read-only snapshot of the current state (cached until the next ``step``)."""
+        if self._view is not None:
+            return self._view
+        ball = self.ball
+        bx, by = ball.position
+        bvx, bvy = ball.velocity
+        radius = self.spec.ball.radius
+        robots = {}
+        for name, robot in self.robots.items():
+            body = robot.body
+            x, y = body.position
+            vx, vy = body.velocity
+            spec = robot.spec
+            robots[name] = RobotState(
+                name=name, role=spec.role, colour=spec.colour, x=x, y=y, heading=(body.angle + math.pi) % math.tau - math.pi,
+                vx=vx, vy=vy, angular_velocity=body.angular_velocity, length=spec.length,
+                width=spec.width, attacks=spec.attacks,
+                breakbeam=robot.breakbeam(bx, by, radius), stalled=robot.stalled,
+                touching_ball=robot.ball_contacts > 0,
+                kick_ready=spec.kicker.enabled and robot.kick_cooldown == 0,
+            )
+        self._view = WorldView(
+            tick=self.tick, time=self.time,
+            ball=BallState(x=bx, y=by, vx=bvx, vy=bvy, radius=radius,
+                           colour=self.spec.ball.colour, last_touch=self.last_touch),
+            robots=robots, geometry=self.geometry,
+        )
+        return self._view
