@@ -122,6 +122,8 @@ class GoalSpec:
     """Metres the goal box extends into the field from the goal line."""
     box_width: float = 2.2
     """Metres across the goal box (at least the mouth)."""
+    net_elasticity: float = 0.05
+    """Restitution of the recess walls: a net absorbs the ball instead of bouncing it out."""
 
     def __post_init__(self) -> None:
         _colour("colour", self.colour)
@@ -129,6 +131,7 @@ class GoalSpec:
         _positive("depth", self.depth)
         _positive("box_depth", self.box_depth)
         _positive("box_width", self.box_width)
+        _unit_interval("net_elasticity", self.net_elasticity)
         if self.box_width < self.mouth_width:
             raise FieldCheckError("box_width", self.box_width,
                                   f"must be >= mouth_width ({self.mouth_width})")

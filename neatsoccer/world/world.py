@@ -79,7 +79,8 @@ class World:
         for wall in self.geometry.walls:
             shape = pymunk.Segment(static, (wall.x0, wall.y0), (wall.x1, wall.y1),
                                    wall.thickness / 2)
-            shape.elasticity = fld.wall_elasticity
+            shape.elasticity = fld.wall_elasticity if wall.goal is None else \
+                self.spec.goal(wall.goal).net_elasticity
             shape.friction = fld.wall_friction
             shape.collision_type = WALL
             self.space.add(shape)
@@ -184,11 +185,10 @@ class World:
                 position = ball.position
                 hit = robot.ball_in_kick_zone(position.x, position.y, ball_radius)
                 if hit:
+                    self.last_touch = name
                     rotation = robot.body.rotation_vector
                     impulse = robot.spec.kicker.impulse
-                    ball.apply_impulse_at_world_point(
-                        (rotation.x * impulse, rotation.y * impulse), position)
-                    self._cap_ball_speed()
+                    self.kick_ball(rotation.x * impulse, rotation.y * impulse)
                 events.append(Event("kick", self.tick, robot=name, hit=hit))
 
         robots = tuple(self.robots.values())
@@ -205,7 +205,14 @@ class World:
         self.tick += 1
         return events
 
-    def _cap_ball_speed(self) -> None:
+    def kick_ball(self, impulse_x: float, impulse_y: float) -> None:
+        """Give the ball an impulse (newton-seconds, world frame), capped at its top speed.
+
+        The cap must be applied here, not only in the ball's velocity function: pymunk moves
+        bodies with their current velocity before it calls that function, so an uncapped kick
+        would carry the ball one physics step at full speed, far enough to tunnel a wall.
+        """
+        self.ball.apply_impulse_at_world_point((impulse_x, impulse_y), self.ball.position)
         vx, vy = self.ball.velocity
         speed = math.hypot(vx, vy)
         top = self.spec.ball.max_speed
