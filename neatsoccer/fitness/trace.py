@@ -66,6 +66,12 @@ class Trace:
     controllers: dict[str, str] = field(default_factory=dict)
     """Robot name -> a description of its controller (genome file, goalie mode, module:Class)."""
     metadata: dict[str, Any] = field(default_factory=dict)
+    max_ticks: int | None = None
+    """Control ticks the trial was allowed (the experiment's trial length, 250 in the study).
+    A trial that ends early on a goal has ``ticks < max_ticks``; None means the trial ran its
+    full length (``max_ticks == ticks``). Fitness that rewards early goals reads it."""
+    ball_colour: str = "red"
+    """The ball's camera colour: the blob colour that fitness reads as "the ball"."""
 
     # -- shape ----------------------------------------------------------------------------
 
@@ -73,6 +79,11 @@ class Trace:
     def ticks(self) -> int:
         """Control ticks played (the trial may end early on a goal)."""
         return int(self.actions.shape[0])
+
+    @property
+    def allowed_ticks(self) -> int:
+        """Control ticks the trial was allowed: ``max_ticks``, or ``ticks`` if that is None."""
+        return self.ticks if self.max_ticks is None else int(self.max_ticks)
 
     @property
     def duration(self) -> float:
@@ -161,3 +172,5 @@ class Trace:
                 raise ValueError(f"trace {key} has shape {tuple(got)}, expected {want}")
         if not math.isfinite(self.control_dt) or self.control_dt <= 0:
             raise ValueError(f"trace control_dt = {self.control_dt}: must be > 0")
+        if self.max_ticks is not None and self.max_ticks < t:
+            raise ValueError(f"trace max_ticks = {self.max_ticks}: must be >= ticks played ({t})")

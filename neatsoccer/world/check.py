@@ -67,7 +67,8 @@ def ball_outside_field(world: World) -> bool:
         + goal.depth
 
 
-def check_world(spec: WorldSpec, scenarios: int = 20, ticks: int = 200, seed: int = 0) -> WorldCheck:
+def check_world(spec: WorldSpec, scenarios: int = 20, ticks: int = 200,
+                seed: int = 0) -> WorldCheck:
     """Draw ``scenarios`` scenarios, play each ``ticks`` control ticks of random play, and check
     the ball never leaves the field and a repeated run is identical. Never raises on a problem:
     returns them."""

@@ -1,10 +1,18 @@
 """A differential-drive robot in pymunk: body, bumper, kicker, gripper and stuck reflex.
 
 Driving follows pymunk's ``tank.py`` example: a kinematic *control body* carries the commanded
-velocity, and a pivot joint and a gear joint with ``max_bias = 0`` tie the robot's real body to
-it in velocity only. Their ``max_force`` is the wheels' traction, so the robot accelerates
+motion, and a pivot joint and a gear joint with ``max_bias = 0`` tie the robot's real body to it
+in velocity only. Their ``max_force`` is the wheels' traction, so the robot accelerates
 physically, pushes the ball, and stops against a wall or another robot instead of passing
 through it. Nothing ever sets the robot body's velocity directly.
+
+Unlike the tank example, the control body is not re-aimed every physics step. A differential
+drive with wheel speeds (l, r) turns about its instantaneous centre of rotation (ICR), a point on
+the wheel axis at R = v / w from the centre. Each control tick the control body is placed at the
+ICR, spinning at w, and the pivot's anchor on it is put where the robot's centre is; a point of a
+spinning body moves along the arc a differential drive follows, so the commanded velocity turns
+with the robot by itself and the physics steps run without any Python in between. Driving
+(nearly) straight, the control body simply translates along the heading.
 """
 
 from __future__ import annotations
@@ -18,6 +26,9 @@ from neatsoccer.world.state import Action
 
 ROBOT_FRICTION = 0.7
 ROBOT_ELASTICITY = 0.2
+STRAIGHT_RADIUS = 100.0
+"""Metres: beyond this turning radius the robot drives straight (its heading would change by
+less than a milliradian per control tick)."""
 
 
 def _clip(value: float) -> float:
@@ -37,7 +48,7 @@ class Robot:
         body = pymunk.Body(spec.mass, pymunk.moment_for_box(spec.mass, (spec.length, spec.width)))
         body.position = (x, y)
         body.angle = heading
-        half_l, half_w = spec.length / 2, spec.width / 2
+        half_l = spec.length / 2
         shapes = [pymunk.Poly.create_box(body, (spec.length, spec.width), radius=0.0)]
         gripper = spec.gripper
         if gripper.enabled:
@@ -66,12 +77,12 @@ class Robot:
         space.add(body, *shapes, control, pivot, gear)
         self.body = body
         self.control = control
+        self.pivot = pivot
 
         self.front = half_l
         self.half_wheel_base = spec.wheel_base / 2
         self.left = 0.0
         self.right = 0.0
-        self.forward_speed = 0.0
         self.kick_cooldown = 0
         self.stalled = False
         self.stalled_ticks = 0
@@ -93,16 +104,30 @@ class Robot:
                 left, right, kick = (-1.0, -1.0, False) if backing else (1.0, -1.0, False)
                 self.recovery_left -= 1
         self.left, self.right = left, right
-        top = self.spec.max_wheel_speed
-        self.forward_speed = 0.5 * (left + right) * top
-        self.control.angular_velocity = (right - left) * top / self.spec.wheel_base
+        self._aim(left, right)
         return kick
 
-    def drive(self) -> None:
-        """Point the control body's velocity along the current heading (every physics step)."""
-        rotation = self.body.rotation_vector
-        speed = self.forward_speed
-        self.control.velocity = (rotation.x * speed, rotation.y * speed)
+    def _aim(self, left: float, right: float) -> None:
+        """Set the control body up for this tick's arc (see the module docstring)."""
+        top = self.spec.max_wheel_speed
+        forward = 0.5 * (left + right) * top
+        turn = (right - left) * top / self.spec.wheel_base
+        body, control = self.body, self.control
+        x, y = body.position
+        angle = body.angle
+        cos, sin = math.cos(angle), math.sin(angle)
+        control.angle = angle
+        if abs(forward) >= STRAIGHT_RADIUS * abs(turn):
+            control.position = (x, y)
+            control.velocity = (forward * cos, forward * sin)
+            control.angular_velocity = 0.0
+            self.pivot.anchor_a = (0.0, 0.0)
+        else:
+            radius = forward / turn  # > 0: the ICR lies to the robot's left
+            control.position = (x - radius * sin, y + radius * cos)
+            control.velocity = (0.0, 0.0)
+            control.angular_velocity = turn
+            self.pivot.anchor_a = (0.0, -radius)
 
     # -- sensing --------------------------------------------------------------------------
 

@@ -171,7 +171,8 @@ class BallSpec:
     elasticity: float = 0.6
     friction: float = 0.4
     rolling_damping: float = 0.6
-    """Per second: the ball's speed decays as exp(-rolling_damping * t) (rolling friction)."""
+    """Per second: the ball's free speed decays as exp(-rolling_damping * t) (rolling
+    friction, a per-body damping)."""
     max_speed: float = 4.0
     """Metres per second; faster motion (a hard kick) is capped."""
     colour: str = "red"

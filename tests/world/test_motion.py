@@ -182,3 +182,21 @@ def test_ball_rolls_to_a_stop():
     assert np.all(np.diff(speeds) < 0)  # monotone decay, no wall reached
     expected = math.exp(-spec.ball.rolling_damping * 3.0)
     assert speeds[-1] == pytest.approx(expected, rel=0.02)
+
+
+def test_unequal_wheels_follow_the_differential_drive_arc(phase1):
+    """Wheels (0.5, 1.0) turn about a centre b/2 * (r + l) / (r - l) to the robot's left."""
+    spec = phase1.robot("player")
+    left, right = 0.5, 1.0
+    radius = spec.wheel_base / 2 * (right + left) / (right - left)
+    world = lone_player(phase1, (0.0, -0.5, 0.0), ball=(1.8, 1.6))
+    centre = (0.0, -0.5 + radius)
+    distances, headings = [], []
+    for _ in range(40):
+        world.step({"player": Action(left, right)})
+        state = world.view().robot("player")
+        distances.append(math.hypot(state.x - centre[0], state.y - centre[1]))
+        headings.append(state.heading)
+    assert max(abs(d - radius) for d in distances) < 0.02
+    rate = (right - left) * spec.max_wheel_speed / spec.wheel_base
+    assert world.view().robot("player").angular_velocity == pytest.approx(rate, rel=0.02)

@@ -1,0 +1,98 @@
+"""Microseconds per control tick of the phase-2 world, against the pymunk-only floor.
+
+Prints JSON. ``world_tick_us`` is ``World.step`` with scripted wheel commands (drive updates,
+kicker, stall detection, collision callbacks, event records); ``pymunk_floor_us`` is raw
+``space.step`` at the same substeps on the same bodies with the ball's Python velocity function
+detached, so the ratio is what our Python layer costs above pymunk itself. Also reported:
+building a fresh world (done once per trial). Run: ``python benchmarks/world_step.py``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import platform
+import statistics
+import time
+
+import numpy as np
+import pymunk
+
+from neatsoccer.world.loading import load_world
+from neatsoccer.world.state import Action
+from neatsoccer.world.world import World
+
+
+def scripted_actions(names: list[str], ticks: int) -> list[dict[str, Action]]:
+    """Deterministic, varied wheel commands: each robot weaves and kicks now and then."""
+    plan = []
+    for t in range(ticks):
+        step = {}
+        for i, name in enumerate(names):
+            phase = 0.07 * t + 1.3 * i
+            step[name] = Action(math.cos(phase), math.cos(phase + 0.8), kick=(t + i) % 9 == 0)
+        plan.append(step)
+    return plan
+
+
+def time_world(spec, seeds, plan) -> tuple[float, float]:
+    build, tick = [], []
+    for seed in seeds:
+        t0 = time.perf_counter()
+        world = World.from_rng(spec, np.random.default_rng(seed))
+        t1 = time.perf_counter()
+        for actions in plan:
+            world.step(actions)
+        t2 = time.perf_counter()
+        build.append((t1 - t0) * 1e6)
+        tick.append((t2 - t1) * 1e6 / len(plan))
+    return statistics.median(build), statistics.median(tick)
+
+
+def time_floor(spec, seeds, ticks) -> float:
+    substeps, dt = spec.physics.substeps, spec.physics.physics_dt
+    per_tick = []
+    for seed in seeds:
+        world = World.from_rng(spec, np.random.default_rng(seed))
+        world.ball.velocity_func = pymunk.Body.update_velocity
+        for robot in world.robots.values():  # move, so contacts happen as in the world run
+            robot.control.velocity = (0.3, 0.1)
+        step = world.space.step
+        t0 = time.perf_counter()
+        for _ in range(ticks * substeps):
+            step(dt)
+        per_tick.append((time.perf_counter() - t0) * 1e6 / ticks)
+    return statistics.median(per_tick)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--world", default="phase2_v1")
+    parser.add_argument("--trials", type=int, default=20)
+    parser.add_argument("--ticks", type=int, default=250)
+    args = parser.parse_args()
+    spec = load_world(args.world)
+    seeds = list(range(args.trials))
+    plan = scripted_actions(list(spec.robot_names), args.ticks)
+    time_world(spec, seeds[:2], plan)  # warm up
+    floor = time_floor(spec, seeds, args.ticks)
+    build, tick = time_world(spec, seeds, plan)
+    print(json.dumps({
+        "benchmark": "world_step",
+        "world": spec.id,
+        "robots": len(spec.robots),
+        "substeps_per_tick": spec.physics.substeps,
+        "ticks_per_trial": args.ticks,
+        "trials": args.trials,
+        "pymunk_floor_us": round(floor, 2),
+        "world_tick_us": round(tick, 2),
+        "world_tick_over_floor": round(tick / floor, 2),
+        "world_build_us": round(build, 1),
+        "python": platform.python_version(),
+        "pymunk": pymunk.version,
+    }, indent=2))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,46 @@
+"""The command line through its real entry points."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+from neatsoccer.cli import main
+
+WORLDS = Path(__file__).resolve().parents[1] / "worlds"
+
+
+def test_worlds_lists_one_line_each(capsys):
+    assert main(["worlds"]) == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert len(lines) == len(list(WORLDS.glob("*.toml")))
+    assert any(line.startswith("phase2_v1 ") for line in lines)
+
+
+def test_check_world_ok(capsys):
+    assert main(["check-world", str(WORLDS / "phase1_track_v1.toml"), "--scenarios", "3",
+                 "--ticks", "50"]) == 0
+    assert "ok" in capsys.readouterr().out
+
+
+def test_check_world_bad_file_is_one_line_and_exit_2(tmp_path, capsys):
+    bad = tmp_path / "phase1_static_v1.toml"
+    bad.write_text((WORLDS / "phase1_static_v1.toml").read_text().replace(
+        "width = 4.0", "width = -1.0", 1))
+    assert main(["check-world", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    assert str(bad) in err and "field.width = -1.0" in err
+
+
+def test_bad_command_line_value_is_one_line_and_exit_2():
+    result = subprocess.run([sys.executable, "-m", "neatsoccer", "demo", "--seed", "minus"],
+                            capture_output=True, text=True)
+    assert result.returncode == 2
+    assert result.stderr.count("\n") == 1 and "--seed" in result.stderr
+
+
+def test_demo_runs_through_module_entry_point():
+    result = subprocess.run([sys.executable, "-m", "neatsoccer", "demo", "phase2_v1", "--seed",
+                             "3", "--ticks", "30"], capture_output=True, text=True, check=True)
+    assert result.stdout.startswith("world phase2_v1, seed 3")
+    assert "after 30 ticks" in result.stdout
