@@ -1,0 +1,164 @@
+"""Encoders: an Observation becomes a network's input vector.
+
+Encoders are chosen by name in the experiment config and recorded in every saved genome:
+
+- ``paper7``: the study's seven inputs (see :class:`Paper7Encoder`).
+- ``blobs``: a richer encoding of the robot's own camera (see :class:`BlobsEncoder`).
+
+An encoder is bound to a world and a robot (it needs the colours of the ball, the goals and the
+other robots); ``make_encoder(name, spec, robot)`` does that.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Protocol
+
+from neatsoccer.control.protocol import Observation
+from neatsoccer.errors import NeatsoccerError
+from neatsoccer.world.spec import WorldSpec
+
+CAMERA_THIRD = 1.0 / 3.0
+"""A blob whose centre x lies beyond +-1/3 of the half-width is 'left' or 'right' of the image;
+within, 'middle' (the image split in three equal columns)."""
+
+
+class Encoder(Protocol):
+    name: str
+    input_names: tuple[str, ...]
+
+    def encode(self, observation: Observation) -> list[float]:
+        """The network inputs for this observation, in ``input_names`` order."""
+
+
+def closeness(distance: float, scale: float) -> float:
+    """A bounded stand-in for the study's "field width / ball distance": ``scale / (scale + d)``.
+
+    The study's ratio grows without bound as the robot reaches the ball. This form keeps its
+    meaning (larger when nearer, about ``scale / d`` far away) but lies in (0, 1]: 1 at the
+    ball, 1/2 at one field width, so a network input never explodes.
+    """
+    return scale / (scale + max(0.0, distance))
+
+
+@dataclass(frozen=True)
+class Paper7Encoder:
+    """The study's seven inputs (seed 004, section 3), with its ambiguities resolved:
+
+    0. ``goal_seen``: 1 if the goal this robot attacks is seen in its camera, else 0.
+    1. ``ball_distance``: the global ball-to-robot distance divided by the field's diagonal, in
+       [0, 1] (the study's always-non-zero input).
+    2-5. ``ball_left``, ``ball_middle``, ``ball_right``, ``ball_unseen``: exactly one is
+       non-zero: where the ball's blob centre lies in the image (thirds of its width), or
+       ``ball_unseen`` if no ball blob. The active one carries :func:`closeness` of the global
+       ball distance with the field's width as scale (the study's "ratio of the field's width to
+       the ball-to-robot distance", bounded).
+    6. ``breakbeam``: 1 if the ball breaks the gripper's inner beam, else 0 (always 0 without a
+       gripper, as in the study's final setup).
+    """
+
+    ball_colour: str
+    goal_colour: str
+    field_width: float
+    field_diagonal: float
+    name: str = "paper7"
+    input_names: tuple[str, ...] = ("goal_seen", "ball_distance", "ball_left", "ball_middle",
+                                    "ball_right", "ball_unseen", "breakbeam")
+
+    def encode(self, observation: Observation) -> list[float]:
+        blobs = observation.blobs
+        if blobs is None:
+            raise ValueError(f"the paper7 encoder needs a camera on {observation.robot!r}")
+        me, ball = observation.me, observation.view.ball
+        distance = math.hypot(ball.x - me.x, ball.y - me.y)
+        near = closeness(distance, self.field_width)
+        goal = blobs[self.goal_colour]
+        ball_blob = blobs[self.ball_colour]
+        position = [0.0, 0.0, 0.0, 0.0]
+        if not ball_blob.seen:
+            position[3] = near
+        elif ball_blob.x < -CAMERA_THIRD:
+            position[0] = near
+        elif ball_blob.x > CAMERA_THIRD:
+            position[2] = near
+        else:
+            position[1] = near
+        return [1.0 if goal.seen else 0.0, min(1.0, distance / self.field_diagonal), *position,
+                1.0 if observation.breakbeam else 0.0]
+
+
+@dataclass(frozen=True)
+class BlobsEncoder:
+    """Three inputs per tracked colour, then the robot's touch senses.
+
+    Tracked, in order: the ball, the goal the robot attacks, the goal it defends, then every
+    other robot in world-file order. For each: ``<what>_x`` (blob centre, -1 left to +1 right;
+    0 when unseen), ``<what>_size`` (square root of the blob's area fraction, which shrinks
+    roughly as 1/distance), ``<what>_seen`` (0 or 1). Then ``breakbeam`` and ``stalled`` (0/1).
+    It uses nothing but the robot's own camera and sensors.
+    """
+
+    targets: tuple[tuple[str, str], ...]
+    """(input-name prefix, colour) pairs."""
+    name: str = "blobs"
+
+    @property
+    def input_names(self) -> tuple[str, ...]:
+        names = [f"{prefix}_{part}" for prefix, _ in self.targets
+                 for part in ("x", "size", "seen")]
+        return (*names, "breakbeam", "stalled")
+
+    def encode(self, observation: Observation) -> list[float]:
+        blobs = observation.blobs
+        if blobs is None:
+            raise ValueError(f"the blobs encoder needs a camera on {observation.robot!r}")
+        inputs: list[float] = []
+        for _, colour in self.targets:
+            blob = blobs[colour]
+            if blob.seen:
+                inputs.extend((blob.x, math.sqrt(blob.area), 1.0))
+            else:
+                inputs.extend((0.0, 0.0, 0.0))
+        inputs.append(1.0 if observation.breakbeam else 0.0)
+        inputs.append(1.0 if observation.stalled else 0.0)
+        return inputs
+
+
+def _paper7(spec: WorldSpec, robot: str) -> Paper7Encoder:
+    me = spec.robot(robot)
+    return Paper7Encoder(
+        ball_colour=spec.ball.colour,
+        goal_colour=spec.goal(me.attacks).colour,
+        field_width=spec.field.width,
+        field_diagonal=math.hypot(spec.field.length, spec.field.width),
+    )
+
+
+def _blobs(spec: WorldSpec, robot: str) -> BlobsEncoder:
+    me = spec.robot(robot)
+    targets: list[tuple[str, str]] = [("ball", spec.ball.colour),
+                                      ("goal", spec.goal(me.attacks).colour)]
+    defended = "left" if me.attacks == "right" else "right"
+    if any(g.side == defended for g in spec.goals):
+        targets.append(("own_goal", spec.goal(defended).colour))
+    targets.extend((other.name, other.colour) for other in spec.robots if other.name != robot)
+    return BlobsEncoder(targets=tuple(targets))
+
+
+ENCODERS: dict[str, Callable[[WorldSpec, str], Encoder]] = {"paper7": _paper7, "blobs": _blobs}
+
+
+def encoder_names() -> Sequence[str]:
+    return tuple(ENCODERS)
+
+
+def make_encoder(name: str, spec: WorldSpec, robot: str) -> Encoder:
+    """The named encoder bound to this world and robot; an unknown name lists the valid ones."""
+    try:
+        factory = ENCODERS[name]
+    except KeyError:
+        raise NeatsoccerError(f"unknown encoder {name!r}; valid encoders: "
+                              f"{', '.join(ENCODERS)}") from None
+    return factory(spec, robot)

@@ -1,0 +1,67 @@
+"""The NEAT network controller: an encoder, a compiled phenotype and an output mapping."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from neatsoccer.control.encoders import Encoder
+from neatsoccer.control.network import CompiledNetwork, NetworkSpec
+from neatsoccer.control.protocol import Observation
+from neatsoccer.world.state import Action
+
+DEFAULT_KICK_THRESHOLD = 0.5
+"""The study's: kick when the network's third output exceeds 0.5."""
+
+
+@dataclass(frozen=True)
+class OutputMap:
+    """How a network's outputs become an Action: outputs 0 and 1 are the left and right wheel
+    commands (tanh, already in [-1, 1]); output 2, if ``kick`` is on, fires the kicker when above
+    ``kick_threshold``."""
+
+    kick: bool = True
+    kick_threshold: float = DEFAULT_KICK_THRESHOLD
+
+    @property
+    def num_outputs(self) -> int:
+        return 3 if self.kick else 2
+
+    @property
+    def output_names(self) -> tuple[str, ...]:
+        return ("left", "right", "kick") if self.kick else ("left", "right")
+
+
+class NetworkController:
+    """Drives a robot with an evolved network. The phenotype is compiled once, at construction.
+
+    ``last_outputs`` holds the raw outputs of the latest ``act`` (the trial runner records them).
+    """
+
+    def __init__(self, network: NetworkSpec | CompiledNetwork, encoder: Encoder,
+                 outputs: OutputMap = OutputMap(), label: str = "network") -> None:
+        self.network = network if isinstance(network, CompiledNetwork) else network.compile()
+        spec = self.network.spec
+        if len(spec.inputs) != len(encoder.input_names):
+            raise ValueError(f"network has {len(spec.inputs)} inputs, encoder {encoder.name!r} "
+                             f"gives {len(encoder.input_names)}")
+        if len(spec.outputs) != outputs.num_outputs:
+            raise ValueError(f"network has {len(spec.outputs)} outputs, the robot needs "
+                             f"{outputs.num_outputs} ({', '.join(outputs.output_names)})")
+        self.encoder = encoder
+        self.outputs = outputs
+        self.label = label
+        self.last_outputs: list[float] = [0.0] * outputs.num_outputs
+
+    def reset(self, rng: np.random.Generator) -> None:
+        self.network.reset()
+
+    def act(self, observation: Observation) -> Action:
+        out = self.network.activate(self.encoder.encode(observation))
+        self.last_outputs = out
+        kick = self.outputs.kick and out[2] > self.outputs.kick_threshold
+        return Action(out[0], out[1], kick)
+
+    def __repr__(self) -> str:
+        return self.label

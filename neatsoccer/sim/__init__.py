@@ -1,0 +1,1 @@
+"""Running one trial: a world, its controllers and cameras, tick by tick, into a Trace."""

@@ -1,0 +1,177 @@
+"""run_trial: build a world from a spec and a scenario seed, tick its controllers, record a Trace.
+
+It knows nothing of populations. Every random draw of a trial comes from one
+``numpy.random.SeedSequence`` built from the trial's seed (an int or a tuple such as
+(run seed, generation, match, trial)), split into independent streams: the scenario (start
+poses), the camera noise, and one per robot for its controller's ``reset``. So a trial is a pure
+function of its seed and its controllers.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+import numpy as np
+
+from neatsoccer.control.neat_controller import NetworkController
+from neatsoccer.control.protocol import Controller, Observation
+from neatsoccer.fitness.trace import Trace
+from neatsoccer.world.scenario import draw_scenario
+from neatsoccer.world.spec import WorldSpec
+from neatsoccer.world.state import STOP, Action, Event, WorldView
+from neatsoccer.world.world import World
+
+DEFAULT_TICKS = 250
+"""The study's trial length: 250 control ticks (25 s at 0.1 s per tick)."""
+
+
+class Camera(Protocol):
+    """What the runner needs of a robot's camera (``neatsoccer.vision`` provides them)."""
+
+    colours: tuple[str, ...]
+
+    def reset(self) -> None: ...
+
+    def observe(self, view: WorldView, rng: np.random.Generator | None) -> Any:
+        """This tick's blobs: a mapping colour -> blob with ``as_array(colours)``."""
+
+
+@dataclass(frozen=True)
+class TrialOptions:
+    """How a trial is run.
+
+    ``act_every``: robot name -> k; that robot's controller acts only on every k-th tick
+    (ticks 0, k, 2k, ...) and stands still in between: the study's defender handicap (k = 4).
+    ``stop_on_goal``: end the trial at the first goal (the study's trials end there).
+    """
+
+    ticks: int = DEFAULT_TICKS
+    stop_on_goal: bool = True
+    act_every: Mapping[str, int] = field(default_factory=dict)
+    noise: bool = True
+    """Apply the cameras' noise corruptors (off for noise-free checks)."""
+
+    def __post_init__(self) -> None:
+        if self.ticks < 1:
+            raise ValueError(f"ticks = {self.ticks}: must be >= 1")
+        for name, every in self.act_every.items():
+            if every < 1:
+                raise ValueError(f"act_every[{name!r}] = {every}: must be >= 1")
+
+
+def trial_streams(seed: int | Sequence[int],
+                  robots: Sequence[str]) -> dict[str, np.random.Generator]:
+    """The independent generators of one trial, by purpose: 'scenario', 'camera', and one per
+    robot name. Derived with SeedSequence, so they never depend on any global state."""
+    entropy = [int(seed)] if isinstance(seed, (int, np.integer)) else [int(s) for s in seed]
+    children = np.random.SeedSequence(entropy).spawn(2 + len(robots))
+    streams = {"scenario": np.random.default_rng(children[0]),
+               "camera": np.random.default_rng(children[1])}
+    for name, child in zip(robots, children[2:], strict=True):
+        streams[name] = np.random.default_rng(child)
+    return streams
+
+
+def observation(view: WorldView, name: str, blobs: Any = None) -> Observation:
+    """The Observation a robot gets from a world view (and its camera's blobs, if any)."""
+    me = view.robots[name]
+    return Observation(robot=name, tick=view.tick, blobs=blobs, breakbeam=me.breakbeam,
+                       touching_ball=me.touching_ball, stalled=me.stalled, view=view)
+
+
+def run_trial(spec: WorldSpec, seed: int | Sequence[int],
+              controllers: Mapping[str, Controller],
+              cameras: Mapping[str, Camera] | None = None,
+              options: TrialOptions = TrialOptions()) -> Trace:
+    """Play one trial and return its Trace.
+
+    ``controllers`` maps robot names to controllers (a robot without one stands still);
+    ``cameras`` maps robot names to cameras: those robots get blobs in their observations and
+    have them recorded in the Trace. All cameras must share one colour list.
+    """
+    cameras = dict(cameras or {})
+    unknown = [n for n in [*controllers, *cameras] if n not in spec.robot_names]
+    if unknown:
+        raise ValueError(f"no robot {unknown[0]!r} in world {spec.id}; "
+                         f"robots: {', '.join(spec.robot_names)}")
+    names = spec.robot_names
+    streams = trial_streams(seed, names)
+    world = World(spec, draw_scenario(spec, streams["scenario"]))
+    for name, controller in controllers.items():
+        controller.reset(streams[name])
+    colours: tuple[str, ...] = ()
+    for camera in cameras.values():
+        camera.reset()
+        if colours and camera.colours != colours:
+            raise ValueError("all cameras of a trial must share one colour list")
+        colours = camera.colours
+    noise_rng = streams["camera"] if options.noise else None
+    act_every = {n: options.act_every.get(n, 1) for n in controllers}
+    networks = {n: c for n, c in controllers.items() if isinstance(c, NetworkController)}
+
+    poses: list[list[tuple[float, float, float]]] = []
+    balls: list[tuple[float, float, float, float]] = []
+    beams: list[list[bool]] = []
+    stalls: list[list[bool]] = []
+    actions_log: list[list[tuple[float, float, float]]] = []
+    blob_log: dict[str, list[np.ndarray]] = {n: [] for n in cameras}
+    output_log: dict[str, list[list[float]]] = {n: [] for n in networks}
+    events: list[Event] = []
+
+    def record_state(view: WorldView) -> None:
+        robots = view.robots
+        poses.append([(robots[n].x, robots[n].y, robots[n].heading) for n in names])
+        ball = view.ball
+        balls.append((ball.x, ball.y, ball.vx, ball.vy))
+        beams.append([robots[n].breakbeam for n in names])
+        stalls.append([robots[n].stalled for n in names])
+
+    view = world.view()
+    record_state(view)
+    for tick in range(options.ticks):
+        seen = {}
+        for name, camera in cameras.items():
+            blobs = camera.observe(view, noise_rng)
+            seen[name] = blobs
+            blob_log[name].append(blobs.as_array(colours))
+        actions: dict[str, Action] = {}
+        for name, controller in controllers.items():
+            if tick % act_every[name] == 0:
+                actions[name] = controller.act(observation(view, name, seen.get(name)))
+        for name, network in networks.items():
+            output_log[name].append(list(network.last_outputs))
+        taken = [actions.get(n, STOP) for n in names]
+        actions_log.append([(a.left, a.right, 1.0 if a.kick else 0.0) for a in taken])
+        tick_events = world.step(actions)
+        events.extend(tick_events)
+        view = world.view()
+        record_state(view)
+        if options.stop_on_goal and any(e.kind == "goal" for e in tick_events):
+            break
+
+    played = len(actions_log)
+    return Trace(
+        world_id=spec.id,
+        scenario_seed=seed if isinstance(seed, int) else int(
+            np.random.SeedSequence([int(s) for s in seed]).generate_state(1)[0]),
+        control_dt=spec.physics.control_dt,
+        robots=names,
+        roles={r.name: r.role for r in spec.robots},
+        attacks={r.name: r.attacks for r in spec.robots},
+        geometry=world.geometry,
+        poses=np.asarray(poses, dtype=float),
+        ball=np.asarray(balls, dtype=float),
+        actions=np.asarray(actions_log, dtype=float).reshape(played, len(names), 3),
+        breakbeam=np.asarray(beams, dtype=bool),
+        stalled=np.asarray(stalls, dtype=bool),
+        events=tuple(events),
+        blob_colours=colours,
+        blobs={n: np.asarray(rows, dtype=float).reshape(played, len(colours), 6)
+               for n, rows in blob_log.items()},
+        outputs={n: np.asarray(rows, dtype=float) for n, rows in output_log.items()},
+        controllers={n: repr(c) for n, c in controllers.items()},
+        metadata={"seed": list(seed) if not isinstance(seed, int) else seed,
+                  "scenario": world.scenario.to_json()},
+    )
