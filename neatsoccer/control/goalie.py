@@ -20,7 +20,7 @@ from typing import Literal
 import numpy as np
 
 from neatsoccer.control.protocol import Observation
-from neatsoccer.control.steering import drive_to
+from neatsoccer.control.steering import drive_to, push_ball
 from neatsoccer.world.state import Action
 
 GoalieMode = Literal["static", "track", "active"]
@@ -65,21 +65,11 @@ class Goalie:
     def _hunt(self, observation: Observation) -> Action:
         """Get between the ball and the goal, then drive through the ball, out of the box."""
         me, ball = observation.me, observation.view.ball
-        goal = observation.view.geometry.goal(me.defends)
-        gx, gy = goal.centre
+        gx, gy = observation.view.geometry.goal(me.defends).centre
         ux, uy = ball.x - gx, ball.y - gy
         norm = math.hypot(ux, uy) or 1.0
-        ux, uy = ux / norm, uy / norm  # from the goal toward the ball: "out"
-        behind = me.length / 2 + ball.radius + self.hunt_clearance
-        # How far the robot is on the goal side of the ball, along "out".
-        goal_side = -((me.x - ball.x) * ux + (me.y - ball.y) * uy)
-        lateral = abs(-(me.x - ball.x) * uy + (me.y - ball.y) * ux)
-        if goal_side > 0.5 * behind and lateral < me.width / 2:
-            # Lined up behind the ball: push it out, forward only.
-            return drive_to(me, ball.x + ux * 0.6, ball.y + uy * 0.6, allow_reverse=False,
-                            slow_radius=0.05)
-        return drive_to(me, ball.x - ux * behind, ball.y - uy * behind, tolerance=0.02,
-                        slow_radius=0.2)
+        return push_ball(me, ball.x, ball.y, ball.radius, (ux / norm, uy / norm),
+                         clearance=self.hunt_clearance)
 
     def __repr__(self) -> str:
         return f"goalie:{self.mode}"

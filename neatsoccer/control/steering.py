@@ -56,3 +56,24 @@ def turn_to(robot: RobotState, heading: float, *, tolerance: float = 0.05,
         return Action()
     turn = _clip(turn_gain * error)
     return Action(-turn, turn)
+
+
+def push_ball(robot: RobotState, ball_x: float, ball_y: float, ball_radius: float,
+              direction: tuple[float, float], clearance: float = 0.06,
+              kick: bool = False) -> Action:
+    """Get behind the ball and drive through it along ``direction`` (a unit vector).
+
+    Behind means on the far side from where the ball should go, ``clearance`` metres between
+    the robot's bumper and the ball. Once lined up there it drives forward through the ball
+    (and kicks, if asked, as it reaches it).
+    """
+    ux, uy = direction
+    behind = robot.length / 2 + ball_radius + clearance
+    rx, ry = robot.x - ball_x, robot.y - ball_y
+    back = -(rx * ux + ry * uy)  # how far the robot is behind the ball along the direction
+    lateral = abs(-rx * uy + ry * ux)
+    if back > 0.5 * behind and lateral < robot.width / 2:
+        return drive_to(robot, ball_x + ux * 0.6, ball_y + uy * 0.6, allow_reverse=False,
+                        slow_radius=0.05, kick=kick and back < behind + 0.05)
+    return drive_to(robot, ball_x - ux * behind, ball_y - uy * behind, tolerance=0.02,
+                    slow_radius=0.2)

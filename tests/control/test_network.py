@@ -1,47 +1,22 @@
 """The compiled phenotype equals neat-python's own activation, bit for bit."""
 
 import random
-from pathlib import Path
 
 import neat
 import pytest
 
 from neatsoccer.control.network import NetworkSpec
 
-CONFIGS = Path(__file__).resolve().parents[2] / "configs"
-
-
-def load_config(name="neat_player.ini", feed_forward=True):
-    config = neat.Config(neat.DefaultGenome, neat.DefaultReproduction, neat.DefaultSpeciesSet,
-                         neat.DefaultStagnation, str(CONFIGS / name))
-    config.genome_config.feed_forward = feed_forward
-    config.genome_config.innovation_tracker = neat.innovation.InnovationTracker()
-    return config
-
-
-def evolved_genomes(config, count, mutations, seed):
-    """Genomes grown by many structural and weight mutations (hidden nodes, disabled links,
-    recurrent links when feed_forward is off)."""
-    random.seed(seed)
-    genomes = []
-    for key in range(count):
-        genome = neat.DefaultGenome(key)
-        genome.configure_new(config.genome_config)
-        for _ in range(mutations):
-            genome.mutate(config.genome_config)
-        genomes.append(genome)
-    return genomes
-
 
 def random_inputs(rng, n, count):
     return [[rng.uniform(-2, 2) for _ in range(n)] for _ in range(count)]
 
 
-def test_feed_forward_compiled_equals_neat():
-    config = load_config()
+def test_feed_forward_compiled_equals_neat(neat_config, grown_genomes):
+    config = neat_config()
     rng = random.Random(5)
     hidden_seen = 0
-    for genome in evolved_genomes(config, 40, 30, seed=1):
+    for genome in grown_genomes(config, 40, 30, seed=1):
         reference = neat.nn.FeedForwardNetwork.create(genome, config)
         spec = NetworkSpec.from_genome(genome, config.genome_config)
         hidden_seen += bool(spec.hidden)
@@ -51,10 +26,10 @@ def test_feed_forward_compiled_equals_neat():
     assert hidden_seen > 10  # the comparison covered networks with hidden nodes
 
 
-def test_recurrent_compiled_equals_neat_over_a_sequence():
-    config = load_config(feed_forward=False)
+def test_recurrent_compiled_equals_neat_over_a_sequence(neat_config, grown_genomes):
+    config = neat_config(feed_forward=False)
     rng = random.Random(6)
-    for genome in evolved_genomes(config, 30, 30, seed=2):
+    for genome in grown_genomes(config, 30, 30, seed=2):
         reference = neat.nn.RecurrentNetwork.create(genome, config)
         compiled = NetworkSpec.from_genome(genome, config.genome_config, recurrent=True).compile()
         sequence = random_inputs(rng, 7, 30)
@@ -65,9 +40,9 @@ def test_recurrent_compiled_equals_neat_over_a_sequence():
         assert [compiled.activate(x) for x in sequence] == first
 
 
-def test_json_round_trip_keeps_outputs():
-    config = load_config()
-    genome = evolved_genomes(config, 1, 40, seed=3)[0]
+def test_json_round_trip_keeps_outputs(neat_config, grown_genomes):
+    config = neat_config()
+    genome = grown_genomes(config, 1, 40, seed=3)[0]
     spec = NetworkSpec.from_genome(genome, config.genome_config)
     again = NetworkSpec.from_json(spec.to_json())
     assert again == spec
@@ -75,13 +50,13 @@ def test_json_round_trip_keeps_outputs():
     assert again.compile().activate(inputs) == spec.compile().activate(inputs)
 
 
-def test_wrong_input_count_and_bad_json():
-    config = load_config()
-    compiled = NetworkSpec.from_genome(evolved_genomes(config, 1, 5, 4)[0],
+def test_wrong_input_count_and_bad_json(neat_config, grown_genomes):
+    config = neat_config()
+    compiled = NetworkSpec.from_genome(grown_genomes(config, 1, 5, 4)[0],
                                        config.genome_config).compile()
     with pytest.raises(RuntimeError, match="Expected 7 inputs, got 3"):
         compiled.activate([0.0, 0.0, 0.0])
-    data = NetworkSpec.from_genome(evolved_genomes(config, 1, 5, 4)[0],
+    data = NetworkSpec.from_genome(grown_genomes(config, 1, 5, 4)[0],
                                    config.genome_config).to_json()
     data["nodes"][0]["activation"] = "warp"
     with pytest.raises(ValueError, match="unknown activation 'warp'"):

@@ -1,0 +1,198 @@
+"""Genome files: portable, versioned JSON for one evolved controller.
+
+A genome file holds everything needed to rebuild and judge the controller without the run that
+made it: the compiled phenotype (``network``), the genome's genes, the NEAT INI it was evolved
+with, its encoder and output mapping, the world and robot it was evolved for, its fitness terms,
+generation and seed, and the package versions. Load with :func:`load_genome_file`; any problem
+is a SpecError naming the file, the key and the value.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import tempfile
+from dataclasses import dataclass, field
+from datetime import UTC, datetime
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+from neatsoccer.control.encoders import ENCODERS, make_encoder
+from neatsoccer.control.neat_controller import NetworkController, OutputMap
+from neatsoccer.control.network import NetworkSpec
+from neatsoccer.errors import NeatsoccerError, SpecError, missing
+from neatsoccer.world.spec import WorldSpec
+
+FORMAT = "neatsoccer-genome"
+VERSION = 1
+
+
+def package_versions() -> dict[str, str]:
+    """Versions of Python and the packages a result depends on."""
+    versions = {"python": platform.python_version()}
+    for package in ("neatsoccer", "neat-python", "pymunk", "numpy", "opencv-python-headless"):
+        try:
+            versions[package] = metadata.version(package)
+        except metadata.PackageNotFoundError:
+            versions[package] = "not installed"
+    return versions
+
+
+def genome_genes(genome: Any) -> dict[str, Any]:
+    """A neat-python genome's genes as plain data (every gene attribute, innovation included)."""
+
+    def gene(g: Any) -> dict[str, Any]:
+        out = {name: getattr(g, name) for name in
+               (["innovation"] if hasattr(g, "innovation") else []) +
+               [a.name for a in g._gene_attributes]}
+        out["key"] = list(g.key) if isinstance(g.key, tuple) else g.key
+        return out
+
+    return {
+        "key": genome.key,
+        "nodes": [gene(n) for _, n in sorted(genome.nodes.items())],
+        "connections": [gene(c) for _, c in sorted(genome.connections.items())],
+    }
+
+
+@dataclass(frozen=True)
+class GenomeRecord:
+    """The contents of a genome file."""
+
+    role: str
+    robot: str
+    world: str
+    encoder: str
+    outputs: OutputMap
+    network: NetworkSpec
+    genes: dict[str, Any] = field(default_factory=dict)
+    neat_config: str = ""
+    """The NEAT INI text the genome was evolved with."""
+    fitness: dict[str, Any] = field(default_factory=dict)
+    generation: int | None = None
+    seed: int | None = None
+    provenance: dict[str, Any] = field(default_factory=dict)
+    source: str = ""
+    """The file it was loaded from (not saved)."""
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "format": FORMAT,
+            "version": VERSION,
+            "role": self.role,
+            "robot": self.robot,
+            "world": self.world,
+            "encoder": self.encoder,
+            "outputs": {"kick": self.outputs.kick, "kick_threshold": self.outputs.kick_threshold},
+            "network": self.network.to_json(),
+            "genome": self.genes,
+            "fitness": self.fitness,
+            "generation": self.generation,
+            "seed": self.seed,
+            "provenance": {**package_versions(),
+                           "created": datetime.now(UTC).isoformat(timespec="seconds"),
+                           **self.provenance},
+            "neat_config": self.neat_config,
+        }
+
+    def controller(self, spec: WorldSpec, robot: str | None = None) -> NetworkController:
+        """A NetworkController for ``robot`` (default: the robot it was evolved as) in a world.
+
+        The encoder is rebuilt for that world; a network whose input or output count does not
+        fit is a SpecError naming this file.
+        """
+        name = robot or self.robot
+        if name not in spec.robot_names:
+            raise SpecError(self.source, "robot", name,
+                            f"world {spec.id} has no such robot; robots: "
+                            f"{', '.join(spec.robot_names)}")
+        encoder = make_encoder(self.encoder, spec, name)
+        if len(self.network.inputs) != len(encoder.input_names):
+            raise SpecError(self.source, "network.inputs", len(self.network.inputs),
+                            f"encoder {self.encoder!r} for {name!r} in world {spec.id} gives "
+                            f"{len(encoder.input_names)} inputs")
+        if len(self.network.outputs) != self.outputs.num_outputs:
+            raise SpecError(self.source, "network.outputs", len(self.network.outputs),
+                            f"must be {self.outputs.num_outputs} "
+                            f"({', '.join(self.outputs.output_names)})")
+        label = Path(self.source).name if self.source else f"{self.role}-genome"
+        return NetworkController(self.network, encoder, self.outputs, label=label)
+
+
+def save_genome_file(record: GenomeRecord, path: str | Path) -> Path:
+    """Write atomically (temporary file, fsync, rename): a reader never sees half a file."""
+    path = Path(path)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        text = json.dumps(record.to_json(), indent=1)
+        handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.",
+                                             suffix=".tmp")
+        with os.fdopen(handle, "w") as out:
+            out.write(text + "\n")
+            out.flush()
+            os.fsync(out.fileno())
+        os.replace(temporary, path)
+    except OSError as exc:
+        raise NeatsoccerError(f"{path}: cannot write genome file ({exc.strerror})") from None
+    return path
+
+
+def _require(data: dict, key: str, kind: type | tuple[type, ...], source: str) -> Any:
+    if key not in data:
+        raise SpecError(source, key, missing(), "required key is missing")
+    value = data[key]
+    if not isinstance(value, kind) or isinstance(value, bool) and kind is not bool:
+        raise SpecError(source, key, value, f"must be {getattr(kind, '__name__', kind)}")
+    return value
+
+
+def load_genome_file(path: str | Path) -> GenomeRecord:
+    """Read a genome file; a missing, foreign or damaged file is a SpecError naming it."""
+    path = Path(path)
+    source = str(path)
+    try:
+        data = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise SpecError(source, "", missing(), "no such genome file") from None
+    except IsADirectoryError:
+        raise SpecError(source, "", missing(), "is a directory, not a genome file") from None
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise SpecError(source, "", missing(), f"not a genome file (not JSON: {exc})") from None
+    if not isinstance(data, dict) or data.get("format") != FORMAT:
+        found = data.get("format") if isinstance(data, dict) else type(data).__name__
+        raise SpecError(source, "format", found, f"not a neatsoccer genome file "
+                                                 f"(expected format {FORMAT!r})")
+    version = data.get("version")
+    if version != VERSION:
+        raise SpecError(source, "version", version, f"unsupported genome file version; this "
+                                                     f"neatsoccer reads version {VERSION}")
+    encoder = _require(data, "encoder", str, source)
+    if encoder not in ENCODERS:
+        raise SpecError(source, "encoder", encoder, f"unknown encoder; valid: "
+                                                    f"{', '.join(ENCODERS)}")
+    outputs = _require(data, "outputs", dict, source)
+    try:
+        output_map = OutputMap(kick=bool(outputs["kick"]),
+                               kick_threshold=float(outputs.get("kick_threshold", 0.5)))
+        network = NetworkSpec.from_json(_require(data, "network", dict, source))
+    except (KeyError, TypeError, ValueError) as exc:
+        raise SpecError(source, "network", missing(), f"damaged network ({exc})") from None
+    generation = data.get("generation")
+    seed = data.get("seed")
+    return GenomeRecord(
+        role=_require(data, "role", str, source),
+        robot=_require(data, "robot", str, source),
+        world=_require(data, "world", str, source),
+        encoder=encoder,
+        outputs=output_map,
+        network=network,
+        genes=data.get("genome") or {},
+        neat_config=str(data.get("neat_config") or ""),
+        fitness=data.get("fitness") or {},
+        generation=int(generation) if isinstance(generation, int) else None,
+        seed=int(seed) if isinstance(seed, int) else None,
+        provenance=data.get("provenance") or {},
+        source=source,
+    )

@@ -1,0 +1,71 @@
+"""Controllers named on the command line or in a config.
+
+- ``goalie`` (the world file's goalie mode), ``goalie:static``, ``goalie:track``,
+  ``goalie:active``: the study's scripted goalie.
+- ``stop``: stands still; ``chase``: the scripted ball chaser.
+- a path to a genome file (``.json``): the evolved network it holds.
+- ``package.module:Class``: a user's own controller class, built with no arguments; it must
+  have ``reset(rng)`` and ``act(observation)``.
+"""
+
+from __future__ import annotations
+
+import importlib
+from pathlib import Path
+
+from neatsoccer.control.genome_file import load_genome_file
+from neatsoccer.control.goalie import GOALIE_MODES, Goalie
+from neatsoccer.control.protocol import Controller, Stop
+from neatsoccer.control.scripted import Chaser
+from neatsoccer.errors import NeatsoccerError, SpecError
+from neatsoccer.world.spec import WorldSpec
+
+BUILT_IN = ("goalie", *(f"goalie:{m}" for m in GOALIE_MODES), "stop", "chase")
+
+
+def resolve_controller(name: str, spec: WorldSpec, robot: str,
+                       key: str = "controller") -> Controller:
+    """The controller ``name`` stands for, for ``robot`` in ``spec``.
+
+    ``key`` names where the name came from (a command-line option or config key), for errors.
+    """
+    if name == "goalie" or name.startswith("goalie:"):
+        mode = name.partition(":")[2] or spec.robot(robot).goalie_mode or "active"
+        if mode not in GOALIE_MODES:
+            raise SpecError("command line", key, name,
+                            f"unknown goalie mode; valid: {', '.join(GOALIE_MODES)}")
+        return Goalie(mode)  # type: ignore[arg-type]
+    if name == "stop":
+        return Stop()
+    if name == "chase":
+        return Chaser()
+    if name.endswith(".json") or Path(name).is_file():
+        return load_genome_file(name).controller(spec, robot)
+    if ":" in name:
+        return _user_controller(name, key)
+    raise SpecError("command line", key, name,
+                    f"not a controller; give one of {', '.join(BUILT_IN)}, a genome file "
+                    f"(.json) or package.module:Class")
+
+
+def _user_controller(name: str, key: str) -> Controller:
+    module_name, _, class_name = name.partition(":")
+    try:
+        module = importlib.import_module(module_name)
+    except ImportError as exc:
+        raise SpecError("command line", key, name, f"cannot import {module_name!r} ({exc})") \
+            from None
+    factory = getattr(module, class_name, None)
+    if factory is None:
+        raise SpecError("command line", key, name, f"module {module_name!r} has no "
+                                                   f"{class_name!r}")
+    try:
+        controller = factory()
+    except Exception as exc:
+        raise NeatsoccerError(f"{key} = {name!r}: building the controller failed: {exc}") \
+            from None
+    if not callable(getattr(controller, "act", None)) or \
+            not callable(getattr(controller, "reset", None)):
+        raise SpecError("command line", key, name,
+                        "a controller needs methods reset(rng) and act(observation)")
+    return controller

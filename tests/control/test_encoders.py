@@ -1,0 +1,98 @@
+"""Encoders on hand-made observations."""
+
+import math
+from dataclasses import dataclass
+
+import pytest
+
+from neatsoccer.control.encoders import closeness, make_encoder
+from neatsoccer.errors import NeatsoccerError
+from neatsoccer.sim.trial import observation
+from neatsoccer.world.scenario import Scenario
+from neatsoccer.world.world import World
+
+
+@dataclass(frozen=True)
+class FakeBlob:
+    seen: bool = False
+    x: float = 0.0
+    y: float = 0.0
+    width: float = 0.0
+    height: float = 0.0
+    area: float = 0.0
+
+
+COLOURS = ("red", "blue", "purple", "green", "grey", "yellow")
+
+
+def blobs(**seen):
+    table = {c: FakeBlob() for c in COLOURS}
+    table.update(seen)
+    return table
+
+
+def player_view(phase2, ball=(0.0, 0.0), player=(1.5, 0.0, math.pi)):
+    world = World(phase2, Scenario(ball=ball, robots={
+        "player": player, "goalie": (-2.6, 0.0, 1.57), "defender": (-1.8, 1.0, 0.0)}))
+    return world.view()
+
+
+@pytest.mark.parametrize("x, active", [(-0.8, 2), (0.0, 3), (0.2, 3), (0.9, 4)])
+def test_paper7_ball_position_one_hot_with_bounded_distance(phase2, x, active):
+    encoder = make_encoder("paper7", phase2, "player")
+    view = player_view(phase2)
+    obs = observation(view, "player", blobs(red=FakeBlob(True, x, 0.1, 0.1, 0.1, 0.01)))
+    inputs = encoder.encode(obs)
+    assert len(inputs) == 7 == len(encoder.input_names)
+    distance = 1.5
+    expected = closeness(distance, phase2.field.width)
+    position = inputs[2:6]
+    assert position[active - 2] == pytest.approx(expected)
+    assert sum(1 for v in position if v != 0.0) == 1
+    assert inputs[1] == pytest.approx(distance / math.hypot(phase2.field.length,
+                                                             phase2.field.width))
+    assert inputs[0] == 0.0 and inputs[6] == 0.0
+
+
+def test_paper7_ball_unseen_goal_seen_and_breakbeam(phase2):
+    encoder = make_encoder("paper7", phase2, "player")
+    obs = observation(player_view(phase2), "player", blobs(blue=FakeBlob(True, 0.0, 0, .5, .2,
+                                                                         0.05)))
+    inputs = encoder.encode(obs)
+    assert inputs[0] == 1.0 and inputs[5] > 0 and inputs[2:5] == [0.0, 0.0, 0.0]
+    # The defender's goal is purple: blue does not count for it.
+    defender_inputs = make_encoder("paper7", phase2, "defender").encode(
+        observation(player_view(phase2), "defender", blobs(blue=FakeBlob(True, area=0.05))))
+    assert defender_inputs[0] == 0.0
+
+
+def test_closeness_is_bounded_and_decreasing():
+    values = [closeness(d, 5.5) for d in (0.0, 0.01, 1.0, 5.5, 100.0)]
+    assert values[0] == 1.0 and values[3] == 0.5
+    assert all(a > b for a, b in zip(values, values[1:]))
+    assert all(0 < v <= 1 for v in values)
+
+
+def test_blobs_encoder_layout(phase2):
+    encoder = make_encoder("blobs", phase2, "player")
+    names = encoder.input_names
+    assert names[:3] == ("ball_x", "ball_size", "ball_seen")
+    assert "goal_seen" in names and "own_goal_seen" in names
+    assert "defender_x" in names and "goalie_x" in names and "player_x" not in names
+    assert names[-2:] == ("breakbeam", "stalled")
+    obs = observation(player_view(phase2), "player",
+                      blobs(red=FakeBlob(True, -0.5, 0.0, 0.1, 0.1, 0.04),
+                            grey=FakeBlob(True, 0.25, 0.0, 0.1, 0.1, 0.09)))
+    inputs = dict(zip(names, encoder.encode(obs)))
+    assert inputs["ball_x"] == -0.5 and inputs["ball_size"] == pytest.approx(0.2)
+    assert inputs["ball_seen"] == 1.0
+    assert inputs["defender_x"] == 0.25 and inputs["defender_size"] == pytest.approx(0.3)
+    assert inputs["goalie_seen"] == 0.0 and inputs["goalie_x"] == 0.0
+
+
+def test_encoder_needs_a_camera_and_a_known_name(phase2):
+    encoder = make_encoder("paper7", phase2, "player")
+    with pytest.raises(ValueError, match="needs a camera"):
+        encoder.encode(observation(player_view(phase2), "player", None))
+    with pytest.raises(NeatsoccerError, match="unknown encoder 'fancy'; valid encoders: paper7"):
+        make_encoder("fancy", phase2, "player")

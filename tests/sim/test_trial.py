@@ -1,0 +1,81 @@
+"""The trial runner: deterministic, handicaps the defender, records a consistent Trace."""
+
+import numpy as np
+import pytest
+
+from neatsoccer.control.goalie import Goalie
+from neatsoccer.control.scripted import Chaser
+from neatsoccer.sim.trial import TrialOptions, run_trial, trial_streams
+
+
+class Recorder:
+    """A controller that notes the ticks it was asked to act on, and drives forward."""
+
+    def __init__(self):
+        self.ticks = []
+
+    def reset(self, rng):
+        self.ticks = []
+        self.draw = float(rng.random())
+
+    def act(self, observation):
+        from neatsoccer.world.state import Action
+
+        self.ticks.append(observation.tick)
+        return Action(0.6, 0.6)
+
+
+def controllers():
+    return {"player": Chaser(), "defender": Chaser(), "goalie": Goalie("active")}
+
+
+def test_same_seed_same_trace(phase2):
+    a = run_trial(phase2, 5, controllers(), options=TrialOptions(ticks=120))
+    b = run_trial(phase2, 5, controllers(), options=TrialOptions(ticks=120))
+    assert np.array_equal(a.poses, b.poses) and np.array_equal(a.ball, b.ball)
+    assert a.events == b.events
+    c = run_trial(phase2, 6, controllers(), options=TrialOptions(ticks=120))
+    assert not np.array_equal(a.poses, c.poses)
+
+
+def test_trace_shapes_and_metadata(phase2):
+    trace = run_trial(phase2, (1, 2, 3, 4), controllers(), options=TrialOptions(ticks=40,
+                                                                              stop_on_goal=False))
+    trace.check()
+    assert trace.ticks == 40 and trace.poses.shape == (41, 3, 3)
+    assert trace.controllers == {"player": "chase", "defender": "chase",
+                                 "goalie": "goalie:active"}
+    assert trace.metadata["seed"] == [1, 2, 3, 4]
+    start = trace.metadata["scenario"]["robots"]["player"]
+    assert trace.pose("player")[0].tolist() == pytest.approx(start)
+
+
+def test_defender_acts_only_every_fourth_tick(phase2):
+    defender = Recorder()
+    trace = run_trial(phase2, 3, {"defender": defender},
+                      options=TrialOptions(ticks=21, act_every={"defender": 4}))
+    assert defender.ticks == [0, 4, 8, 12, 16, 20]
+    moving = trace.actions[:, trace.index("defender"), 0] != 0
+    assert np.flatnonzero(moving).tolist() == [0, 4, 8, 12, 16, 20]
+
+
+def test_controller_rng_streams_are_independent_of_other_robots(phase2):
+    first, second = Recorder(), Recorder()
+    run_trial(phase2, 8, {"player": first})
+    run_trial(phase2, 8, {"player": second, "defender": Recorder()})
+    assert first.draw == second.draw
+    streams = trial_streams(8, phase2.robot_names)
+    assert set(streams) == {"scenario", "camera", "player", "goalie", "defender"}
+
+
+def test_trial_stops_at_a_goal(phase1):
+    trace = run_trial(phase1, 2, {"player": Chaser(), "goalie": Goalie("static")},
+                      options=TrialOptions(ticks=400))
+    goals = [e for e in trace.events if e.kind == "goal"]
+    assert goals, "the scripted chaser should beat a static goalie on this seed"
+    assert trace.ticks == goals[0].tick + 1 < 400
+
+
+def test_unknown_robot_is_an_error(phase1):
+    with pytest.raises(ValueError, match="no robot 'defender' in world phase1_static_v1"):
+        run_trial(phase1, 1, {"defender": Chaser()})
