@@ -69,7 +69,7 @@ def test_paper7_ball_unseen_goal_seen_and_breakbeam(phase2):
 def test_closeness_is_bounded_and_decreasing():
     values = [closeness(d, 5.5) for d in (0.0, 0.01, 1.0, 5.5, 100.0)]
     assert values[0] == 1.0 and values[3] == 0.5
-    assert all(a > b for a, b in zip(values, values[1:]))
+    assert all(a > b for a, b in zip(values, values[1:], strict=False))
     assert all(0 < v <= 1 for v in values)
 
 
@@ -83,7 +83,7 @@ def test_blobs_encoder_layout(phase2):
     obs = observation(player_view(phase2), "player",
                       blobs(red=FakeBlob(True, -0.5, 0.0, 0.1, 0.1, 0.04),
                             grey=FakeBlob(True, 0.25, 0.0, 0.1, 0.1, 0.09)))
-    inputs = dict(zip(names, encoder.encode(obs)))
+    inputs = dict(zip(names, encoder.encode(obs), strict=True))
     assert inputs["ball_x"] == -0.5 and inputs["ball_size"] == pytest.approx(0.2)
     assert inputs["ball_seen"] == 1.0
     assert inputs["defender_x"] == 0.25 and inputs["defender_size"] == pytest.approx(0.3)
