@@ -41,8 +41,9 @@ class FitnessResult:
     terms: Mapping[str, float] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "primary", float(self.primary))
-        terms = {str(k): float(v) for k, v in dict(self.terms).items()}
+        object.__setattr__(self, "primary", float(self.primary) + 0.0)
+        # "+ 0.0" turns -0.0 (a zero count times a negated weight) into 0.0 for the logs.
+        terms = {str(k): float(v) + 0.0 for k, v in dict(self.terms).items()}
         object.__setattr__(self, "terms", MappingProxyType(terms))
 
     def is_finite(self) -> bool:

@@ -152,8 +152,9 @@ class Trace:
         return len(self.goals_in(own))
 
     def first_goal_tick(self, side: str) -> int | None:
+        """Control tick of the earliest goal in the ``side`` goal, or None."""
         goals = self.goals_in(side)
-        return goals[0].tick if goals else None
+        return min(e.tick for e in goals) if goals else None
 
     def check(self) -> None:
         """Raise ValueError if the arrays' shapes disagree (for hand-built traces in tests)."""

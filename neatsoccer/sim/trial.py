@@ -157,6 +157,8 @@ def run_trial(spec: WorldSpec, seed: int | Sequence[int],
         scenario_seed=seed if isinstance(seed, int) else int(
             np.random.SeedSequence([int(s) for s in seed]).generate_state(1)[0]),
         control_dt=spec.physics.control_dt,
+        max_ticks=options.ticks,
+        ball_colour=spec.ball.colour,
         robots=names,
         roles={r.name: r.role for r in spec.robots},
         attacks={r.name: r.attacks for r in spec.robots},
