@@ -8,12 +8,15 @@ from __future__ import annotations
 
 import argparse
 import sys
+import time
 from collections.abc import Callable, Sequence
+from pathlib import Path
 
 from neatsoccer import __version__
 from neatsoccer.errors import NeatsoccerError
 
 EXIT_USAGE = 2
+DEFAULT_EXPERIMENT = Path(__file__).resolve().parents[1] / "configs" / "phase2.toml"
 
 
 class _Parser(argparse.ArgumentParser):
@@ -55,6 +58,64 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     summary = run_demo(args.world, seed=args.seed, ticks=args.ticks)
     for line in summary:
         print(line)
+    return 0
+
+
+def _backend_overrides(args: argparse.Namespace) -> dict:
+    options = {}
+    if args.backend is not None:
+        options["kind"] = args.backend
+    if args.workers is not None:
+        options["workers"] = args.workers
+    if args.ray_address is not None:
+        options["kind"] = options.get("kind", "ray")
+        options["address"] = args.ray_address
+    return options
+
+
+def _export(run, folder: str, started: float) -> None:
+    from neatsoccer.evolution.export import export_champions
+
+    for path in export_champions(run, folder, command=" ".join(sys.argv),
+                                 wall_time_s=time.perf_counter() - started):
+        print(f"exported {path}")
+
+
+def _cmd_evolve(args: argparse.Namespace) -> int:
+    from neatsoccer.evolution.experiment import load_experiment, with_overrides
+    from neatsoccer.evolution.loop import RUN_CONFIG, Coevolution
+    from neatsoccer.evolution.reporting import ConsoleReporter
+
+    started = time.perf_counter()
+    experiment = with_overrides(
+        load_experiment(args.experiment), generations=args.generations, seed=args.seed,
+        ticks=args.ticks, trials=args.trials, camera_mode=args.camera)
+    config = experiment.config
+    run_dir = Path(args.run_dir or f"runs/{config.name}-seed{config.seed}")
+    reporter = [ConsoleReporter(quiet=args.quiet)]
+    backend = _backend_overrides(args)
+    if args.resume and (run_dir / RUN_CONFIG).exists():
+        run = Coevolution.resume(run_dir, reporter, backend, generations=args.generations)
+    else:
+        run = Coevolution.start(experiment, run_dir, reporter, backend)
+    run.run()
+    print(f"run directory: {run_dir}")
+    if args.export:
+        _export(run, args.export_dir, started)
+    return 0
+
+
+def _cmd_resume(args: argparse.Namespace) -> int:
+    from neatsoccer.evolution.loop import Coevolution
+    from neatsoccer.evolution.reporting import ConsoleReporter
+
+    started = time.perf_counter()
+    run = Coevolution.resume(args.run_dir, [ConsoleReporter(quiet=args.quiet)],
+                             _backend_overrides(args), generations=args.generations)
+    run.run()
+    print(f"run directory: {args.run_dir}")
+    if args.export:
+        _export(run, args.export_dir, started)
     return 0
 
 
@@ -100,7 +161,38 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--seed", type=_non_negative_int, default=1)
     demo.add_argument("--ticks", type=_positive_int, default=250)
     demo.set_defaults(run=_cmd_demo)
+
+    evolve = commands.add_parser("evolve", help="co-evolve the player (and defender) with NEAT")
+    evolve.add_argument("experiment", nargs="?", default=str(DEFAULT_EXPERIMENT),
+                        help="experiment TOML (default: configs/phase2.toml, the study's phase 2)")
+    evolve.add_argument("--run-dir", help="where the run is written (default: runs/NAME-seedS)")
+    evolve.add_argument("--generations", type=_positive_int)
+    evolve.add_argument("--seed", type=_non_negative_int)
+    evolve.add_argument("--ticks", type=_positive_int, help="control ticks per trial")
+    evolve.add_argument("--trials", type=_positive_int, help="matches per genome per generation")
+    evolve.add_argument("--camera", choices=("analytic", "image"))
+    evolve.add_argument("--resume", action="store_true",
+                        help="continue the run in --run-dir if there is one")
+    _run_options(evolve)
+    evolve.set_defaults(run=_cmd_evolve)
+
+    resume = commands.add_parser("resume", help="continue an interrupted run")
+    resume.add_argument("run_dir", help="the run directory")
+    resume.add_argument("--generations", type=_positive_int,
+                        help="evolve up to this many generations in all")
+    _run_options(resume)
+    resume.set_defaults(run=_cmd_resume)
     return parser
+
+
+def _run_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--backend", choices=("serial", "process", "ray"))
+    parser.add_argument("--workers", type=_non_negative_int, help="0: one per core")
+    parser.add_argument("--ray-address", help="an existing Ray cluster (implies --backend ray)")
+    parser.add_argument("--export", action="store_true",
+                        help="copy the final champions into --export-dir")
+    parser.add_argument("--export-dir", default="genomes")
+    parser.add_argument("--quiet", action="store_true", help="no progress output")
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from time import perf_counter
 from typing import Any, Protocol
 
 import numpy as np
@@ -22,6 +23,10 @@ from neatsoccer.world.scenario import draw_scenario
 from neatsoccer.world.spec import WorldSpec
 from neatsoccer.world.state import STOP, Action, Event, WorldView
 from neatsoccer.world.world import World
+
+def _no_clock() -> float:
+    return 0.0
+
 
 DEFAULT_TICKS = 250
 """The study's trial length: 250 control ticks (25 s at 0.1 s per tick)."""
@@ -84,12 +89,14 @@ def observation(view: WorldView, name: str, blobs: Any = None) -> Observation:
 def run_trial(spec: WorldSpec, seed: int | Sequence[int],
               controllers: Mapping[str, Controller],
               cameras: Mapping[str, Camera] | None = None,
-              options: TrialOptions = TrialOptions()) -> Trace:
+              options: TrialOptions = TrialOptions(),
+              timings: dict[str, float] | None = None) -> Trace:
     """Play one trial and return its Trace.
 
     ``controllers`` maps robot names to controllers (a robot without one stands still);
     ``cameras`` maps robot names to cameras: those robots get blobs in their observations and
-    have them recorded in the Trace. All cameras must share one colour list.
+    have them recorded in the Trace. All cameras must share one colour list. ``timings``, if
+    given, accumulates seconds spent in ``camera``, ``controllers`` and ``simulation``.
     """
     cameras = dict(cameras or {})
     unknown = [n for n in [*controllers, *cameras] if n not in spec.robot_names]
@@ -128,14 +135,18 @@ def run_trial(spec: WorldSpec, seed: int | Sequence[int],
         beams.append([robots[n].breakbeam for n in names])
         stalls.append([robots[n].stalled for n in names])
 
+    clock = perf_counter if timings is not None else _no_clock
+    spent = {"camera": 0.0, "controllers": 0.0, "simulation": 0.0}
     view = world.view()
     record_state(view)
     for tick in range(options.ticks):
+        started = clock()
         seen = {}
         for name, camera in cameras.items():
             blobs = camera.observe(view, noise_rng)
             seen[name] = blobs
             blob_log[name].append(blobs.as_array(colours))
+        looked = clock()
         actions: dict[str, Action] = {}
         for name, controller in controllers.items():
             if tick % act_every[name] == 0:
@@ -144,12 +155,20 @@ def run_trial(spec: WorldSpec, seed: int | Sequence[int],
             output_log[name].append(list(network.last_outputs))
         taken = [actions.get(n, STOP) for n in names]
         actions_log.append([(a.left, a.right, 1.0 if a.kick else 0.0) for a in taken])
+        decided = clock()
         tick_events = world.step(actions)
         events.extend(tick_events)
         view = world.view()
         record_state(view)
+        stepped = clock()
+        spent["camera"] += looked - started
+        spent["controllers"] += decided - looked
+        spent["simulation"] += stepped - decided
         if options.stop_on_goal and any(e.kind == "goal" for e in tick_events):
             break
+    if timings is not None:
+        for key, seconds in spent.items():
+            timings[key] = timings.get(key, 0.0) + seconds
 
     played = len(actions_log)
     return Trace(

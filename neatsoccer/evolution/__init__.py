@@ -1,0 +1,1 @@
+"""Co-evolution: two neat-python populations, opponent sampling, backends, checkpoint/resume."""

@@ -1,0 +1,157 @@
+"""Backends: where a generation's matches are played.
+
+Every backend returns results in job order (assigned by index, never by completion order), and
+each match is a pure function of its job and the run's context, so ``serial``, ``process`` and
+``ray`` give the same fitness bit for bit, with any worker count.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+from collections.abc import Sequence
+from typing import Any, Protocol
+
+from neatsoccer.errors import NeatsoccerError
+from neatsoccer.evolution.evaluate import EvaluationContext, MatchResult, MatchWorker
+from neatsoccer.evolution.matches import MatchJob
+
+
+class Backend(Protocol):
+    name: str
+    workers: int
+
+    def evaluate(self, jobs: Sequence[MatchJob]) -> list[MatchResult]: ...
+
+    def close(self) -> None: ...
+
+
+def _chunks(jobs: Sequence[MatchJob], workers: int, chunk_size: int) -> list[list[MatchJob]]:
+    size = chunk_size or max(1, -(-len(jobs) // (4 * workers)))
+    return [list(jobs[i:i + size]) for i in range(0, len(jobs), size)]
+
+
+def _ordered(results: list[MatchResult], count: int) -> list[MatchResult]:
+    ordered: list[MatchResult | None] = [None] * count
+    for result in results:
+        ordered[result.index] = result
+    if any(r is None for r in ordered):
+        raise RuntimeError("a backend lost match results")
+    return ordered  # type: ignore[return-value]
+
+
+class SerialBackend:
+    """Plays every match in this process."""
+
+    name = "serial"
+    workers = 1
+
+    def __init__(self, context: EvaluationContext) -> None:
+        self._worker = MatchWorker(context)
+
+    def evaluate(self, jobs: Sequence[MatchJob]) -> list[MatchResult]:
+        return [self._worker.play(job) for job in jobs]
+
+    def close(self) -> None:
+        pass
+
+
+_PROCESS_WORKER: MatchWorker | None = None
+
+
+def _init_process(context: EvaluationContext) -> None:
+    global _PROCESS_WORKER  # one worker object per pool process, built once
+    _PROCESS_WORKER = MatchWorker(context)
+
+
+def _play_chunk(jobs: list[MatchJob]) -> list[MatchResult]:
+    assert _PROCESS_WORKER is not None
+    return [_PROCESS_WORKER.play(job) for job in jobs]
+
+
+class ProcessBackend:
+    """A pool of worker processes started once per run; each builds its worker once."""
+
+    name = "process"
+
+    def __init__(self, context: EvaluationContext, workers: int = 0, chunk_size: int = 0) -> None:
+        self.workers = workers or os.cpu_count() or 1
+        self.chunk_size = chunk_size
+        # spawn: no inherited locks or threads, and the same behaviour on every platform.
+        self._pool = multiprocessing.get_context("spawn").Pool(
+            self.workers, initializer=_init_process, initargs=(context,))
+
+    def evaluate(self, jobs: Sequence[MatchJob]) -> list[MatchResult]:
+        results: list[MatchResult] = []
+        for chunk in self._pool.imap_unordered(_play_chunk,
+                                               _chunks(jobs, self.workers, self.chunk_size)):
+            results.extend(chunk)
+        return _ordered(results, len(jobs))
+
+    def close(self) -> None:
+        self._pool.terminate()
+        self._pool.join()
+
+
+class RayBackend:
+    """Ray actors, each building its worker once. ``address`` empty starts a local cluster."""
+
+    name = "ray"
+
+    def __init__(self, context: EvaluationContext, workers: int = 0, address: str = "",
+                 chunk_size: int = 0) -> None:
+        try:
+            import ray
+        except ImportError:
+            raise NeatsoccerError("the ray backend needs Ray: pip install 'neatsoccer[ray]'") \
+                from None
+        self._ray = ray
+        self.workers = workers or os.cpu_count() or 1
+        self.chunk_size = chunk_size
+        self._started = False
+        if not ray.is_initialized():
+            kwargs: dict[str, Any] = {"ignore_reinit_error": True, "log_to_driver": False,
+                                      "include_dashboard": False}
+            if address:
+                kwargs["address"] = address
+            else:
+                kwargs["num_cpus"] = self.workers
+            ray.init(**kwargs)
+            self._started = True
+        actor = ray.remote(num_cpus=1)(_RayWorker)
+        self._actors = [actor.remote(context) for _ in range(self.workers)]
+
+    def evaluate(self, jobs: Sequence[MatchJob]) -> list[MatchResult]:
+        chunks = _chunks(jobs, self.workers, self.chunk_size)
+        futures = [self._actors[i % len(self._actors)].play.remote(chunk)
+                   for i, chunk in enumerate(chunks)]
+        results: list[MatchResult] = []
+        for chunk in self._ray.get(futures):
+            results.extend(chunk)
+        return _ordered(results, len(jobs))
+
+    def close(self) -> None:
+        for actor in self._actors:
+            self._ray.kill(actor)
+        self._actors = []
+        if self._started:
+            self._ray.shutdown()
+
+
+class _RayWorker:
+    def __init__(self, context: EvaluationContext) -> None:
+        self._worker = MatchWorker(context)
+
+    def play(self, jobs: list[MatchJob]) -> list[MatchResult]:
+        return [self._worker.play(job) for job in jobs]
+
+
+def make_backend(kind: str, context: EvaluationContext, workers: int = 0, address: str = "",
+                 chunk_size: int = 0) -> Backend:
+    if kind == "serial":
+        return SerialBackend(context)
+    if kind == "process":
+        return ProcessBackend(context, workers, chunk_size)
+    if kind == "ray":
+        return RayBackend(context, workers, address, chunk_size)
+    raise NeatsoccerError(f"unknown backend {kind!r}; valid: serial, process, ray")

@@ -1,0 +1,136 @@
+"""Playing matches: what a worker needs (built once) and what one match returns.
+
+A worker receives an :class:`EvaluationContext` once, builds its cameras, encoders and fitness
+modules from it, and then plays :class:`~neatsoccer.evolution.matches.MatchJob` after job. Jobs
+carry phenotypes as plain :class:`~neatsoccer.control.network.NetworkSpec` data (never a neat
+``Config``); the worker compiles each network once and keeps it while the genome lives.
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+from dataclasses import dataclass, field
+from time import perf_counter
+from typing import Any
+
+from neatsoccer.control.encoders import make_encoder
+from neatsoccer.control.neat_controller import NetworkController, OutputMap
+from neatsoccer.control.network import CompiledNetwork
+from neatsoccer.control.protocol import Controller
+from neatsoccer.control.resolve import resolve_controller
+from neatsoccer.evolution.matches import Entrant, MatchJob
+from neatsoccer.fitness.goals import goal_record
+from neatsoccer.fitness.registry import Fitness, fitness_from_config
+from neatsoccer.sim.trial import TrialOptions, run_trial
+from neatsoccer.vision.camera import Camera
+from neatsoccer.vision.spec import CameraSpec
+from neatsoccer.world.spec import WorldSpec
+
+NETWORK_CACHE = 512
+
+
+@dataclass(frozen=True)
+class RoleSetup:
+    """What a worker needs to drive and score one evolved role."""
+
+    robot: str
+    encoder: str
+    outputs: OutputMap
+    act_every: int
+    fitness: dict[str, Any]
+    """The resolved fitness table (``Fitness.to_config()``)."""
+
+
+@dataclass(frozen=True)
+class EvaluationContext:
+    """Everything constant over a run that a worker needs. Plain, picklable data."""
+
+    world: WorldSpec
+    camera: CameraSpec
+    roles: dict[str, RoleSetup]
+    goalie: str
+    """Controller name of the scripted goalie (``goalie`` or ``goalie:<mode>``)."""
+    ticks: int
+
+
+@dataclass(frozen=True)
+class MatchResult:
+    """One match's outcome: fitness (primary, terms) and goals per scored role."""
+
+    index: int
+    fitness: dict[str, tuple[float, dict[str, float]]]
+    goals: dict[str, tuple[int, int, int | None]]
+    """Role -> (goals for, goals against, first goal tick) for every evolved role present."""
+    ticks: int
+    timings: dict[str, float] = field(default_factory=dict)
+
+
+class MatchWorker:
+    """Plays matches for one context; build one per process (or Ray actor)."""
+
+    def __init__(self, context: EvaluationContext) -> None:
+        self.context = context
+        spec = context.world
+        self.cameras = {setup.robot: Camera(context.camera, setup.robot)
+                        for setup in context.roles.values()}
+        self.encoders = {role: make_encoder(setup.encoder, spec, setup.robot)
+                         for role, setup in context.roles.items()}
+        self.fitness: dict[str, Fitness] = {
+            role: fitness_from_config(setup.fitness, None, f"roles.{role}.fitness")
+            for role, setup in context.roles.items()}
+        goalies = [r.name for r in spec.robots if r.role == "goalie"]
+        self.goalie_robot = goalies[0] if goalies else None
+        self._goalies: dict[str, Controller] = {}
+        self._networks: OrderedDict[tuple[str, int], CompiledNetwork] = OrderedDict()
+
+    def _network(self, entrant: Entrant) -> CompiledNetwork:
+        key = (entrant.role, entrant.key)
+        compiled = self._networks.get(key)
+        if compiled is None or compiled.spec != entrant.network:
+            compiled = entrant.network.compile()
+            self._networks[key] = compiled
+            if len(self._networks) > NETWORK_CACHE:
+                self._networks.popitem(last=False)
+        else:
+            self._networks.move_to_end(key)
+        return compiled
+
+    def _goalie(self, mode: str | None) -> Controller:
+        name = f"goalie:{mode}" if mode else self.context.goalie
+        if name not in self._goalies:
+            self._goalies[name] = resolve_controller(name, self.context.world,
+                                                     self.goalie_robot or "goalie", "goalie")
+        return self._goalies[name]
+
+    def play(self, job: MatchJob) -> MatchResult:
+        context = self.context
+        timings: dict[str, float] = {}
+        controllers: dict[str, Controller] = {}
+        entrants = {"player": job.player, "defender": job.defender}
+        for role, entrant in entrants.items():
+            if entrant is None or role not in context.roles:
+                continue
+            setup = context.roles[role]
+            controllers[setup.robot] = NetworkController(
+                self._network(entrant), self.encoders[role], setup.outputs,
+                label=f"{role}:{entrant.key}")
+        if self.goalie_robot is not None:
+            controllers[self.goalie_robot] = self._goalie(job.goalie_mode)
+        cameras = {context.roles[r].robot: self.cameras[context.roles[r].robot]
+                   for r, e in entrants.items() if e is not None and r in context.roles}
+        options = TrialOptions(ticks=context.ticks, act_every={
+            context.roles[r].robot: context.roles[r].act_every for r, e in entrants.items()
+            if e is not None and r in context.roles})
+        trace = run_trial(context.world, job.seed, controllers, cameras, options, timings)
+        started = perf_counter()
+        fitness = {}
+        for role in job.score:
+            result = self.fitness[role].evaluate(trace, context.roles[role].robot)
+            fitness[role] = (result.primary, dict(result.terms))
+        timings["fitness"] = perf_counter() - started
+        goals = {}
+        for role, entrant in entrants.items():
+            if entrant is not None and role in context.roles:
+                record = goal_record(trace, context.roles[role].robot)
+                goals[role] = (record.goals_for, record.goals_against, record.first_goal_tick)
+        return MatchResult(job.index, fitness, goals, trace.ticks, timings)

@@ -1,0 +1,358 @@
+"""The experiment config: one TOML file naming everything a run needs.
+
+Relative paths (the NEAT INIs) are relative to the experiment file. Unknown keys, wrong types and
+impossible values are SpecErrors naming the file, the key and the value. What a run actually
+used (every default written out, paths made absolute) is :meth:`ExperimentConfig.resolved`, which
+is saved in the run directory and is what ``resume`` reads back.
+"""
+
+from __future__ import annotations
+
+import configparser
+import dataclasses
+import json
+from dataclasses import dataclass
+from dataclasses import field as dc_field
+from pathlib import Path
+from typing import Any, Literal
+
+from neatsoccer.control.encoders import ENCODERS, make_encoder
+from neatsoccer.control.goalie import GOALIE_MODES
+from neatsoccer.control.neat_controller import OutputMap
+from neatsoccer.errors import SpecError, missing
+from neatsoccer.fitness.registry import fitness_from_config
+from neatsoccer.strict_toml import FieldCheckError, load_dataclass, read_toml, to_plain
+from neatsoccer.vision.spec import CameraSpec
+from neatsoccer.world.loading import load_world
+from neatsoccer.world.spec import WorldSpec
+
+EVOLVED_ROLES = ("player", "defender")
+PairingScheme = Literal["champion", "hall_of_fame", "rotation"]
+BackendKind = Literal["serial", "process", "ray"]
+
+
+@dataclass(frozen=True)
+class RoleConfig:
+    """One evolved population: the robot it drives and how."""
+
+    neat_config: str
+    """Path of the NEAT INI for this population (relative to the experiment file)."""
+    encoder: str = "paper7"
+    """Input encoding: ``paper7`` (the study's seven inputs) or ``blobs``."""
+    kick: bool = True
+    """Whether the network has a third, kick output."""
+    kick_threshold: float = 0.5
+    """Kick when the kick output exceeds this (the study: 0.5)."""
+    act_every: int = 1
+    """The network acts every k-th control tick and stands still in between (the study's
+    defender: 4)."""
+    recurrent: bool = False
+    """Build recurrent phenotypes (the INI's feed_forward must then be false)."""
+    fitness: dict[str, Any] = dc_field(default_factory=dict)
+    """``{module = ..., weights = {...}, settings = {...}}``; empty: the role's default."""
+
+    def __post_init__(self) -> None:
+        if self.encoder not in ENCODERS:
+            raise FieldCheckError("encoder", self.encoder,
+                                  f"unknown encoder; valid: {', '.join(ENCODERS)}")
+        if self.act_every < 1:
+            raise FieldCheckError("act_every", self.act_every, "must be >= 1")
+
+    @property
+    def outputs(self) -> OutputMap:
+        return OutputMap(kick=self.kick, kick_threshold=self.kick_threshold)
+
+
+@dataclass(frozen=True)
+class PairingConfig:
+    """Who plays whom. ``rotation``: player i meets defender (i + t) mod N in trial t, and one
+    match scores both. ``champion``: each genome meets the other population's latest champion.
+    ``hall_of_fame``: each match draws an opponent from the last ``hall_of_fame`` champions."""
+
+    scheme: PairingScheme = "rotation"
+    hall_of_fame: int = 5
+    """How many past champions per role the hall of fame keeps."""
+
+    def __post_init__(self) -> None:
+        if self.hall_of_fame < 1:
+            raise FieldCheckError("hall_of_fame", self.hall_of_fame, "must be >= 1")
+
+
+@dataclass(frozen=True)
+class BackendConfig:
+    """Where matches are played. ``serial`` in this process; ``process`` a worker pool started
+    once per run; ``ray`` a Ray cluster (``address`` empty: a local one). Every backend and
+    worker count gives the same results, bit for bit."""
+
+    kind: BackendKind = "serial"
+    workers: int = 0
+    """Worker processes or Ray actors; 0: one per CPU core."""
+    address: str = ""
+    """Ray only: the address of an existing cluster; empty starts a local one."""
+    chunk_size: int = 0
+    """Matches per task sent to a worker; 0: about four tasks per worker per generation."""
+
+    def __post_init__(self) -> None:
+        if self.workers < 0:
+            raise FieldCheckError("workers", self.workers, "must be >= 0 (0: one per core)")
+        if self.chunk_size < 0:
+            raise FieldCheckError("chunk_size", self.chunk_size, "must be >= 0 (0: automatic)")
+
+
+@dataclass(frozen=True)
+class CheckpointConfig:
+    every: int = 1
+    """Write a checkpoint every this many generations (and on Ctrl-C, and at the end)."""
+    keep: int = 3
+    """Keep the newest this many checkpoints."""
+
+    def __post_init__(self) -> None:
+        if self.every < 1:
+            raise FieldCheckError("every", self.every, "must be >= 1")
+        if self.keep < 1:
+            raise FieldCheckError("keep", self.keep, "must be >= 1")
+
+
+@dataclass(frozen=True)
+class EarlyStopConfig:
+    """Stop when the player champion's fitness has not improved on its best by at least
+    ``min_improvement`` (a fraction of that best) for ``patience`` generations."""
+
+    enabled: bool = False
+    patience: int = 8
+    min_improvement: float = 0.02
+
+    def __post_init__(self) -> None:
+        if self.patience < 1:
+            raise FieldCheckError("patience", self.patience, "must be >= 1")
+        if self.min_improvement < 0:
+            raise FieldCheckError("min_improvement", self.min_improvement, "must be >= 0")
+
+
+@dataclass(frozen=True)
+class CurriculumStage:
+    """One goalie mode of a curriculum, played until a generation or a scoring rate."""
+
+    goalie: str
+    until_generation: int | None = None
+    """Move on once this many generations have been played (counting from 0)."""
+    until_scoring_rate: float | None = None
+    """Move on once the player champion scored in at least this fraction of its matches."""
+
+    def __post_init__(self) -> None:
+        if self.goalie not in GOALIE_MODES:
+            raise FieldCheckError("goalie", self.goalie,
+                                  f"unknown goalie mode; valid: {', '.join(GOALIE_MODES)}")
+        if self.until_scoring_rate is not None and not 0 < self.until_scoring_rate <= 1:
+            raise FieldCheckError("until_scoring_rate", self.until_scoring_rate,
+                                  "must be in (0, 1]")
+
+
+@dataclass(frozen=True)
+class ExperimentConfig:
+    """A whole experiment. The shipped default, ``configs/phase2.toml``, is the study's
+    phase 2: player and defender co-evolved against the scripted active goalie."""
+
+    name: str
+    world: str
+    """World id (``worlds/<id>.toml``) or path."""
+    roles: dict[str, RoleConfig]
+    """``player`` (required) and, for co-evolution, ``defender``."""
+    seed: int = 1
+    generations: int = 30
+    trials: int = 3
+    """Matches per genome per generation (each on its own scenario)."""
+    ticks: int = 250
+    """Control ticks per trial (0.1 s each: 25 s)."""
+    goalie: str = "goalie"
+    """Controller of the scripted goalie: ``goalie`` (the world file's mode) or
+    ``goalie:static|track|active``. A curriculum overrides the mode."""
+    camera: CameraSpec = dc_field(default_factory=CameraSpec)
+    pairing: PairingConfig = dc_field(default_factory=PairingConfig)
+    backend: BackendConfig = dc_field(default_factory=BackendConfig)
+    checkpoint: CheckpointConfig = dc_field(default_factory=CheckpointConfig)
+    early_stop: EarlyStopConfig = dc_field(default_factory=EarlyStopConfig)
+    curriculum: tuple[CurriculumStage, ...] = ()
+    description: str = ""
+
+    def __post_init__(self) -> None:
+        for key in ("generations", "trials", "ticks"):
+            if getattr(self, key) < 1:
+                raise FieldCheckError(key, getattr(self, key), "must be >= 1")
+        if self.seed < 0:
+            raise FieldCheckError("seed", self.seed, "must be >= 0")
+        if "player" not in self.roles:
+            raise FieldCheckError("roles", sorted(self.roles), "must have a [roles.player] table")
+        for role in self.roles:
+            if role not in EVOLVED_ROLES:
+                raise FieldCheckError(f"roles.{role}", role,
+                                      f"unknown role; evolved roles: {', '.join(EVOLVED_ROLES)}")
+        if self.goalie != "goalie" and self.goalie.removeprefix("goalie:") not in GOALIE_MODES:
+            raise FieldCheckError("goalie", self.goalie,
+                                  "must be 'goalie' or goalie:" + "|".join(GOALIE_MODES))
+        if self.pairing.scheme == "rotation" and "defender" not in self.roles:
+            object.__setattr__(self, "pairing",
+                               dataclasses.replace(self.pairing, scheme="champion"))
+
+    @property
+    def evolved(self) -> tuple[str, ...]:
+        """The evolved roles, player first."""
+        return tuple(r for r in EVOLVED_ROLES if r in self.roles)
+
+    def resolved(self) -> dict[str, Any]:
+        return to_plain(self)
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """A loaded, cross-checked experiment: the config plus what it refers to."""
+
+    config: ExperimentConfig
+    source: Path
+    world: WorldSpec
+    neat_configs: dict[str, Path]
+    """Role -> absolute path of its NEAT INI."""
+
+
+NEAT_SECTIONS = ("NEAT", "DefaultGenome", "DefaultSpeciesSet", "DefaultStagnation",
+                 "DefaultReproduction")
+
+
+def load_experiment(path: str | Path) -> Experiment:
+    """Read an experiment TOML (or a run directory's ``experiment.json``) and check it
+    against its world and NEAT INIs."""
+    path = Path(path)
+    if path.suffix == ".json":
+        try:
+            data = json.loads(path.read_text())
+        except (OSError, json.JSONDecodeError) as exc:
+            raise SpecError(path, "", missing(), f"cannot read the experiment ({exc})") from None
+    else:
+        data = read_toml(path)
+    config = load_dataclass(ExperimentConfig, data, path)
+    try:
+        world = load_world(config.world if not config.world.endswith(".toml")
+                           else _relative(path, config.world))
+    except SpecError as exc:
+        raise SpecError(path, "world", config.world, f"cannot load the world ({exc})") from None
+    neat_configs = {}
+    for role in config.evolved:
+        role_config = config.roles[role]
+        key = f"roles.{role}"
+        robots = [r for r in world.robots if r.role == role]
+        if not robots:
+            raise SpecError(path, key, role, f"world {world.id} has no {role} robot")
+        ini = _relative(path, role_config.neat_config)
+        neat_configs[role] = ini
+        encoder = make_encoder(role_config.encoder, world, robots[0].name)
+        check_neat_ini(ini, len(encoder.input_names), role_config.outputs.num_outputs,
+                       role_config.recurrent, f"{key}.neat_config", path)
+        fitness_from_config(role_config.fitness or {"module": _default_module(role)}, path,
+                            f"{key}.fitness")
+    return Experiment(config=config, source=path, world=world, neat_configs=neat_configs)
+
+
+def _default_module(role: str) -> str:
+    from neatsoccer.fitness.registry import DEFAULT_MODULES
+
+    return DEFAULT_MODULES[role]
+
+
+def _relative(base: Path, target: str) -> Path:
+    candidate = Path(target)
+    return candidate if candidate.is_absolute() else (base.parent / candidate).resolve()
+
+
+def _genome_keys() -> set[str]:
+    """Every key neat-python 2.0.0's DefaultGenome reads (it accepts unknown ones silently)."""
+    import neat
+
+    params = {"node_gene_type": neat.genes.DefaultNodeGene,
+              "connection_gene_type": neat.genes.DefaultConnectionGene}
+    config = neat.genome.DefaultGenomeConfig.__new__(neat.genome.DefaultGenomeConfig)
+    keys = {"num_inputs", "num_outputs", "num_hidden", "feed_forward",
+            "compatibility_disjoint_coefficient", "compatibility_weight_coefficient",
+            "conn_add_prob", "conn_delete_prob", "node_add_prob", "node_delete_prob",
+            "single_structural_mutation", "structural_mutation_surer", "initial_connection"}
+    del config
+    for gene in params.values():
+        keys.update(p.name for p in gene.get_config_params())
+    return keys
+
+
+def check_neat_ini(path: Path, num_inputs: int, num_outputs: int, recurrent: bool, key: str,
+                   source: Path) -> None:
+    """Validate a NEAT INI ourselves: sections, unknown ``[DefaultGenome]`` keys (neat-python
+    accepts them silently), and input/output counts that match the encoder and the role."""
+    parser = configparser.ConfigParser()
+    try:
+        with path.open() as handle:
+            parser.read_file(handle)
+    except FileNotFoundError:
+        raise SpecError(source, key, str(path), "no such NEAT config file") from None
+    except configparser.Error as exc:
+        raise SpecError(path, "", missing(), f"not a valid NEAT INI ({exc})") from None
+    for section in NEAT_SECTIONS:
+        if not parser.has_section(section):
+            raise SpecError(path, f"[{section}]", missing(), "section is missing")
+    genome = parser["DefaultGenome"]
+    valid = _genome_keys()
+    for name in genome:
+        if name not in valid:
+            raise SpecError(path, f"DefaultGenome.{name}", genome[name],
+                            "unknown key (neat-python would ignore it silently)")
+    for name, want in (("num_inputs", num_inputs), ("num_outputs", num_outputs)):
+        try:
+            got = genome.getint(name)
+        except (ValueError, TypeError):
+            raise SpecError(path, f"DefaultGenome.{name}", genome.get(name),
+                            "must be a whole number") from None
+        if got != want:
+            raise SpecError(path, f"DefaultGenome.{name}", got,
+                            f"must be {want} for this role and encoder")
+    try:
+        feed_forward = genome.getboolean("feed_forward")
+    except ValueError:
+        raise SpecError(path, "DefaultGenome.feed_forward", genome.get("feed_forward"),
+                        "must be true or false") from None
+    if feed_forward == recurrent:
+        raise SpecError(path, "DefaultGenome.feed_forward", feed_forward,
+                        "must be false for a recurrent role and true otherwise")
+    try:
+        load_neat_config(path)
+    except SpecError:
+        raise
+    except Exception as exc:  # neat's own checks: missing keys, bad values
+        raise SpecError(path, "", missing(), f"neat-python rejects it: {exc}") from None
+
+
+def load_neat_config(path: Path) -> Any:
+    """A fresh neat ``Config`` from an INI. Each population gets its own (the innovation
+    tracker lives on it, so two populations must never share one)."""
+    import neat
+
+    return neat.Config(neat.DefaultGenome, neat.DefaultReproduction, neat.DefaultSpeciesSet,
+                       neat.DefaultStagnation, str(path))
+
+
+def with_overrides(experiment: Experiment, **overrides: Any) -> Experiment:
+    """The experiment with command-line overrides applied (None means keep); re-validated.
+
+    Keys: ``generations``, ``seed``, ``ticks``, ``trials``, ``backend``, ``workers``,
+    ``address``, ``camera_mode``.
+    """
+    config = experiment.config
+    top = {k: overrides[k] for k in ("generations", "seed", "ticks", "trials")
+           if overrides.get(k) is not None}
+    backend = {key: overrides[name] for name, key in (("backend", "kind"), ("workers", "workers"),
+                                                      ("address", "address"))
+               if overrides.get(name) is not None}
+    try:
+        if backend:
+            top["backend"] = dataclasses.replace(config.backend, **backend)
+        if overrides.get("camera_mode") is not None:
+            top["camera"] = dataclasses.replace(config.camera, mode=overrides["camera_mode"])
+        config = dataclasses.replace(config, **top)
+    except FieldCheckError as exc:
+        raise SpecError("command line", exc.key, exc.value, exc.expected) from None
+    return dataclasses.replace(experiment, config=config)

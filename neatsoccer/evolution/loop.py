@@ -1,0 +1,349 @@
+"""The co-evolution loop: two neat-python populations (or one, in phase 1), one generation at a
+time, with common random numbers, opponent sampling, checkpoints and champions.
+
+Side effects (printing, progress bars) are subscribers: objects with any of the hooks
+``on_start(run)``, ``on_generation(run, line)``, ``on_checkpoint(run, path)``, ``on_end(run)``.
+The statistics file, checkpoints and champion files are the loop's own output and always written.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import pickle
+import shutil
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from time import perf_counter
+from typing import Any
+
+from neatsoccer.control.genome_file import GenomeRecord, genome_genes, save_genome_file
+from neatsoccer.control.network import NetworkSpec
+from neatsoccer.errors import NeatsoccerError
+from neatsoccer.evolution.backends import Backend, make_backend
+from neatsoccer.evolution.evaluate import EvaluationContext, RoleSetup
+from neatsoccer.evolution.experiment import Experiment, load_experiment
+from neatsoccer.evolution.matches import Entrant, plan_matches
+from neatsoccer.evolution.population import RolePopulation
+from neatsoccer.evolution.stats import role_statistics
+from neatsoccer.evolution.storage import atomic_write_text, latest_checkpoint, save_checkpoint
+from neatsoccer.fitness.registry import DEFAULT_MODULES, fitness_from_config
+
+RUN_CONFIG = "experiment.json"
+STATS_FILE = "statistics.jsonl"
+
+
+@dataclass
+class RunState:
+    """What changes from generation to generation (and what a checkpoint holds)."""
+
+    generation: int
+    populations: dict[str, dict[str, Any]]
+    hall_of_fame: dict[str, list[Entrant]]
+    champions: dict[str, Entrant]
+    stats: list[dict[str, Any]]
+    stage: int
+    best_fitness: float | None
+    stale_generations: int
+    stopped_early: bool = False
+
+
+class Coevolution:
+    """A run in a run directory. Build with :meth:`start` (new) or :meth:`resume`."""
+
+    def __init__(self, experiment: Experiment, run_dir: Path, state: RunState | None,
+                 subscribers: Sequence[Any] = (), backend: dict[str, Any] | None = None) -> None:
+        self.experiment = experiment
+        self.config = experiment.config
+        self.run_dir = Path(run_dir)
+        self.subscribers = list(subscribers)
+        self.backend_options = {"kind": self.config.backend.kind,
+                                "workers": self.config.backend.workers,
+                                "address": self.config.backend.address,
+                                "chunk_size": self.config.backend.chunk_size, **(backend or {})}
+        self.populations = {role: RolePopulation(role, experiment.neat_configs[role])
+                            for role in self.config.evolved}
+        robots = {r.role: r.name for r in experiment.world.robots}
+        self.robots = {role: robots[role] for role in self.config.evolved}
+        world_goalie = [r.goalie_mode for r in experiment.world.robots if r.role == "goalie"]
+        self.goalie = self.config.goalie.removeprefix("goalie:") if self.config.goalie != \
+            "goalie" else (world_goalie[0] if world_goalie and world_goalie[0] else "active")
+        if state is None:
+            for population in self.populations.values():
+                population.create(self.config.seed)
+            state = RunState(0, {}, {r: [] for r in self.populations}, {}, [], 0, None, 0)
+        else:
+            for role, population in self.populations.items():
+                population.restore(state.populations[role])
+        self.state = state
+        self.last_line: dict[str, Any] | None = None
+
+    # -- construction ---------------------------------------------------------------------
+
+    @classmethod
+    def start(cls, experiment: Experiment, run_dir: str | Path,
+              subscribers: Sequence[Any] = (), backend: dict[str, Any] | None = None
+              ) -> Coevolution:
+        """A new run: the run directory gets copies of the experiment, its world and INIs."""
+        run_dir = Path(run_dir)
+        if (run_dir / RUN_CONFIG).exists():
+            raise NeatsoccerError(f"{run_dir}: a run already exists here; resume it with "
+                                  f"'neatsoccer resume {run_dir}' or choose another --run-dir")
+        run_dir.mkdir(parents=True, exist_ok=True)
+        resolved = experiment.config.resolved()
+        world_copy = run_dir / f"{experiment.world.id}.toml"
+        world_source = _world_path(experiment)
+        shutil.copyfile(world_source, world_copy)
+        resolved["world"] = world_copy.name
+        for role, ini in experiment.neat_configs.items():
+            copy = run_dir / f"neat_{role}.ini"
+            shutil.copyfile(ini, copy)
+            resolved["roles"][role]["neat_config"] = copy.name
+            if not resolved["roles"][role]["fitness"]:
+                resolved["roles"][role]["fitness"] = {"module": DEFAULT_MODULES[role]}
+            resolved["roles"][role]["fitness"] = fitness_from_config(
+                resolved["roles"][role]["fitness"], experiment.source,
+                f"roles.{role}.fitness").to_config()
+        if experiment.source.suffix == ".toml":
+            shutil.copyfile(experiment.source, run_dir / "experiment.toml")
+        atomic_write_text(run_dir / RUN_CONFIG, json.dumps(resolved, indent=1) + "\n")
+        run = cls(load_experiment(run_dir / RUN_CONFIG), run_dir, None, subscribers, backend)
+        return run
+
+    @classmethod
+    def resume(cls, run_dir: str | Path, subscribers: Sequence[Any] = (),
+               backend: dict[str, Any] | None = None,
+               generations: int | None = None) -> Coevolution:
+        """Continue a run from its newest checkpoint (``generations`` may extend it)."""
+        run_dir = Path(run_dir)
+        if not (run_dir / RUN_CONFIG).is_file():
+            raise NeatsoccerError(f"{run_dir}: not a run directory (no {RUN_CONFIG})")
+        experiment = load_experiment(run_dir / RUN_CONFIG)
+        if generations is not None and generations != experiment.config.generations:
+            config = dataclasses.replace(experiment.config, generations=generations)
+            experiment = dataclasses.replace(experiment, config=config)
+            resolved = json.loads((run_dir / RUN_CONFIG).read_text())
+            resolved["generations"] = generations
+            atomic_write_text(run_dir / RUN_CONFIG, json.dumps(resolved, indent=1) + "\n")
+        saved = latest_checkpoint(run_dir / "checkpoints")
+        state = RunState(**saved["run"]) if saved is not None else None
+        run = cls(experiment, run_dir, state, subscribers, backend)
+        if state is not None:
+            run._write_stats()
+        return run
+
+    # -- the loop -------------------------------------------------------------------------
+
+    @property
+    def finished(self) -> bool:
+        return self.state.generation >= self.config.generations or self.state.stopped_early
+
+    def context(self) -> EvaluationContext:
+        roles = {}
+        for role in self.config.evolved:
+            role_config = self.config.roles[role]
+            fitness = fitness_from_config(role_config.fitness or {
+                "module": DEFAULT_MODULES[role]}, None, f"roles.{role}.fitness")
+            roles[role] = RoleSetup(self.robots[role], role_config.encoder, role_config.outputs,
+                                    role_config.act_every, fitness.to_config())
+        return EvaluationContext(self.experiment.world, self.config.camera, roles,
+                                 self.config.goalie, self.config.ticks)
+
+    def run(self) -> RunState:
+        """Evolve until the configured generations (or early stopping); checkpoint on the way
+        and on Ctrl-C. Returns the final state."""
+        self._emit("on_start")
+        backend: Backend | None = None
+        snapshot: bytes | None = None
+        written: int | None = None
+        try:
+            backend = make_backend(context=self.context(), **self.backend_options)
+            while not self.finished:
+                snapshot = self._snapshot()
+                generation = self.state.generation
+                if written != generation and (generation % self.config.checkpoint.every == 0):
+                    self._checkpoint(snapshot, generation)
+                    written = generation
+                self._generation(backend)
+            if written != self.state.generation:
+                self._checkpoint(self._snapshot(), self.state.generation)
+        except KeyboardInterrupt:
+            if snapshot is not None and written != _generation_of(snapshot):
+                self._checkpoint(snapshot, _generation_of(snapshot))
+            raise
+        finally:
+            if backend is not None:
+                backend.close()
+        self._emit("on_end")
+        return self.state
+
+    def _generation(self, backend: Backend) -> None:
+        config, state = self.config, self.state
+        generation = state.generation
+        started = perf_counter()
+        stages = config.curriculum
+        goalie_mode = stages[state.stage].goalie if stages else None
+        entrants = {role: self._entrants(role) for role in self.populations}
+        jobs = plan_matches(config.pairing.scheme, generation, config.seed, config.trials,
+                            entrants["player"], entrants.get("defender", []), state.champions,
+                            state.hall_of_fame, goalie_mode)
+        results = backend.evaluate(jobs)
+
+        primaries: dict[str, dict[int, list[float]]] = {r: {} for r in self.populations}
+        terms: dict[str, dict[int, dict[str, float]]] = {r: {} for r in self.populations}
+        goals: dict[str, dict[int, list[int]]] = {r: {} for r in self.populations}
+        timings: dict[str, float] = {}
+        ticks = 0
+        for job, result in zip(jobs, results, strict=True):
+            ticks += result.ticks
+            for key, seconds in result.timings.items():
+                timings[key] = timings.get(key, 0.0) + seconds
+            for role, (primary, role_terms) in result.fitness.items():
+                entrant = job.player if role == "player" else job.defender
+                assert entrant is not None
+                primaries[role].setdefault(entrant.key, []).append(primary)
+                bucket = terms[role].setdefault(entrant.key, {})
+                for name, value in role_terms.items():
+                    bucket[name] = bucket.get(name, 0.0) + value
+                goals[role].setdefault(entrant.key, []).append(result.goals[role][0])
+
+        line: dict[str, Any] = {"generation": generation, "goalie": goalie_mode or self.goalie,
+                                "evaluations": len(jobs), "ticks": ticks, "roles": {}}
+        for role, population in self.populations.items():
+            fitness = {}
+            for key in population.genomes:
+                played = primaries[role].get(key, [])
+                if not played:
+                    raise RuntimeError(f"{role} genome {key} played no match")
+                # The sum over its matches, rescaled to `trials` matches where a scheme gave
+                # a genome more or fewer (the study summed over its 3 trials).
+                scale = config.trials / len(played)
+                fitness[key] = math.fsum(played) * scale
+                terms[role][key] = {n: v * scale for n, v in terms[role][key].items()}
+            population.set_fitness(fitness)
+            champion = population.best()
+            champion_goals = goals[role][champion.key]
+            all_goals = [g for per_genome in goals[role].values() for g in per_genome]
+            line["roles"][role] = role_statistics(
+                fitness, terms[role], len(population.species.species), champion.key,
+                sum(champion_goals), len(champion_goals),
+                sum(1 for g in all_goals if g > 0), len(all_goals))
+            entrant = next(e for e in entrants[role] if e.key == champion.key)
+            state.champions[role] = entrant
+            state.hall_of_fame[role] = (state.hall_of_fame[role] + [entrant])[
+                -config.pairing.hall_of_fame:]
+            self._save_champion(role, champion, entrant, line["roles"][role])
+
+        self._advance_curriculum(line)
+        self._check_early_stop(line)
+        # Always reproduce, even after the last generation: the state a checkpoint holds is
+        # then the start of the next generation, so a finished run can be extended exactly.
+        reproduce_started = perf_counter()
+        for population in self.populations.values():
+            population.reproduce(config.seed)
+        timings["reproduction"] = perf_counter() - reproduce_started
+        line["timings_s"] = {k: round(v, 4) for k, v in timings.items()}
+        line["wall_time_s"] = round(perf_counter() - started, 4)
+        state.generation = generation + 1
+        state.stats.append(line)
+        self._write_stats()
+        self.last_line = line
+        self._emit("on_generation", line)
+
+    def _entrants(self, role: str) -> list[Entrant]:
+        population = self.populations[role]
+        recurrent = self.config.roles[role].recurrent
+        return [Entrant(role, key, NetworkSpec.from_genome(genome, population.config.genome_config,
+                                                           recurrent), population.generation)
+                for key, genome in sorted(population.genomes.items())]
+
+    def _advance_curriculum(self, line: dict[str, Any]) -> None:
+        stages, state = self.config.curriculum, self.state
+        if not stages or state.stage >= len(stages) - 1:
+            return
+        stage = stages[state.stage]
+        champion = line["roles"]["player"]["champion"]
+        rate = champion["goals"] / champion["matches"] if champion["matches"] else 0.0
+        played = line["generation"] + 1
+        if (stage.until_generation is not None and played >= stage.until_generation) or \
+                (stage.until_scoring_rate is not None and rate >= stage.until_scoring_rate):
+            state.stage += 1
+            line["curriculum_advanced_to"] = stages[state.stage].goalie
+
+    def _check_early_stop(self, line: dict[str, Any]) -> None:
+        rule, state = self.config.early_stop, self.state
+        best = line["roles"]["player"]["fitness"]["best"]
+        if state.best_fitness is None or \
+                best > state.best_fitness + rule.min_improvement * abs(state.best_fitness):
+            state.best_fitness = best
+            state.stale_generations = 0
+        else:
+            state.stale_generations += 1
+        if rule.enabled and state.stale_generations >= rule.patience:
+            state.stopped_early = True
+            line["stopped_early"] = True
+
+    # -- output ---------------------------------------------------------------------------
+
+    def _save_champion(self, role: str, genome: Any, entrant: Entrant,
+                       stats: dict[str, Any]) -> None:
+        record = self.champion_record(role, genome, entrant, stats)
+        folder = self.run_dir / "champions"
+        save_genome_file(record, folder / f"{role}-gen{entrant.generation:04d}.json")
+        save_genome_file(record, folder / f"{role}.json")
+
+    def champion_record(self, role: str, genome: Any, entrant: Entrant,
+                        stats: dict[str, Any]) -> GenomeRecord:
+        role_config = self.config.roles[role]
+        return GenomeRecord(
+            role=role, robot=self.robots[role], world=self.experiment.world.id,
+            encoder=role_config.encoder, outputs=role_config.outputs, network=entrant.network,
+            genes=genome_genes(genome),
+            neat_config=self.experiment.neat_configs[role].read_text(),
+            fitness={"primary": stats["champion"]["fitness"],
+                     "goals": stats["champion"]["goals"],
+                     "matches": stats["champion"]["matches"]},
+            generation=entrant.generation, seed=self.config.seed,
+            provenance={"experiment": self.config.name, "run_dir": str(self.run_dir)})
+
+    def _write_stats(self) -> None:
+        text = "".join(json.dumps(line) + "\n" for line in self.state.stats)
+        atomic_write_text(self.run_dir / STATS_FILE, text)
+
+    def _snapshot(self) -> bytes:
+        state = dataclasses.replace(self.state, populations={
+            role: population.state() for role, population in self.populations.items()})
+        return pickle.dumps({"generation": state.generation, "run": _plain_state(state)},
+                            pickle.HIGHEST_PROTOCOL)
+
+    def _checkpoint(self, snapshot: bytes, generation: int) -> None:
+        path = save_checkpoint(self.run_dir / "checkpoints", generation, pickle.loads(snapshot),
+                               self.config.checkpoint.keep)
+        self._emit("on_checkpoint", path)
+
+    def _emit(self, hook: str, *args: Any) -> None:
+        for subscriber in self.subscribers:
+            method = getattr(subscriber, hook, None)
+            if method is not None:
+                method(self, *args)
+
+
+def _plain_state(state: RunState) -> dict[str, Any]:
+    return {f.name: getattr(state, f.name) for f in dataclasses.fields(state)}
+
+
+def _generation_of(snapshot: bytes) -> int:
+    return int(pickle.loads(snapshot)["generation"])
+
+
+def _world_path(experiment: Experiment) -> Path:
+    from neatsoccer.world.loading import find_world
+
+    world = experiment.config.world
+    candidate = Path(world)
+    if world.endswith(".toml") and not candidate.is_absolute():
+        candidate = experiment.source.parent / candidate
+    return candidate if world.endswith(".toml") else find_world(world)
+

@@ -1,0 +1,94 @@
+"""Who plays whom each generation, on which scenarios.
+
+Each generation draws its scenario seeds once and every genome plays the same ones (common
+random numbers): trial t of generation g uses the scenario seed (run seed, g, t). The pairing
+scheme decides the opponent of each match; a match that pairs two current genomes scores both.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from neatsoccer.control.network import NetworkSpec
+
+SCENARIO_STREAM = 7
+PAIRING_STREAM = 11
+
+
+@dataclass(frozen=True)
+class Entrant:
+    """A network in a match: its role, its genome key and its phenotype."""
+
+    role: str
+    key: int
+    network: NetworkSpec
+    generation: int
+
+
+@dataclass(frozen=True)
+class MatchJob:
+    """One trial to play. ``score`` lists the roles whose genome this match evaluates."""
+
+    index: int
+    trial: int
+    seed: tuple[int, ...]
+    player: Entrant
+    defender: Entrant | None
+    score: tuple[str, ...]
+    goalie_mode: str | None
+
+
+def scenario_seed(run_seed: int, generation: int, trial: int) -> tuple[int, ...]:
+    return (run_seed, generation, SCENARIO_STREAM, trial)
+
+
+def plan_matches(scheme: str, generation: int, run_seed: int, trials: int,
+                 players: Sequence[Entrant], defenders: Sequence[Entrant],
+                 champions: dict[str, Entrant], hall_of_fame: dict[str, Sequence[Entrant]],
+                 goalie_mode: str | None) -> list[MatchJob]:
+    """The generation's matches, in a fixed order (results are assigned by this index).
+
+    - phase 1 (no defenders): each player plays ``trials`` matches, one per scenario.
+    - ``rotation``: player i meets defender (i + t) mod D in trial t; the match scores both
+      (with equal population sizes every genome plays exactly ``trials`` matches).
+    - ``champion``: each player meets the defenders' champion of the previous generation and
+      each defender the players' champion (in generation 0, the first genome of the other
+      population).
+    - ``hall_of_fame``: as ``champion``, but each match's opponent is drawn (with a generator
+      seeded from the run seed and generation) from the other role's hall of fame.
+    """
+    jobs: list[MatchJob] = []
+
+    def add(trial: int, player: Entrant, defender: Entrant | None, score: tuple[str, ...]):
+        jobs.append(MatchJob(len(jobs), trial, scenario_seed(run_seed, generation, trial),
+                             player, defender, score, goalie_mode))
+
+    if not defenders:
+        for player in players:
+            for trial in range(trials):
+                add(trial, player, None, ("player",))
+        return jobs
+    if scheme == "rotation":
+        for i, player in enumerate(players):
+            for trial in range(trials):
+                add(trial, player, defenders[(i + trial) % len(defenders)],
+                    ("player", "defender"))
+        return jobs
+    rng = np.random.default_rng([run_seed, generation, PAIRING_STREAM])
+
+    def opponent(role: str, fallback: Entrant) -> Entrant:
+        if scheme == "hall_of_fame" and hall_of_fame.get(role):
+            pool = hall_of_fame[role]
+            return pool[int(rng.integers(len(pool)))]
+        return champions.get(role, fallback)
+
+    for player in players:
+        for trial in range(trials):
+            add(trial, player, opponent("defender", defenders[0]), ("player",))
+    for defender in defenders:
+        for trial in range(trials):
+            add(trial, opponent("player", players[0]), defender, ("defender",))
+    return jobs

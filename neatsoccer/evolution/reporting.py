@@ -1,0 +1,65 @@
+"""Console output for a run: a progress bar on a terminal, one plain line per generation
+otherwise. A subscriber of the loop (see :mod:`neatsoccer.evolution.loop`)."""
+
+from __future__ import annotations
+
+import sys
+from typing import Any, TextIO
+
+
+def generation_summary(line: dict[str, Any], generations: int) -> str:
+    """``gen 3/30  player best 812.0 mean 401.2 sp 3 goals 1/3  defender ...  2.1 s``."""
+    parts = [f"gen {line['generation'] + 1}/{generations}"]
+    for role, stats in line["roles"].items():
+        fitness, champion = stats["fitness"], stats["champion"]
+        parts.append(f"{role} best {fitness['best']:.1f} mean {fitness['mean']:.1f} "
+                     f"sp {stats['species']} goals {champion['goals']}/{champion['matches']}")
+    parts.append(f"goalie {line['goalie']}")
+    parts.append(f"{line['wall_time_s']:.1f} s")
+    if line.get("stopped_early"):
+        parts.append("(plateau: stopping)")
+    return "  ".join(parts)
+
+
+class ConsoleReporter:
+    """Prints progress to ``stream`` (stderr by default, so stdout stays for results)."""
+
+    def __init__(self, stream: TextIO | None = None, quiet: bool = False,
+                 progress_bar: bool | None = None) -> None:
+        self.stream = stream or sys.stderr
+        self.quiet = quiet
+        self.progress_bar = self.stream.isatty() if progress_bar is None else progress_bar
+        self._bar: Any = None
+
+    def on_start(self, run: Any) -> None:
+        if self.quiet:
+            return
+        config = run.config
+        done = run.state.generation
+        print(f"neatsoccer: {config.name} in {run.run_dir} (world {run.experiment.world.id}, "
+              f"seed {config.seed}, {', '.join(config.evolved)}, backend "
+              f"{run.backend_options['kind']}" + (f", resuming at generation {done}" if done
+                                                  else "") + ")", file=self.stream)
+        if self.progress_bar:
+            from tqdm import tqdm
+
+            self._bar = tqdm(total=config.generations, initial=done, unit="gen",
+                             file=self.stream, dynamic_ncols=True)
+
+    def on_generation(self, run: Any, line: dict[str, Any]) -> None:
+        if self.quiet:
+            return
+        text = generation_summary(line, run.config.generations)
+        if self._bar is not None:
+            self._bar.set_postfix_str(text.split("  ", 1)[1], refresh=False)
+            self._bar.update(1)
+        else:
+            print(text, file=self.stream, flush=True)
+
+    def on_end(self, run: Any) -> None:
+        if self._bar is not None:
+            self._bar.close()
+            self._bar = None
+        if not self.quiet:
+            print(f"neatsoccer: done after {run.state.generation} generations; champions in "
+                  f"{run.run_dir / 'champions'}", file=self.stream)

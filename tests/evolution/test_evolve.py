@@ -1,0 +1,130 @@
+"""Co-evolution end to end: the CLI, resume, backends, checkpoints, config errors."""
+
+import json
+import os
+from pathlib import Path
+
+import pytest
+
+from neatsoccer.cli import main
+from neatsoccer.control.genome_file import load_genome_file
+from neatsoccer.evolution.stats import deterministic_part
+
+
+def stats_of(run_dir: Path) -> list[dict]:
+    lines = (run_dir / "statistics.jsonl").read_text().splitlines()
+    return [deterministic_part(json.loads(line)) for line in lines]
+
+
+def champions_of(run_dir: Path) -> dict:
+    return {role: load_genome_file(run_dir / "champions" / f"{role}.json").network
+            for role in ("player", "defender")
+            if (run_dir / "champions" / f"{role}.json").exists()}
+
+
+def evolve(*args) -> int:
+    return main(["evolve", *map(str, args), "--quiet"])
+
+
+def test_tiny_run_end_to_end_through_the_cli(tiny_experiment, tmp_path, capsys):
+    exp = tiny_experiment()
+    run_dir = tmp_path / "run"
+    assert evolve(exp, "--run-dir", run_dir, "--export", "--export-dir", tmp_path / "g") == 0
+    for name in ("experiment.json", "experiment.toml", "neat_player.ini", "neat_defender.ini",
+                 "phase2_v1.toml", "statistics.jsonl"):
+        assert (run_dir / name).is_file(), name
+    stats = stats_of(run_dir)
+    assert [line["generation"] for line in stats] == [0, 1]
+    player = stats[0]["roles"]["player"]
+    assert player["fitness"]["best"] >= player["fitness"]["mean"] >= player["fitness"]["worst"]
+    assert "ball_closer_to_goal" in player["terms"] and player["species"] >= 1
+    assert stats[0]["evaluations"] == 6 * 2  # rotation: one match per player per trial
+    assert stats[0]["goalie"] == "active"
+    record = load_genome_file(run_dir / "champions" / "player.json")
+    assert record.generation == 1 and record.world == "phase2_v1"
+    exported = sorted(p.name for p in (tmp_path / "g").iterdir())
+    assert exported == ["tiny-seed5-defender.json", "tiny-seed5-player.json"]
+    assert load_genome_file(tmp_path / "g" / exported[1]).provenance["generations"] == 2
+    checkpoints = sorted(p.name for p in (run_dir / "checkpoints").glob("*.json"))
+    assert checkpoints == ["gen-00000.json", "gen-00001.json", "gen-00002.json"]
+
+
+def test_same_seed_same_run_and_another_seed_differs(tiny_experiment, tmp_path):
+    exp = tiny_experiment()
+    for name, seed in (("a", 5), ("b", 5), ("c", 6)):
+        assert evolve(exp, "--run-dir", tmp_path / name, "--seed", seed) == 0
+    assert stats_of(tmp_path / "a") == stats_of(tmp_path / "b")
+    assert champions_of(tmp_path / "a") == champions_of(tmp_path / "b")
+    assert stats_of(tmp_path / "a") != stats_of(tmp_path / "c")
+
+
+def test_resume_continues_exactly(tiny_experiment, tmp_path):
+    exp = tiny_experiment(generations=3)
+    assert evolve(exp, "--run-dir", tmp_path / "straight") == 0
+    assert evolve(exp, "--run-dir", tmp_path / "split", "--generations", "1") == 0
+    assert len(stats_of(tmp_path / "split")) == 1
+    assert main(["resume", str(tmp_path / "split"), "--generations", "3", "--quiet"]) == 0
+    assert stats_of(tmp_path / "split") == stats_of(tmp_path / "straight")
+    assert champions_of(tmp_path / "split") == champions_of(tmp_path / "straight")
+
+
+def test_process_backend_equals_serial_for_any_worker_count(tiny_experiment, tmp_path):
+    exp = tiny_experiment()
+    assert evolve(exp, "--run-dir", tmp_path / "serial") == 0
+    assert evolve(exp, "--run-dir", tmp_path / "p2", "--backend", "process",
+                  "--workers", "2") == 0
+    assert evolve(exp, "--run-dir", tmp_path / "p1", "--backend", "process",
+                  "--workers", "1") == 0
+    reference = stats_of(tmp_path / "serial")
+    assert stats_of(tmp_path / "p2") == reference
+    assert stats_of(tmp_path / "p1") == reference
+    assert champions_of(tmp_path / "p2") == champions_of(tmp_path / "serial")
+
+
+def test_ray_backend_equals_serial(tiny_experiment, tmp_path):
+    try:
+        import ray  # noqa: F401
+    except ImportError:
+        if os.environ.get("CI"):
+            pytest.fail("CI must test the ray backend: install neatsoccer[ray]")
+        pytest.skip("ray is not installed (pip install 'neatsoccer[ray]')")
+    exp = tiny_experiment()
+    assert evolve(exp, "--run-dir", tmp_path / "serial") == 0
+    assert evolve(exp, "--run-dir", tmp_path / "ray", "--backend", "ray", "--workers", "2") == 0
+    assert stats_of(tmp_path / "ray") == stats_of(tmp_path / "serial")
+    assert champions_of(tmp_path / "ray") == champions_of(tmp_path / "serial")
+
+
+def test_phase1_with_curriculum_and_champion_pairing(tiny_experiment, tmp_path):
+    exp = tiny_experiment(phase=1, generations=3, extra="""
+[[curriculum]]
+goalie = "static"
+until_generation = 1
+
+[[curriculum]]
+goalie = "track"
+""")
+    assert evolve(exp, "--run-dir", tmp_path / "run") == 0
+    stats = stats_of(tmp_path / "run")
+    assert [line["goalie"] for line in stats] == ["static", "track", "track"]
+    assert list(stats[0]["roles"]) == ["player"]
+    assert stats[0]["evaluations"] == 6 * 2
+
+
+@pytest.mark.parametrize("scheme", ["champion", "hall_of_fame"])
+def test_other_pairing_schemes_run(tiny_experiment, tmp_path, scheme):
+    exp = tiny_experiment(extra=f'[pairing]\nscheme = "{scheme}"\nhall_of_fame = 2\n')
+    assert evolve(exp, "--run-dir", tmp_path / "run") == 0
+    stats = stats_of(tmp_path / "run")
+    assert stats[1]["evaluations"] == 2 * 6 * 2  # each side plays its own matches
+
+
+def test_existing_run_dir_is_refused_and_left_alone(tiny_experiment, tmp_path, capsys):
+    exp = tiny_experiment()
+    assert evolve(exp, "--run-dir", tmp_path / "run") == 0
+    before = (tmp_path / "run" / "statistics.jsonl").read_bytes()
+    capsys.readouterr()
+    assert evolve(exp, "--run-dir", tmp_path / "run") == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "a run already exists here" in err
+    assert (tmp_path / "run" / "statistics.jsonl").read_bytes() == before
