@@ -1,0 +1,90 @@
+"""Bad experiment files, NEAT INIs and checkpoints: one line on stderr, exit status 2."""
+
+import re
+
+import pytest
+
+from neatsoccer.cli import main
+from neatsoccer.evolution.experiment import load_experiment
+from neatsoccer.evolution.population import RolePopulation
+
+
+def run_cli(capsys, *args):
+    code = main([*map(str, args), "--quiet"])
+    err = capsys.readouterr().err
+    return code, err
+
+
+CASES = [
+    ("unknown key", "trials = 2", "trials = 2\ncolour = 1", "colour = 1: unknown key"),
+    ("wrong type", "ticks = 20", 'ticks = "long"', "ticks = 'long': must be an integer"),
+    ("unknown encoder", 'neat_config = "neat_player.ini"',
+     'neat_config = "neat_player.ini"\nencoder = "x"', "roles.player.encoder = 'x'"),
+    ("unknown fitness module", 'neat_config = "neat_player.ini"',
+     'neat_config = "neat_player.ini"\nfitness = { module = "nope" }',
+     "roles.player.fitness.module = 'nope'"),
+    ("unknown fitness term", 'neat_config = "neat_player.ini"',
+     'neat_config = "neat_player.ini"\nfitness = { module = "player_composite", '
+     'weights = { dribble = 2 } }', "roles.player.fitness.weights.dribble = 2"),
+    ("unknown backend", 'kind = "serial"', 'kind = "gpu"', "backend.kind = 'gpu'"),
+    ("missing INI", 'neat_config = "neat_player.ini"', 'neat_config = "nope.ini"',
+     "roles.player.neat_config ="),
+    ("unknown world", 'world = "phase2_v1"', 'world = "phase9_v1"', "world = 'phase9_v1'"),
+]
+
+
+@pytest.mark.parametrize("what, old, new, message", CASES, ids=[c[0] for c in CASES])
+def test_bad_experiment_file(tiny_experiment, tmp_path, capsys, what, old, new, message):
+    path = tiny_experiment()
+    path.write_text(path.read_text().replace(old, new, 1))
+    code, err = run_cli(capsys, "evolve", path, "--run-dir", tmp_path / "run")
+    assert code == 2
+    assert err.count("\n") == 1, err
+    assert str(path) in err and message in err, err
+    assert not (tmp_path / "run").exists()
+
+
+@pytest.mark.parametrize("old, new, message", [
+    ("num_inputs              = 7", "num_inputs              = 9",
+     "DefaultGenome.num_inputs = 9: must be 7"),
+    ("num_outputs             = 3", "num_outputs             = 2",
+     "DefaultGenome.num_outputs = 2: must be 3"),
+    ("feed_forward            = True", "feed_forward            = True\nweight_mutat_rate = 0.1",
+     "DefaultGenome.weight_mutat_rate = '0.1': unknown key"),
+    ("[DefaultStagnation]", "[Stagnation]", "[DefaultStagnation]: section is missing"),
+])
+def test_bad_neat_ini(tiny_experiment, tmp_path, capsys, old, new, message):
+    path = tiny_experiment()
+    ini = path.parent / "neat_player.ini"
+    ini.write_text(ini.read_text().replace(old, new, 1))
+    code, err = run_cli(capsys, "evolve", path, "--run-dir", tmp_path / "run")
+    assert code == 2 and err.count("\n") == 1, err
+    assert str(ini) in err and message in err, err
+
+
+def test_corrupt_and_foreign_checkpoints(tiny_experiment, tmp_path, capsys):
+    path = tiny_experiment()
+    run_dir = tmp_path / "run"
+    assert main(["evolve", str(path), "--run-dir", str(run_dir), "--quiet"]) == 0
+    data = run_dir / "checkpoints" / "gen-00002.pkl"
+    data.write_bytes(data.read_bytes()[:-10] + b"0123456789")
+    code, err = run_cli(capsys, "resume", run_dir)
+    assert code == 2 and err.count("\n") == 1 and "checkpoint data is corrupt" in err
+    manifest = run_dir / "checkpoints" / "gen-00002.json"
+    manifest.write_text('{"format": "something-else"}')
+    code, err = run_cli(capsys, "resume", run_dir)
+    assert code == 2 and "format = 'something-else': not a neatsoccer checkpoint" in err
+    code, err = run_cli(capsys, "resume", tmp_path / "nowhere")
+    assert code == 2 and "not a run directory" in err
+
+
+def test_population_state_reads_counters_without_advancing_them(tiny_experiment):
+    experiment = load_experiment(tiny_experiment())
+    population = RolePopulation("player", experiment.neat_configs["player"])
+    population.create(seed=1)
+    first = population.state()
+    second = population.state()
+    for key in ("species_next", "genome_next", "innovation_counter"):
+        assert first[key] == second[key]
+    assert first["genome_next"] == 7  # six genomes, keys 1..6
+    assert re.fullmatch(r"count\(7\)", repr(population.reproduction.genome_indexer))
