@@ -16,6 +16,7 @@ from neatsoccer import __version__
 from neatsoccer.errors import NeatsoccerError
 
 EXIT_USAGE = 2
+DEFAULT_CONTROLLERS = {"player": "chase", "defender": "chase", "goalie": "goalie"}
 DEFAULT_EXPERIMENT = Path(__file__).resolve().parents[1] / "configs" / "phase2.toml"
 
 
@@ -119,6 +120,70 @@ def _cmd_resume(args: argparse.Namespace) -> int:
     return 0
 
 
+def _camera_spec(args: argparse.Namespace):
+    """The default camera (noise on, as in training) in the chosen mode, or noise-free."""
+    from neatsoccer.vision.spec import NOISE_OFF, CameraSpec
+
+    default = CameraSpec(mode=args.camera)
+    return default if not args.no_noise else CameraSpec(mode=args.camera, noise=NOISE_OFF)
+
+
+def _trial_setup(args: argparse.Namespace):
+    """World, controllers and cameras from the shared controller options."""
+    from neatsoccer.control.resolve import resolve_controller
+    from neatsoccer.vision.camera import Camera
+    from neatsoccer.world.loading import load_world
+
+    spec = load_world(args.world)
+    controllers, cameras = {}, {}
+    camera = _camera_spec(args)
+    for robot in spec.robots:
+        name = getattr(args, robot.role, None) or DEFAULT_CONTROLLERS[robot.role]
+        controllers[robot.name] = resolve_controller(name, spec, robot.name, f"--{robot.role}")
+        if robot.role != "goalie":
+            cameras[robot.name] = Camera(camera, robot.name)
+    return spec, controllers, cameras
+
+
+def _cmd_trial(args: argparse.Namespace) -> int:
+    from neatsoccer.sim.report import trial_lines
+    from neatsoccer.sim.trial import TrialOptions, run_trial
+
+    spec, controllers, cameras = _trial_setup(args)
+    act_every = {r.name: args.defender_every for r in spec.robots if r.role == "defender"}
+    trace = run_trial(spec, args.seed, controllers, cameras,
+                      TrialOptions(ticks=args.ticks, act_every=act_every))
+    for line in trial_lines(trace):
+        print(line)
+    if args.png:
+        from neatsoccer.vision.snapshot import write_trial_frame
+
+        print(f"wrote {write_trial_frame(trace, spec, args.png, camera=cameras)}")
+    return 0
+
+
+def _cmd_evaluate(args: argparse.Namespace) -> int:
+    from neatsoccer.evaluation.benchmark import conditions_for, evaluate, results_table
+
+    camera = _camera_spec(args)
+    results = evaluate(args.genome, conditions_for(args.world), args.trials, args.seed,
+                       defender=args.defender or "chase", camera=camera, ticks=args.ticks,
+                       defender_every=args.defender_every, workers=args.workers or 1)
+    if args.json:
+        import json
+
+        print(json.dumps({"genome": args.genome, "defender": args.defender or "chase",
+                          "seed": args.seed, "trials": args.trials, "camera": args.camera,
+                          "noise": not args.no_noise,
+                          "conditions": [r.to_json() for r in results]}, indent=1))
+    else:
+        print(f"{args.genome} on {args.trials} held-out scenarios per condition (seed "
+              f"{args.seed}, defender {args.defender or 'chase'}, {args.camera} camera):")
+        for line in results_table(results):
+            print(line)
+    return 0
+
+
 def _positive_int(text: str) -> int:
     try:
         value = int(text)
@@ -162,6 +227,33 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--ticks", type=_positive_int, default=250)
     demo.set_defaults(run=_cmd_demo)
 
+    trial = commands.add_parser("trial", help="play one trial with named controllers and print "
+                                              "its events")
+    trial.add_argument("world", nargs="?", default="phase2_v1", help="world id or file")
+    _controller_options(trial)
+    trial.add_argument("--seed", type=_non_negative_int, default=0, help="scenario seed")
+    trial.add_argument("--ticks", type=_positive_int, default=250)
+    trial.add_argument("--png", help="save the last frame (top-down view) to this PNG")
+    trial.set_defaults(run=_cmd_trial)
+
+    evaluate = commands.add_parser("evaluate", help="score a player genome on held-out "
+                                                    "scenarios (the benchmark)")
+    evaluate.add_argument("genome", help="the player: a genome file, chase, or module:Class")
+    evaluate.add_argument("--defender", help="the defender (default: chase, the scripted "
+                                             "reference)")
+    evaluate.add_argument("--world", action="append", help="a world to evaluate in (repeat); "
+                          "default: the three goalie modes, without and with a defender")
+    evaluate.add_argument("--trials", type=_positive_int, default=200)
+    evaluate.add_argument("--seed", type=_non_negative_int, default=0)
+    evaluate.add_argument("--ticks", type=_positive_int, default=250)
+    evaluate.add_argument("--defender-every", type=_positive_int, default=4)
+    evaluate.add_argument("--camera", choices=("analytic", "image"), default="analytic")
+    evaluate.add_argument("--no-noise", action="store_true",
+                          help="turn the camera noise off (it is on in training)")
+    evaluate.add_argument("--workers", type=_non_negative_int, default=1)
+    evaluate.add_argument("--json", action="store_true", help="print JSON")
+    evaluate.set_defaults(run=_cmd_evaluate)
+
     evolve = commands.add_parser("evolve", help="co-evolve the player (and defender) with NEAT")
     evolve.add_argument("experiment", nargs="?", default=str(DEFAULT_EXPERIMENT),
                         help="experiment TOML (default: configs/phase2.toml, the study's phase 2)")
@@ -183,6 +275,18 @@ def build_parser() -> argparse.ArgumentParser:
     _run_options(resume)
     resume.set_defaults(run=_cmd_resume)
     return parser
+
+
+def _controller_options(parser: argparse.ArgumentParser) -> None:
+    help_text = ("a genome file (.json), goalie[:static|track|active], chase, stop, or "
+                 "package.module:Class (default: {})")
+    for role, default in DEFAULT_CONTROLLERS.items():
+        parser.add_argument(f"--{role}", help=help_text.format(default))
+    parser.add_argument("--defender-every", type=_positive_int, default=4,
+                        help="the defender acts every k-th tick (the study: 4)")
+    parser.add_argument("--camera", choices=("analytic", "image"), default="analytic")
+    parser.add_argument("--no-noise", action="store_true",
+                        help="turn the camera noise off (it is on in training)")
 
 
 def _run_options(parser: argparse.ArgumentParser) -> None:

@@ -24,6 +24,7 @@ from neatsoccer.world.spec import WorldSpec
 from neatsoccer.world.state import STOP, Action, Event, WorldView
 from neatsoccer.world.world import World
 
+
 def _no_clock() -> float:
     return 0.0
 

@@ -1,0 +1,103 @@
+"""Seconds per generation of the reference workload, per backend, worker count and camera mode.
+
+The reference workload is the study's: phase 2 (player, defender, active goalie), population 30
+per role, 3 trials of 250 control ticks per genome. Each configuration runs ``--generations``
+generations in a fresh run directory; the JSON gives the mean seconds per generation, the split
+into simulation, camera, controllers (networks and the scripted goalie), fitness and NEAT's
+reproduction (summed over workers), ticks per second per core, and the pymunk-only floor for the
+same ticks measured in the same run as the yardstick. Run:
+``python benchmarks/generation.py [--generations 2] [--modes analytic image]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from neatsoccer.evolution.experiment import load_experiment, with_overrides
+from neatsoccer.evolution.loop import Coevolution
+from neatsoccer.world.loading import load_world
+from neatsoccer.world.world import World
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def pymunk_floor_us(world_id: str, ticks: int = 2000) -> float:
+    """Microseconds per control tick of raw space.step (5 substeps) on the phase-2 bodies."""
+    import time
+
+    spec = load_world(world_id)
+    world = World.from_rng(spec, np.random.default_rng(0))
+    for robot in world.robots.values():
+        robot.control.velocity = (0.3, 0.1)
+    step, dt, n = world.space.step, spec.physics.physics_dt, spec.physics.substeps
+    started = time.perf_counter()
+    for _ in range(ticks * n):
+        step(dt)
+    return (time.perf_counter() - started) * 1e6 / ticks
+
+
+def measure(experiment, backend: str, workers: int, generations: int) -> dict:
+    experiment = with_overrides(experiment, generations=generations, backend=backend,
+                                workers=workers)
+    with tempfile.TemporaryDirectory() as folder:
+        run = Coevolution.start(experiment, Path(folder) / "run")
+        run.run()
+        lines = run.state.stats
+    wall = [line["wall_time_s"] for line in lines]
+    ticks = [line["ticks"] for line in lines]
+    split: dict[str, float] = {}
+    for line in lines:
+        for key, seconds in line["timings_s"].items():
+            split[key] = split.get(key, 0.0) + seconds / len(lines)
+    cores = 1 if backend == "serial" else workers
+    per_generation = sum(wall) / len(wall)
+    return {
+        "backend": backend, "workers": cores, "camera": experiment.config.camera.mode,
+        "seconds_per_generation": round(per_generation, 3),
+        "core_seconds_per_generation": round(per_generation * cores, 3),
+        "ticks_per_generation": round(sum(ticks) / len(ticks)),
+        "ticks_per_second_per_core": round(sum(ticks) / sum(wall) / cores),
+        "split_seconds": {k: round(v, 3) for k, v in split.items()},
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--experiment", default=str(ROOT / "configs" / "phase2.toml"))
+    parser.add_argument("--generations", type=int, default=2)
+    parser.add_argument("--modes", nargs="+", default=["analytic", "image"])
+    parser.add_argument("--workers", nargs="+", type=int, default=[os.cpu_count() or 1])
+    parser.add_argument("--backends", nargs="+", default=["serial", "process"])
+    args = parser.parse_args()
+    base = load_experiment(args.experiment)
+    floor = pymunk_floor_us(base.world.id)
+    results = []
+    for mode in args.modes:
+        experiment = with_overrides(base, camera_mode=mode)
+        experiment = dataclasses.replace(experiment, config=dataclasses.replace(
+            experiment.config, checkpoint=dataclasses.replace(experiment.config.checkpoint,
+                                                              every=1000)))
+        for backend in args.backends:
+            for workers in ([1] if backend == "serial" else args.workers):
+                result = measure(experiment, backend, workers, args.generations)
+                result["pymunk_floor_seconds"] = round(
+                    floor * result["ticks_per_generation"] / 1e6, 3)
+                result["over_floor"] = round(result["core_seconds_per_generation"]
+                                             / result["pymunk_floor_seconds"], 1)
+                results.append(result)
+                print(json.dumps(result), flush=True)
+    print(json.dumps({"benchmark": "generation", "experiment": base.config.name,
+                      "population": "30 per role (INI)", "trials": base.config.trials,
+                      "ticks": base.config.ticks, "pymunk_floor_us_per_tick": round(floor, 2),
+                      "study_seconds_per_generation": 3600, "results": results}, indent=1))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,1 @@
+"""Judging controllers on held-out scenarios: scoring rates with their confidence intervals."""

@@ -1,0 +1,178 @@
+"""``evaluate``: the benchmark. A player genome plays N held-out scenarios per condition.
+
+Held-out scenarios: trial i of condition c uses the scenario seed (HELD_OUT, seed, c, i). Every
+training scenario seed is (run seed, generation, 7, trial) (see ``evolution.matches``), so the
+two never coincide: the first entry of a held-out seed, ``HELD_OUT``, is larger than any run
+seed the CLI accepts. The same command and seed always give the same numbers.
+
+The default conditions are the study's three goalie modes, each without a defender (the
+phase-1 worlds) and with one (the phase-2 world, the goalie mode overridden).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import multiprocessing
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from neatsoccer.control.resolve import resolve_controller
+from neatsoccer.evaluation.wilson import wilson_interval
+from neatsoccer.fitness.goals import goal_record
+from neatsoccer.sim.trial import TrialOptions, run_trial
+from neatsoccer.vision.camera import Camera
+from neatsoccer.vision.spec import CameraSpec
+from neatsoccer.world.loading import load_world
+
+HELD_OUT = 2**32 + 17
+"""First entropy word of every held-out scenario seed (run seeds are below 2**32)."""
+
+
+@dataclass(frozen=True)
+class Condition:
+    """One evaluation setting: a world, the goalie's mode, and whether a defender plays."""
+
+    world: str
+    goalie: str
+    defender: bool
+
+    @property
+    def label(self) -> str:
+        return f"{self.goalie} goalie" + (" + defender" if self.defender else "")
+
+
+DEFAULT_CONDITIONS = (
+    Condition("phase1_static_v1", "static", False),
+    Condition("phase1_track_v1", "track", False),
+    Condition("phase1_active_v1", "active", False),
+    Condition("phase2_v1", "static", True),
+    Condition("phase2_v1", "track", True),
+    Condition("phase2_v1", "active", True),
+)
+
+
+def conditions_for(worlds: Sequence[str] | None) -> tuple[Condition, ...]:
+    """The default conditions, or one per named world (its own goalie mode, a defender if the
+    world has one)."""
+    if not worlds:
+        return DEFAULT_CONDITIONS
+    chosen = []
+    for world in worlds:
+        spec = load_world(world)
+        goalies = [r.goalie_mode for r in spec.robots if r.role == "goalie"]
+        chosen.append(Condition(world, (goalies[0] if goalies else None) or "active",
+                                any(r.role == "defender" for r in spec.robots)))
+    return tuple(chosen)
+
+
+@dataclass(frozen=True)
+class ConditionResult:
+    condition: Condition
+    trials: int
+    scored: int
+    """Trials in which the player scored (in the goal it attacks)."""
+    conceded: int
+    """Goals in the player's own goal."""
+    mean_time_to_goal_s: float | None
+    """Mean seconds to the first goal, over the scoring trials."""
+
+    @property
+    def rate(self) -> float:
+        return self.scored / self.trials
+
+    @property
+    def interval(self) -> tuple[float, float]:
+        return wilson_interval(self.scored, self.trials)
+
+    def to_json(self) -> dict[str, Any]:
+        low, high = self.interval
+        return {"world": self.condition.world, "goalie": self.condition.goalie,
+                "defender": self.condition.defender, "trials": self.trials,
+                "goals": self.scored, "scoring_rate": self.rate, "wilson95": [low, high],
+                "mean_time_to_goal_s": self.mean_time_to_goal_s, "conceded": self.conceded}
+
+
+@dataclass(frozen=True)
+class EvaluationJob:
+    player: str
+    defender: str
+    camera: CameraSpec
+    ticks: int
+    defender_every: int
+    seed: int
+
+
+@functools.lru_cache(maxsize=16)
+def _setup(job: EvaluationJob, condition: Condition) -> tuple[Any, dict, dict, dict, str]:
+    """World, controllers, cameras and handicaps for a condition, built once per process
+    (controllers and cameras are reset at the start of every trial)."""
+    spec = load_world(condition.world)
+    controllers, cameras = {}, {}
+    for robot in spec.robots:
+        if robot.role == "player":
+            controllers[robot.name] = resolve_controller(job.player, spec, robot.name, "GENOME")
+            cameras[robot.name] = Camera(job.camera, robot.name)
+        elif robot.role == "goalie":
+            controllers[robot.name] = resolve_controller(f"goalie:{condition.goalie}", spec,
+                                                         robot.name, "goalie")
+        elif robot.role == "defender" and condition.defender:
+            controllers[robot.name] = resolve_controller(job.defender, spec, robot.name,
+                                                         "--defender")
+            cameras[robot.name] = Camera(job.camera, robot.name)
+    act_every = {r.name: job.defender_every for r in spec.robots if r.role == "defender"}
+    player = next(r.name for r in spec.robots if r.role == "player")
+    return spec, controllers, cameras, act_every, player
+
+
+def _play(args: tuple[EvaluationJob, int, Condition, int]) -> tuple[int, int, int | None, int]:
+    """One held-out trial: (condition index, goals for, first goal tick, goals against)."""
+    job, index, condition, trial = args
+    spec, controllers, cameras, act_every, player = _setup(job, condition)
+    trace = run_trial(spec, (HELD_OUT, job.seed, index, trial), controllers, cameras,
+                      TrialOptions(ticks=job.ticks, act_every=act_every))
+    record = goal_record(trace, player)
+    return index, record.goals_for, record.first_goal_tick, record.goals_against
+
+
+def evaluate(player: str, conditions: Sequence[Condition], trials: int, seed: int,
+             defender: str = "chase", camera: CameraSpec | None = None, ticks: int = 250,
+             defender_every: int = 4, workers: int = 1) -> list[ConditionResult]:
+    """Play ``trials`` held-out scenarios per condition; results per condition, in order.
+
+    ``player`` and ``defender`` are controller names (genome files, ``chase``, ...). With
+    ``workers`` > 1 the trials run in a process pool; the numbers are the same.
+    """
+    job = EvaluationJob(player, defender, camera or CameraSpec(), ticks, defender_every, seed)
+    for condition in conditions:  # fail early, in this process, on a bad name or file
+        _setup(job, condition)
+    tasks = [(job, i, c, t) for i, c in enumerate(conditions) for t in range(trials)]
+    if workers > 1:
+        with multiprocessing.get_context("spawn").Pool(workers) as pool:
+            outcomes = pool.map(_play, tasks, chunksize=max(1, len(tasks) // (8 * workers)))
+    else:
+        outcomes = [_play(task) for task in tasks]
+    control_dt = {c.world: load_world(c.world).physics.control_dt for c in conditions}
+    results = []
+    for index, condition in enumerate(conditions):
+        mine = [o for o in outcomes if o[0] == index]
+        scored = [o for o in mine if o[1] > 0]
+        times = [(o[2] + 1) * control_dt[condition.world] for o in scored if o[2] is not None]
+        results.append(ConditionResult(
+            condition, len(mine), len(scored), sum(o[3] for o in mine),
+            math.fsum(times) / len(times) if times else None))
+    return results
+
+
+def results_table(results: Sequence[ConditionResult]) -> list[str]:
+    """A plain-text table, one line per condition."""
+    lines = [f"{'condition':<26}{'trials':>7}{'goals':>7}{'rate':>7}  {'wilson 95%':<15}"
+             f"{'to goal':>8}{'conceded':>9}"]
+    for result in results:
+        low, high = result.interval
+        to_goal = f"{result.mean_time_to_goal_s:.1f} s" if result.mean_time_to_goal_s else "-"
+        lines.append(f"{result.condition.label:<26}{result.trials:>7}{result.scored:>7}"
+                     f"{result.rate:>7.0%}  [{low:.2f}, {high:.2f}]   {to_goal:>8}"
+                     f"{result.conceded:>9}")
+    return lines

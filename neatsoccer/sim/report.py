@@ -1,0 +1,46 @@
+"""Text summaries of trials, for the command line."""
+
+from __future__ import annotations
+
+from neatsoccer.fitness.trace import Trace
+
+
+def describe_event(event, control_dt: float) -> str | None:
+    """One line for an event worth printing (touches, kicks that hit, goals), else None."""
+    t = f"t={event.tick * control_dt:5.1f} s"
+    if event.kind == "goal":
+        scorer = f", last touch {event.robot}" if event.robot else ""
+        return f"{t}  GOAL in the {event.goal} goal{scorer}"
+    if event.kind == "touch":
+        return f"{t}  {event.robot} touches the ball"
+    if event.kind == "kick" and event.hit:
+        return f"{t}  {event.robot} kicks the ball"
+    return None
+
+
+def trial_summary(trace: Trace) -> str:
+    """``player: scored in the left goal at 12.3 s`` or ``no goal in 25.0 s``, plus counts."""
+    goals = [e for e in trace.events if e.kind == "goal"]
+    if goals:
+        first = goals[0]
+        result = f"goal in the {first.goal} goal at {first.tick * trace.control_dt:.1f} s" + (
+            f" (last touch {first.robot})" if first.robot else "")
+    else:
+        result = f"no goal in {trace.duration:.1f} s"
+    counts = {kind: sum(1 for e in trace.events if e.kind == kind)
+              for kind in ("touch", "kick", "stall", "collision")}
+    plural = {"touch": "touches"}
+    tally = ", ".join(f"{n} {kind if n == 1 else plural.get(kind, kind + 's')}"
+                      for kind, n in counts.items())
+    return f"{result}; {tally}"
+
+
+def trial_lines(trace: Trace) -> list[str]:
+    lines = [f"world {trace.world_id}, scenario seed {trace.scenario_seed}: " + ", ".join(
+        f"{name} = {trace.controllers.get(name, 'stop')}" for name in trace.robots)]
+    for event in trace.events:
+        text = describe_event(event, trace.control_dt)
+        if text:
+            lines.append("  " + text)
+    lines.append(trial_summary(trace))
+    return lines

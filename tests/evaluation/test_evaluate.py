@@ -1,0 +1,49 @@
+"""The held-out benchmark: reproducible numbers, a correct interval, clear errors."""
+
+import json
+
+import pytest
+
+from neatsoccer.cli import main
+from neatsoccer.evaluation.benchmark import HELD_OUT, Condition, evaluate
+from neatsoccer.evaluation.wilson import wilson_interval
+
+
+@pytest.mark.parametrize("successes, trials, low, high", [
+    (0, 10, 0.0, 0.2775), (10, 10, 0.7225, 1.0), (5, 10, 0.2366, 0.7634),
+    (2, 3, 0.2077, 0.9385), (120, 200, 0.5308, 0.6654),
+])
+def test_wilson_interval_known_values(successes, trials, low, high):
+    got = wilson_interval(successes, trials)
+    assert got == pytest.approx((low, high), abs=1e-4)
+
+
+def test_wilson_rejects_impossible_counts():
+    with pytest.raises(ValueError):
+        wilson_interval(4, 3)
+    with pytest.raises(ValueError):
+        wilson_interval(0, 0)
+
+
+def test_evaluate_is_reproducible_and_parallel_equals_serial():
+    conditions = (Condition("phase1_static_v1", "static", False),
+                  Condition("phase2_v1", "active", True))
+    first = evaluate("chase", conditions, trials=6, seed=3, ticks=150)
+    again = evaluate("chase", conditions, trials=6, seed=3, ticks=150)
+    pooled = evaluate("chase", conditions, trials=6, seed=3, ticks=150, workers=2)
+    assert [r.to_json() for r in first] == [r.to_json() for r in again]
+    assert [r.to_json() for r in pooled] == [r.to_json() for r in first]
+    assert first[0].scored > 0  # the scripted chaser beats a static goalie sometimes
+    assert HELD_OUT > 2**32  # held-out entropy can never equal a training run seed
+
+
+def test_evaluate_cli_json_and_bad_genome(tmp_path, capsys):
+    assert main(["evaluate", "chase", "--world", "phase1_track_v1", "--trials", "4",
+                 "--ticks", "60", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    (condition,) = report["conditions"]
+    assert condition["trials"] == 4 and condition["goalie"] == "track"
+    assert 0.0 <= condition["wilson95"][0] <= condition["scoring_rate"]
+    assert main(["evaluate", str(tmp_path / "missing.json"), "--trials", "2"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "no such genome file" in err
