@@ -184,6 +184,33 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_plot(args: argparse.Namespace) -> int:
+    from neatsoccer.report.plots import plot_run, plot_tournament
+
+    written = plot_run(args.run_dir, args.out)
+    if args.tournament:
+        from neatsoccer.report.tournament import ciao_matrix
+
+        matrix, generations = ciao_matrix(Path(args.run_dir), trials=args.trials,
+                                          every=args.every)
+        written.append(plot_tournament(
+            matrix, generations, written[0].parent / "tournament.png",
+            f"CIAO: player vs ancestral defenders ({args.trials} trials per cell)"))
+    for path in written:
+        print(f"wrote {path}")
+    return 0
+
+
+def _cmd_show(args: argparse.Namespace) -> int:
+    from neatsoccer.control.genome_file import load_genome_file
+    from neatsoccer.report.network_diagram import draw_network
+
+    diagram = draw_network(load_genome_file(args.genome), args.out, engine=args.engine)
+    print(f"wrote {diagram.path}: {diagram.inputs} inputs, {diagram.hidden} hidden, "
+          f"{diagram.outputs} outputs, {diagram.edges} connections")
+    return 0
+
+
 def _positive_int(text: str) -> int:
     try:
         value = int(text)
@@ -253,6 +280,22 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--workers", type=_non_negative_int, default=1)
     evaluate.add_argument("--json", action="store_true", help="print JSON")
     evaluate.set_defaults(run=_cmd_evaluate)
+
+    plot = commands.add_parser("plot", help="PNG plots of a run (fitness, species, terms)")
+    plot.add_argument("run_dir")
+    plot.add_argument("--out", help="folder for the PNGs (default: RUN_DIR/plots)")
+    plot.add_argument("--tournament", action="store_true",
+                      help="add the CIAO matrix: each player champion vs earlier defenders")
+    plot.add_argument("--trials", type=_positive_int, default=5, help="trials per CIAO cell")
+    plot.add_argument("--every", type=_positive_int, default=1,
+                      help="use every k-th generation in the CIAO matrix")
+    plot.set_defaults(run=_cmd_plot)
+
+    show = commands.add_parser("show", help="draw a genome's network (PNG or SVG)")
+    show.add_argument("genome")
+    show.add_argument("--out", required=True, help="net.png or net.svg")
+    show.add_argument("--engine", choices=("auto", "matplotlib", "graphviz"), default="auto")
+    show.set_defaults(run=_cmd_show)
 
     evolve = commands.add_parser("evolve", help="co-evolve the player (and defender) with NEAT")
     evolve.add_argument("experiment", nargs="?", default=str(DEFAULT_EXPERIMENT),

@@ -1,0 +1,1 @@
+"""Pictures of runs and genomes: fitness plots, the CIAO tournament, network diagrams."""
