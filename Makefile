@@ -15,7 +15,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 evolve: $(STAMP)
-	$(BIN)/neatsoccer demo phase2_v1 --seed 1
+	$(BIN)/neatsoccer evolve configs/phase2.toml --backend process --resume --export
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q

@@ -11,8 +11,8 @@ import pytest
 from neatsoccer.fitness import fitness_for_roles
 
 ROOT = Path(__file__).resolve().parents[2]
-# docs/fitness.md is the section's source; once merged, the README carries the same blocks.
-CANDIDATES = (ROOT / "docs" / "fitness.md", ROOT / "README.md")
+# The README's fitness section is what users copy: its blocks must run.
+CANDIDATES = (ROOT / "README.md",)
 BLOCK = re.compile(r"```(\w+)\n(.*?)```", re.DOTALL)
 
 
@@ -23,9 +23,10 @@ def _blocks():
             named = {code.splitlines()[0][2:].strip(): code for lang, code in blocks
                      if lang == "python" and code.startswith("# ")}
             if "my_fitness.py" in named:
-                tomls = [code for lang, code in blocks if lang == "toml" and "[fitness." in code]
+                tomls = [code for lang, code in blocks
+                         if lang == "toml" and "[roles." in code and ".fitness]" in code]
                 return path, named, tomls
-    pytest.skip("no fitness docs with the my_fitness.py example")
+    pytest.fail("the README lost its fitness section with the my_fitness.py example")
 
 
 def test_the_example_module_and_its_tests_pass(tmp_path, monkeypatch):
@@ -51,7 +52,8 @@ def test_the_example_toml_tables_load(tmp_path, monkeypatch):
     try:
         assert tomls
         for text in tomls:
-            table = tomllib.loads(text)["fitness"]
+            table = {role: section["fitness"]
+                     for role, section in tomllib.loads(text)["roles"].items()}
             chosen = fitness_for_roles(table, roles=tuple(table), source="docs")
             assert set(chosen) == set(table)
     finally:
