@@ -29,17 +29,21 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def pymunk_floor_us(world_id: str, ticks: int = 2000) -> float:
-    """Microseconds per control tick of raw space.step (5 substeps) on the phase-2 bodies."""
+    """Microseconds per control tick of Chipmunk's own step (5 substeps) on the phase-2
+    bodies."""
     import time
+
+    from neatsoccer.world import chipmunk as cp
 
     spec = load_world(world_id)
     world = World.from_rng(spec, np.random.default_rng(0))
     for robot in world.robots.values():
         robot.control.velocity = (0.3, 0.1)
-    step, dt, n = world.space.step, spec.physics.physics_dt, spec.physics.substeps
+    step, space = cp.space_step, cp.handle(world.space)
+    dt, n = spec.physics.physics_dt, spec.physics.substeps
     started = time.perf_counter()
     for _ in range(ticks * n):
-        step(dt)
+        step(space, dt)
     return (time.perf_counter() - started) * 1e6 / ticks
 
 

@@ -1,9 +1,9 @@
 """Microseconds per control tick of the phase-2 world, against the pymunk-only floor.
 
 Prints JSON. ``world_tick_us`` is ``World.step`` with scripted wheel commands (drive updates,
-kicker, stall detection, collision callbacks, event records); ``pymunk_floor_us`` is raw
-``space.step`` at the same substeps on the same bodies with the ball's Python velocity function
-detached, so the ratio is what our Python layer costs above pymunk itself. Also reported:
+kicker, stall detection, collision callbacks, event records); ``pymunk_floor_us`` is Chipmunk's
+own step (``cpSpaceStep``, what ``space.step`` calls) at the same substeps on the same bodies,
+so the ratio is what our Python layer costs above the physics itself. Also reported:
 building a fresh world (done once per trial). Run: ``python benchmarks/world_step.py``.
 """
 
@@ -19,6 +19,7 @@ import time
 import numpy as np
 import pymunk
 
+from neatsoccer.world import chipmunk as cp
 from neatsoccer.world.loading import load_world
 from neatsoccer.world.state import Action
 from neatsoccer.world.world import World
@@ -55,13 +56,12 @@ def time_floor(spec, seeds, ticks) -> float:
     per_tick = []
     for seed in seeds:
         world = World.from_rng(spec, np.random.default_rng(seed))
-        world.ball.velocity_func = pymunk.Body.update_velocity
         for robot in world.robots.values():  # move, so contacts happen as in the world run
             robot.control.velocity = (0.3, 0.1)
-        step = world.space.step
+        step, space = cp.space_step, cp.handle(world.space)
         t0 = time.perf_counter()
         for _ in range(ticks * substeps):
-            step(dt)
+            step(space, dt)
         per_tick.append((time.perf_counter() - t0) * 1e6 / ticks)
     return statistics.median(per_tick)
 

@@ -21,6 +21,7 @@ import math
 
 import pymunk
 
+from neatsoccer.world import chipmunk as cp
 from neatsoccer.world.spec import RobotSpec
 from neatsoccer.world.state import Action
 
@@ -78,6 +79,9 @@ class Robot:
         self.body = body
         self.control = control
         self.pivot = pivot
+        self._body = cp.handle(body)
+        self._control = cp.handle(control)
+        self._pivot = cp.handle(pivot)
 
         self.front = half_l
         self.half_wheel_base = spec.wheel_base / 2
@@ -112,29 +116,30 @@ class Robot:
         top = self.spec.max_wheel_speed
         forward = 0.5 * (left + right) * top
         turn = (right - left) * top / self.spec.wheel_base
-        body, control = self.body, self.control
-        x, y = body.position
-        angle = body.angle
+        body, control = self._body, self._control
+        position = cp.get_position(body)
+        x, y = position.x, position.y
+        angle = cp.get_angle(body)
         cos, sin = math.cos(angle), math.sin(angle)
-        control.angle = angle
+        cp.set_angle(control, angle)
         if abs(forward) >= STRAIGHT_RADIUS * abs(turn):
-            control.position = (x, y)
-            control.velocity = (forward * cos, forward * sin)
-            control.angular_velocity = 0.0
-            self.pivot.anchor_a = (0.0, 0.0)
+            cp.set_position(control, (x, y))
+            cp.set_velocity(control, (forward * cos, forward * sin))
+            cp.set_angular_velocity(control, 0.0)
+            cp.set_pivot_anchor_a(self._pivot, (0.0, 0.0))
         else:
             radius = forward / turn  # > 0: the ICR lies to the robot's left
-            control.position = (x - radius * sin, y + radius * cos)
-            control.velocity = (0.0, 0.0)
-            control.angular_velocity = turn
-            self.pivot.anchor_a = (0.0, -radius)
+            cp.set_position(control, (x - radius * sin, y + radius * cos))
+            cp.set_velocity(control, (0.0, 0.0))
+            cp.set_angular_velocity(control, turn)
+            cp.set_pivot_anchor_a(self._pivot, (0.0, -radius))
 
     # -- sensing --------------------------------------------------------------------------
 
     def to_local(self, x: float, y: float) -> tuple[float, float]:
         """A world point in this robot's frame: +x forward from its centre, +y to its left."""
-        position = self.body.position
-        rotation = self.body.rotation_vector
+        position = cp.get_position(self._body)
+        rotation = cp.get_rotation(self._body)
         dx, dy = x - position.x, y - position.y
         return dx * rotation.x + dy * rotation.y, -dx * rotation.y + dy * rotation.x
 
@@ -160,10 +165,10 @@ class Robot:
         if commanded <= stall.min_command:
             self.stalled = False
         else:
-            rotation = self.body.rotation_vector
-            velocity = self.body.velocity
+            rotation = cp.get_rotation(self._body)
+            velocity = cp.get_velocity(self._body)
             forward = velocity.x * rotation.x + velocity.y * rotation.y
-            spin = self.body.angular_velocity * self.half_wheel_base
+            spin = cp.get_angular_velocity(self._body) * self.half_wheel_base
             achieved = max(abs(forward - spin), abs(forward + spin)) / self.spec.max_wheel_speed
             self.stalled = achieved < stall.speed_fraction * commanded
         self.stalled_ticks = self.stalled_ticks + 1 if self.stalled else 0

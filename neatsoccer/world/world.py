@@ -13,6 +13,7 @@ from collections.abc import Mapping
 import numpy as np
 import pymunk
 
+from neatsoccer.world import chipmunk as cp
 from neatsoccer.world.geometry import FieldGeometry, field_geometry
 from neatsoccer.world.robot import Robot
 from neatsoccer.world.scenario import Scenario, draw_scenario
@@ -65,6 +66,10 @@ class World:
         space.on_collision(ROBOT, ROBOT, begin=self._robot_robot_begin)
         space.on_collision(ROBOT, WALL, begin=self._robot_wall_begin)
         space.on_collision(BALL, GOAL_SENSOR, begin=self._ball_goal_begin)
+        # A zero step lets pymunk run its own checks once; the hot path then calls Chipmunk.
+        space.step(0.0)
+        self._space = cp.handle(space)
+        self._ball = cp.handle(self.ball)
 
     @classmethod
     def from_rng(cls, spec: WorldSpec, rng: np.random.Generator) -> World:
@@ -184,10 +189,9 @@ class World:
                 events.append(Event("kick", self.tick, robot=name, hit=hit))
 
         self._damp_ball()
-        step = self.space.step
-        dt = self._physics_dt
+        step, space, dt = cp.space_step, self._space, self._physics_dt
         for _ in range(self._substeps):
-            step(dt)
+            step(space, dt)
         self._damp_ball()
 
         for name, robot in self.robots.items():
@@ -197,13 +201,13 @@ class World:
         return events
 
     def _damp_ball(self) -> None:
-        ball, decay = self.ball, self._ball_half_decay
-        vx, vy = ball.velocity
-        if vx or vy:
-            ball.velocity = (vx * decay, vy * decay)
-        spin = ball.angular_velocity
+        ball, decay = self._ball, self._ball_half_decay
+        velocity = cp.get_velocity(ball)
+        if velocity.x or velocity.y:
+            cp.set_velocity(ball, (velocity.x * decay, velocity.y * decay))
+        spin = cp.get_angular_velocity(ball)
         if spin:
-            ball.angular_velocity = spin * decay
+            cp.set_angular_velocity(ball, spin * decay)
 
     def kick_ball(self, impulse_x: float, impulse_y: float) -> None:
         """Give the ball an impulse (newton-seconds, world frame), capped at its top speed.
@@ -230,20 +234,21 @@ class World:
         """A read-only snapshot of the current state (cached until the next ``step``)."""
         if self._view is not None:
             return self._view
-        ball = self.ball
-        bx, by = ball.position
-        bvx, bvy = ball.velocity
+        position = cp.get_position(self._ball)
+        velocity = cp.get_velocity(self._ball)
+        bx, by, bvx, bvy = position.x, position.y, velocity.x, velocity.y
         radius = self.spec.ball.radius
         robots = {}
         for name, robot in self.robots.items():
-            body = robot.body
-            x, y = body.position
-            vx, vy = body.velocity
+            body = robot._body
+            position = cp.get_position(body)
+            velocity = cp.get_velocity(body)
             spec = robot.spec
             robots[name] = RobotState(
-                name=name, role=spec.role, colour=spec.colour, x=x, y=y,
-                heading=(body.angle + math.pi) % math.tau - math.pi,
-                vx=vx, vy=vy, angular_velocity=body.angular_velocity, length=spec.length,
+                name=name, role=spec.role, colour=spec.colour, x=position.x, y=position.y,
+                heading=(cp.get_angle(body) + math.pi) % math.tau - math.pi,
+                vx=velocity.x, vy=velocity.y,
+                angular_velocity=cp.get_angular_velocity(body), length=spec.length,
                 width=spec.width, attacks=spec.attacks,
                 breakbeam=robot.breakbeam(bx, by, radius), stalled=robot.stalled,
                 touching_ball=robot.ball_contacts > 0,
