@@ -128,6 +128,15 @@ def _camera_spec(args: argparse.Namespace):
     return default if not args.no_noise else CameraSpec(mode=args.camera, noise=NOISE_OFF)
 
 
+def _genome_world(name: str) -> str | None:
+    """The world a genome file was evolved in (None for scripted controllers)."""
+    if not name.endswith(".json"):
+        return None
+    from neatsoccer.control.genome_file import load_genome_file
+
+    return load_genome_file(name).world
+
+
 def _trial_setup(args: argparse.Namespace):
     """World, controllers and cameras from the shared controller options."""
     from neatsoccer.control.resolve import resolve_controller
@@ -146,19 +155,23 @@ def _trial_setup(args: argparse.Namespace):
 
 
 def _cmd_trial(args: argparse.Namespace) -> int:
+    from neatsoccer.replay.video import LastFrame, write_png
     from neatsoccer.sim.report import trial_lines
     from neatsoccer.sim.trial import TrialOptions, run_trial
+    from neatsoccer.vision.render import render_scene
 
+    if args.png and not args.png.lower().endswith(".png"):
+        raise NeatsoccerError(f"--png {args.png}: give a .png file name")
     spec, controllers, cameras = _trial_setup(args)
     act_every = {r.name: args.defender_every for r in spec.robots if r.role == "defender"}
+    last = LastFrame()
     trace = run_trial(spec, args.seed, controllers, cameras,
-                      TrialOptions(ticks=args.ticks, act_every=act_every))
+                      TrialOptions(ticks=args.ticks, act_every=act_every), observer=last)
     for line in trial_lines(trace):
         print(line)
-    if args.png:
-        from neatsoccer.vision.snapshot import write_trial_frame
-
-        print(f"wrote {write_trial_frame(trace, spec, args.png, camera=cameras)}")
+    if args.png and last.view is not None:
+        player = [r.name for r in spec.robots if r.role == "player"]
+        print(f"wrote {write_png(render_scene(last.view, cameras, player), Path(args.png))}")
     return 0
 
 
@@ -208,6 +221,43 @@ def _cmd_show(args: argparse.Namespace) -> int:
     diagram = draw_network(load_genome_file(args.genome), args.out, engine=args.engine)
     print(f"wrote {diagram.path}: {diagram.inputs} inputs, {diagram.hidden} hidden, "
           f"{diagram.outputs} outputs, {diagram.edges} connections")
+    return 0
+
+
+def _cmd_replay(args: argparse.Namespace) -> int:
+    from neatsoccer.replay.video import ReplayOptions, check_output, play_and_film, write_video
+    from neatsoccer.sim.report import trial_lines
+
+    if args.out:
+        check_output(Path(args.out))
+    args.player = args.genome
+    if args.world is None:
+        args.world = _genome_world(args.genome) or "phase2_v1"
+    spec, controllers, cameras = _trial_setup(args)
+    gif = bool(args.out) and args.out.lower().endswith(".gif")
+    options = ReplayOptions(
+        trials=args.trials, seed=args.seed, ticks=args.ticks,
+        act_every={r.name: args.defender_every for r in spec.robots if r.role == "defender"},
+        frame_every=args.frame_every or (2 if gif else 1),
+        scale=args.scale or (0.6 if gif else 1.0))
+    traces, frames = play_and_film(spec, controllers, cameras, options, film=bool(args.out))
+    for trace in traces:
+        for line in trial_lines(trace):
+            print(line)
+    if args.out:
+        fps = 1.0 / spec.physics.control_dt / options.frame_every
+        path = write_video(frames, Path(args.out), fps)
+        print(f"wrote {path}: {len(frames)} frames")
+    return 0
+
+
+def _cmd_snapshot(args: argparse.Namespace) -> int:
+    from neatsoccer.vision.snapshot import write_snapshot
+    from neatsoccer.world.loading import load_world
+
+    path = write_snapshot(load_world(args.world), args.seed, Path(args.out), robot=args.robot,
+                          camera=_camera_spec(args))
+    print(f"wrote {path}")
     return 0
 
 
@@ -296,6 +346,38 @@ def build_parser() -> argparse.ArgumentParser:
     show.add_argument("--out", required=True, help="net.png or net.svg")
     show.add_argument("--engine", choices=("auto", "matplotlib", "graphviz"), default="auto")
     show.set_defaults(run=_cmd_show)
+
+    replay = commands.add_parser("replay", help="replay trials of a genome as MP4/GIF, or print "
+                                                "their events")
+    replay.add_argument("genome", help="the player: a genome file, chase, or module:Class")
+    replay.add_argument("--world", help="world id or file (default: the genome's world)")
+    for role in ("defender", "goalie"):
+        replay.add_argument(f"--{role}", help="a genome file, goalie[:mode], chase, stop or "
+                                              f"module:Class (default: "
+                                              f"{DEFAULT_CONTROLLERS[role]})")
+    replay.add_argument("--defender-every", type=_positive_int, default=4)
+    replay.add_argument("--camera", choices=("analytic", "image"), default="analytic")
+    replay.add_argument("--no-noise", action="store_true")
+    replay.add_argument("--seed", type=_non_negative_int, default=0,
+                        help="scenario seed of the first trial (trial t uses seed + t)")
+    replay.add_argument("--trials", type=_positive_int, default=1)
+    replay.add_argument("--ticks", type=_positive_int, default=250)
+    replay.add_argument("--out", help="demo.mp4 or demo.gif; without it, print the events")
+    replay.add_argument("--frame-every", type=_positive_int,
+                        help="keep every k-th frame (default: 1 for MP4, 2 for GIF)")
+    replay.add_argument("--scale", type=float, help="frame scale (default: 1 for MP4, 0.6 "
+                                                    "for GIF)")
+    replay.set_defaults(run=_cmd_replay)
+
+    snapshot = commands.add_parser("snapshot", help="draw a scenario from above with what each "
+                                                    "robot's camera sees")
+    snapshot.add_argument("world", help="world id or file")
+    snapshot.add_argument("--seed", type=_non_negative_int, default=0)
+    snapshot.add_argument("--out", required=True, help="scene.png")
+    snapshot.add_argument("--robot", help="show only this robot's camera panel")
+    snapshot.add_argument("--camera", choices=("analytic", "image"), default="image")
+    snapshot.add_argument("--no-noise", action="store_true")
+    snapshot.set_defaults(run=_cmd_snapshot)
 
     evolve = commands.add_parser("evolve", help="co-evolve the player (and defender) with NEAT")
     evolve.add_argument("experiment", nargs="?", default=str(DEFAULT_EXPERIMENT),

@@ -9,7 +9,7 @@ function of its seed and its controllers.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from time import perf_counter
 from typing import Any, Protocol
@@ -91,13 +91,17 @@ def run_trial(spec: WorldSpec, seed: int | Sequence[int],
               controllers: Mapping[str, Controller],
               cameras: Mapping[str, Camera] | None = None,
               options: TrialOptions = TrialOptions(),
-              timings: dict[str, float] | None = None) -> Trace:
+              timings: dict[str, float] | None = None,
+              observer: Callable[[WorldView, Mapping[str, Any] | None], None] | None = None
+              ) -> Trace:
     """Play one trial and return its Trace.
 
     ``controllers`` maps robot names to controllers (a robot without one stands still);
     ``cameras`` maps robot names to cameras: those robots get blobs in their observations and
     have them recorded in the Trace. All cameras must share one colour list. ``timings``, if
     given, accumulates seconds spent in ``camera``, ``controllers`` and ``simulation``.
+    ``observer``, if given, is called at every tick with the view and the cameras' blobs (before
+    the controllers act) and once more with the final view and None (replay films with it).
     """
     cameras = dict(cameras or {})
     unknown = [n for n in [*controllers, *cameras] if n not in spec.robot_names]
@@ -148,6 +152,8 @@ def run_trial(spec: WorldSpec, seed: int | Sequence[int],
             seen[name] = blobs
             blob_log[name].append(blobs.as_array(colours))
         looked = clock()
+        if observer is not None:
+            observer(view, seen)
         actions: dict[str, Action] = {}
         for name, controller in controllers.items():
             if tick % act_every[name] == 0:
@@ -167,6 +173,8 @@ def run_trial(spec: WorldSpec, seed: int | Sequence[int],
         spent["simulation"] += stepped - decided
         if options.stop_on_goal and any(e.kind == "goal" for e in tick_events):
             break
+    if observer is not None:
+        observer(view, None)
     if timings is not None:
         for key, seconds in spent.items():
             timings[key] = timings.get(key, 0.0) + seconds

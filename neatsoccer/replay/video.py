@@ -1,0 +1,156 @@
+"""``replay``: play trials with evolved (or scripted) controllers and film them.
+
+Trial t of a replay uses scenario seed ``seed + t``, the same scenario ``neatsoccer trial
+--seed`` plays. Each frame is the top-down view with every camera's cone and the player's camera
+image with its blobs (the study's Fig. 2); the first frame of a trial is its start, the last
+its end. The output's extension picks the format: ``.mp4`` (OpenCV) or ``.gif`` (Pillow).
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import cv2
+import numpy as np
+
+from neatsoccer.control.protocol import Controller
+from neatsoccer.errors import NeatsoccerError
+from neatsoccer.fitness.trace import Trace
+from neatsoccer.sim.trial import TrialOptions, run_trial
+from neatsoccer.vision.camera import Camera
+from neatsoccer.vision.render import render_scene
+from neatsoccer.world.spec import WorldSpec
+from neatsoccer.world.state import WorldView
+
+FORMATS = (".mp4", ".gif")
+
+
+@dataclass(frozen=True)
+class ReplayOptions:
+    trials: int = 1
+    seed: int = 0
+    ticks: int = 250
+    act_every: Mapping[str, int] | None = None
+    inset: str | None = None
+    """Robot whose camera image is shown beside the field (default: the player)."""
+    frame_every: int = 1
+    """Keep every k-th frame (GIFs get large)."""
+    scale: float = 1.0
+    """Scale of the frames (0.5 halves width and height)."""
+
+
+def check_output(out: Path) -> None:
+    """Fail early, before any trial is played, on a bad or unwritable output path."""
+    if out.suffix.lower() not in FORMATS:
+        raise NeatsoccerError(f"{out}: a replay is a video or an animation; give a .mp4 or "
+                              ".gif file name")
+    folder = out.parent if str(out.parent) else Path(".")
+    if not folder.is_dir():
+        raise NeatsoccerError(f"{out}: cannot write the replay (no folder {folder})")
+    if not os.access(folder, os.W_OK) or (out.exists() and not os.access(out, os.W_OK)):
+        raise NeatsoccerError(f"{out}: cannot write the replay (permission denied)")
+
+
+class _Filmer:
+    """A trial observer that renders frames."""
+
+    def __init__(self, cameras: Mapping[str, Camera], inset: str | None, caption: str,
+                 every: int, scale: float) -> None:
+        self.cameras = cameras
+        self.insets = [inset] if inset in cameras else []
+        self.caption = caption
+        self.every = every
+        self.scale = scale
+        self.frames: list[np.ndarray] = []
+        self._count = 0
+
+    def __call__(self, view: WorldView, blobs: Mapping[str, Any] | None) -> None:
+        keep = self._count % self.every == 0 or blobs is None  # always keep the final frame
+        self._count += 1
+        if not keep:
+            return
+        frame = render_scene(view, self.cameras, self.insets)
+        cv2.putText(frame, f"{self.caption}  t = {view.time:4.1f} s", (10, 22),
+                    cv2.FONT_HERSHEY_SIMPLEX, 0.55, (20, 20, 20), 1, cv2.LINE_AA)
+        if self.scale != 1.0:
+            frame = cv2.resize(frame, None, fx=self.scale, fy=self.scale,
+                               interpolation=cv2.INTER_AREA)
+        self.frames.append(frame)
+
+
+def play_and_film(spec: WorldSpec, controllers: Mapping[str, Controller],
+                  cameras: Mapping[str, Camera], options: ReplayOptions,
+                  film: bool = True) -> tuple[list[Trace], list[np.ndarray]]:
+    """Play the replay's trials; returns their traces and (if ``film``) the frames."""
+    traces, frames = [], []
+    inset = options.inset or next((r.name for r in spec.robots if r.role == "player"), None)
+    for trial in range(options.trials):
+        seed = options.seed + trial
+        filmer = _Filmer(cameras, inset, f"{spec.id}  seed {seed}", options.frame_every,
+                         options.scale) if film else None
+        trace = run_trial(spec, seed, controllers, cameras,
+                          TrialOptions(ticks=options.ticks, act_every=options.act_every or {}),
+                          observer=filmer)
+        traces.append(trace)
+        if filmer is not None:
+            frames.extend(filmer.frames)
+    return traces, frames
+
+
+def write_video(frames: list[np.ndarray], out: Path, fps: float) -> Path:
+    """Write BGR frames (all the same size) as MP4 or GIF, by ``out``'s extension."""
+    if not frames:
+        raise NeatsoccerError(f"{out}: no frames to write")
+    out = Path(out)
+    height, width = frames[0].shape[:2]
+    if out.suffix.lower() == ".mp4":
+        writer = cv2.VideoWriter(str(out), cv2.VideoWriter_fourcc(*"mp4v"), fps, (width, height))
+        if not writer.isOpened():
+            raise NeatsoccerError(f"{out}: OpenCV cannot open an MP4 writer here")
+        for frame in frames:
+            writer.write(frame)
+        writer.release()
+    else:
+        from PIL import Image
+
+        images = [Image.fromarray(cv2.cvtColor(f, cv2.COLOR_BGR2RGB)) for f in frames]
+        palette = images[0].quantize(colors=128, method=Image.Quantize.MEDIANCUT)
+        quantized = [im.quantize(palette=palette, dither=Image.Dither.NONE) for im in images]
+        try:
+            quantized[0].save(out, save_all=True, append_images=quantized[1:], loop=0,
+                              duration=round(1000 / fps), optimize=False)
+        except OSError as exc:
+            raise NeatsoccerError(f"{out}: cannot write the GIF ({exc})") from None
+    if not out.is_file() or out.stat().st_size == 0:
+        raise NeatsoccerError(f"{out}: writing the replay produced no file")
+    return out
+
+
+def write_png(image: np.ndarray, out: Path) -> Path:
+    """Write a BGR image as PNG; a bad or unwritable path is a NeatsoccerError naming it."""
+    out = Path(out)
+    if out.suffix.lower() != ".png":
+        raise NeatsoccerError(f"{out}: give a .png file name")
+    ok, encoded = cv2.imencode(".png", image)
+    if not ok:
+        raise NeatsoccerError(f"{out}: OpenCV could not encode the picture as PNG")
+    try:
+        out.write_bytes(encoded.tobytes())
+    except OSError as exc:
+        raise NeatsoccerError(f"{out}: cannot write the picture ({exc.strerror})") from None
+    return out
+
+
+class LastFrame:
+    """A trial observer that keeps the final view, to draw the last frame."""
+
+    def __init__(self) -> None:
+        self.view: WorldView | None = None
+
+    def __call__(self, view: WorldView, blobs: Mapping[str, Any] | None) -> None:
+        if blobs is None:
+            self.view = view
