@@ -15,7 +15,7 @@ def expected_frames(ticks_played, every):
 
 def ticks_of(output):
     # "no goal in 3.0 s" / "goal in the left goal at 1.2 s": the trial's played length
-    line = [l for l in output.splitlines() if "goal" in l and ";" in l][-1]
+    line = [text for text in output.splitlines() if "goal" in text and ";" in text][-1]
     seconds = float(line.split(" s")[0].split()[-1])
     return round(seconds / 0.1) + (1 if line.startswith("goal") else 0)
 
@@ -45,7 +45,7 @@ def test_mp4_decodes_with_expected_frames(tmp_path, capsys):
             break
         assert frame.shape[0] > 100
         count += 1
-    summaries = [l for l in printed.splitlines() if " s; " in l]
+    summaries = [text for text in printed.splitlines() if " s; " in text]
     assert len(summaries) == 2
     assert count == int(printed.strip().split(": ")[-1].split()[0]) > 2 * 20
 
