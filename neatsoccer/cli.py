@@ -155,23 +155,20 @@ def _trial_setup(args: argparse.Namespace):
 
 
 def _cmd_trial(args: argparse.Namespace) -> int:
-    from neatsoccer.replay.video import LastFrame, write_png
     from neatsoccer.sim.report import trial_lines
     from neatsoccer.sim.trial import TrialOptions, run_trial
-    from neatsoccer.vision.render import render_scene
+    from neatsoccer.vision.snapshot import write_trial_frame
 
     if args.png and not args.png.lower().endswith(".png"):
         raise NeatsoccerError(f"--png {args.png}: give a .png file name")
     spec, controllers, cameras = _trial_setup(args)
     act_every = {r.name: args.defender_every for r in spec.robots if r.role == "defender"}
-    last = LastFrame()
     trace = run_trial(spec, args.seed, controllers, cameras,
-                      TrialOptions(ticks=args.ticks, act_every=act_every), observer=last)
+                      TrialOptions(ticks=args.ticks, act_every=act_every))
     for line in trial_lines(trace):
         print(line)
-    if args.png and last.view is not None:
-        player = [r.name for r in spec.robots if r.role == "player"]
-        print(f"wrote {write_png(render_scene(last.view, cameras, player), Path(args.png))}")
+    if args.png:
+        print(f"wrote {write_trial_frame(trace, spec, Path(args.png), camera=cameras)}")
     return 0
 
 

@@ -97,3 +97,9 @@ def tiny_experiment(tmp_path):
     def make(**kwargs):
         return write_tiny_experiment(tmp_path / "exp", **kwargs)
     return make
+
+
+@pytest.fixture(scope="session")
+def experiment_writer():
+    """write_tiny_experiment, for fixtures wider than a test."""
+    return write_tiny_experiment

@@ -44,3 +44,32 @@ def test_demo_runs_through_module_entry_point():
                              "3", "--ticks", "30"], capture_output=True, text=True, check=True)
     assert result.stdout.startswith("world phase2_v1, seed 3")
     assert "after 30 ticks" in result.stdout
+
+
+def test_trial_prints_events_and_saves_last_frame(tmp_path, capsys):
+    import cv2
+
+    png = tmp_path / "last.png"
+    assert main(["trial", "phase1_static_v1", "--seed", "1", "--ticks", "60", "--png",
+                 str(png)]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("world phase1_static_v1, scenario seed 1: player = chase")
+    assert "goalie = goalie:static" in out
+    image = cv2.imread(str(png))
+    assert image is not None and image.shape[1] > 300
+
+
+def test_trial_with_a_bad_controller_name(capsys):
+    assert main(["trial", "--goalie", "goalie:sleepy"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--goalie = 'goalie:sleepy'" in err
+
+
+def test_snapshot_writes_png_and_rejects_other_names(tmp_path, capsys):
+    import cv2
+
+    out = tmp_path / "scene.png"
+    assert main(["snapshot", "phase2_v1", "--seed", "2", "--out", str(out)]) == 0
+    assert cv2.imread(str(out)) is not None
+    assert main(["snapshot", "phase2_v1", "--out", str(tmp_path / "scene.jpg")]) == 2
+    assert "give a .png file name" in capsys.readouterr().err

@@ -22,7 +22,7 @@ from neatsoccer.control.resolve import resolve_controller
 from neatsoccer.evaluation.wilson import wilson_interval
 from neatsoccer.fitness.goals import goal_record
 from neatsoccer.sim.trial import TrialOptions, run_trial
-from neatsoccer.vision.camera import Camera
+from neatsoccer.vision.camera import CameraRig
 from neatsoccer.vision.spec import CameraSpec
 from neatsoccer.world.loading import load_world
 
@@ -109,18 +109,19 @@ def _setup(job: EvaluationJob, condition: Condition) -> tuple[Any, dict, dict, d
     """World, controllers, cameras and handicaps for a condition, built once per process
     (controllers and cameras are reset at the start of every trial)."""
     spec = load_world(condition.world)
-    controllers, cameras = {}, {}
+    controllers, seeing = {}, []
     for robot in spec.robots:
         if robot.role == "player":
             controllers[robot.name] = resolve_controller(job.player, spec, robot.name, "GENOME")
-            cameras[robot.name] = Camera(job.camera, robot.name)
+            seeing.append(robot.name)
         elif robot.role == "goalie":
             controllers[robot.name] = resolve_controller(f"goalie:{condition.goalie}", spec,
                                                          robot.name, "goalie")
         elif robot.role == "defender" and condition.defender:
             controllers[robot.name] = resolve_controller(job.defender, spec, robot.name,
                                                          "--defender")
-            cameras[robot.name] = Camera(job.camera, robot.name)
+            seeing.append(robot.name)
+    cameras = CameraRig(job.camera, seeing)
     act_every = {r.name: job.defender_every for r in spec.robots if r.role == "defender"}
     player = next(r.name for r in spec.robots if r.role == "player")
     return spec, controllers, cameras, act_every, player

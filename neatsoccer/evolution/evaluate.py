@@ -22,7 +22,7 @@ from neatsoccer.evolution.matches import Entrant, MatchJob
 from neatsoccer.fitness.goals import goal_record
 from neatsoccer.fitness.registry import Fitness, fitness_from_config
 from neatsoccer.sim.trial import TrialOptions, run_trial
-from neatsoccer.vision.camera import Camera
+from neatsoccer.vision.camera import CameraRig
 from neatsoccer.vision.spec import CameraSpec
 from neatsoccer.world.spec import WorldSpec
 
@@ -71,8 +71,7 @@ class MatchWorker:
     def __init__(self, context: EvaluationContext) -> None:
         self.context = context
         spec = context.world
-        self.cameras = {setup.robot: Camera(context.camera, setup.robot)
-                        for setup in context.roles.values()}
+        self._rigs: dict[tuple[str, ...], CameraRig] = {}
         self.encoders = {role: make_encoder(setup.encoder, spec, setup.robot)
                          for role, setup in context.roles.items()}
         self.fitness: dict[str, Fitness] = {
@@ -95,6 +94,12 @@ class MatchWorker:
             self._networks.move_to_end(key)
         return compiled
 
+    def _rig(self, robots: tuple[str, ...]) -> CameraRig:
+        """One rig per set of camera-carrying robots (player alone, or player and defender)."""
+        if robots not in self._rigs:
+            self._rigs[robots] = CameraRig(self.context.camera, robots)
+        return self._rigs[robots]
+
     def _goalie(self, mode: str | None) -> Controller:
         name = f"goalie:{mode}" if mode else self.context.goalie
         if name not in self._goalies:
@@ -116,8 +121,8 @@ class MatchWorker:
                 label=f"{role}:{entrant.key}")
         if self.goalie_robot is not None:
             controllers[self.goalie_robot] = self._goalie(job.goalie_mode)
-        cameras = {context.roles[r].robot: self.cameras[context.roles[r].robot]
-                   for r, e in entrants.items() if e is not None and r in context.roles}
+        cameras = self._rig(tuple(context.roles[r].robot for r, e in entrants.items()
+                                  if e is not None and r in context.roles))
         options = TrialOptions(ticks=context.ticks, act_every={
             context.roles[r].robot: context.roles[r].act_every for r, e in entrants.items()
             if e is not None and r in context.roles})

@@ -16,14 +16,11 @@ from typing import Any
 
 import numpy as np
 
+from neatsoccer.layout import BLOB_FIELDS
 from neatsoccer.world.geometry import FieldGeometry
 from neatsoccer.world.state import Event
 
-BLOB_FIELDS: tuple[str, ...] = ("seen", "x", "y", "width", "height", "area")
-"""Columns of a blob row. ``seen`` is 0 or 1; ``x`` and ``y`` are the blob centre in [-1, 1]
-(x = -1 the image's left edge, +1 its right edge; y = -1 the top, +1 the bottom); ``width`` and
-``height`` are the bounding box as fractions of the image's width and height; ``area`` is the
-blob's pixel count as a fraction of the image. An unseen blob is all zeros."""
+__all__ = ["BLOB_FIELDS", "POSE_FIELDS", "ACTION_FIELDS", "Trace"]
 
 POSE_FIELDS: tuple[str, ...] = ("x", "y", "heading")
 ACTION_FIELDS: tuple[str, ...] = ("left", "right", "kick")

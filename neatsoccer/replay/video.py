@@ -129,28 +129,3 @@ def write_video(frames: list[np.ndarray], out: Path, fps: float) -> Path:
         raise NeatsoccerError(f"{out}: writing the replay produced no file")
     return out
 
-
-def write_png(image: np.ndarray, out: Path) -> Path:
-    """Write a BGR image as PNG; a bad or unwritable path is a NeatsoccerError naming it."""
-    out = Path(out)
-    if out.suffix.lower() != ".png":
-        raise NeatsoccerError(f"{out}: give a .png file name")
-    ok, encoded = cv2.imencode(".png", image)
-    if not ok:
-        raise NeatsoccerError(f"{out}: OpenCV could not encode the picture as PNG")
-    try:
-        out.write_bytes(encoded.tobytes())
-    except OSError as exc:
-        raise NeatsoccerError(f"{out}: cannot write the picture ({exc.strerror})") from None
-    return out
-
-
-class LastFrame:
-    """A trial observer that keeps the final view, to draw the last frame."""
-
-    def __init__(self) -> None:
-        self.view: WorldView | None = None
-
-    def __call__(self, view: WorldView, blobs: Mapping[str, Any] | None) -> None:
-        if blobs is None:
-            self.view = view

@@ -12,13 +12,14 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from time import perf_counter
-from typing import Any, Protocol
+from typing import Any
 
 import numpy as np
 
 from neatsoccer.control.neat_controller import NetworkController
 from neatsoccer.control.protocol import Controller, Observation
 from neatsoccer.fitness.trace import Trace
+from neatsoccer.vision.camera import Camera, CameraRig
 from neatsoccer.world.scenario import draw_scenario
 from neatsoccer.world.spec import WorldSpec
 from neatsoccer.world.state import STOP, Action, Event, WorldView
@@ -31,17 +32,6 @@ def _no_clock() -> float:
 
 DEFAULT_TICKS = 250
 """The study's trial length: 250 control ticks (25 s at 0.1 s per tick)."""
-
-
-class Camera(Protocol):
-    """What the runner needs of a robot's camera (``neatsoccer.vision`` provides them)."""
-
-    colours: tuple[str, ...]
-
-    def reset(self) -> None: ...
-
-    def observe(self, view: WorldView, rng: np.random.Generator | None) -> Any:
-        """This tick's blobs: a mapping colour -> blob with ``as_array(colours)``."""
 
 
 @dataclass(frozen=True)
@@ -89,7 +79,7 @@ def observation(view: WorldView, name: str, blobs: Any = None) -> Observation:
 
 def run_trial(spec: WorldSpec, seed: int | Sequence[int],
               controllers: Mapping[str, Controller],
-              cameras: Mapping[str, Camera] | None = None,
+              cameras: Mapping[str, Camera] | CameraRig | None = None,
               options: TrialOptions = TrialOptions(),
               timings: dict[str, float] | None = None,
               observer: Callable[[WorldView, Mapping[str, Any] | None], None] | None = None
@@ -97,13 +87,15 @@ def run_trial(spec: WorldSpec, seed: int | Sequence[int],
     """Play one trial and return its Trace.
 
     ``controllers`` maps robot names to controllers (a robot without one stands still);
-    ``cameras`` maps robot names to cameras: those robots get blobs in their observations and
+    ``cameras`` maps robot names to cameras (or is a CameraRig, which computes several robots'
+    cameras at once with the same results): those robots get blobs in their observations and
     have them recorded in the Trace. All cameras must share one colour list. ``timings``, if
     given, accumulates seconds spent in ``camera``, ``controllers`` and ``simulation``.
     ``observer``, if given, is called at every tick with the view and the cameras' blobs (before
     the controllers act) and once more with the final view and None (replay films with it).
     """
-    cameras = dict(cameras or {})
+    rig = cameras if isinstance(cameras, CameraRig) else None
+    cameras = dict(rig.cameras if rig is not None else cameras or {})
     unknown = [n for n in [*controllers, *cameras] if n not in spec.robot_names]
     if unknown:
         raise ValueError(f"no robot {unknown[0]!r} in world {spec.id}; "
@@ -146,10 +138,11 @@ def run_trial(spec: WorldSpec, seed: int | Sequence[int],
     record_state(view)
     for tick in range(options.ticks):
         started = clock()
-        seen = {}
-        for name, camera in cameras.items():
-            blobs = camera.observe(view, noise_rng)
-            seen[name] = blobs
+        if rig is not None:
+            seen = rig.observe(view, noise_rng)
+        else:
+            seen = {name: camera.observe(view, noise_rng) for name, camera in cameras.items()}
+        for name, blobs in seen.items():
             blob_log[name].append(blobs.as_array(colours))
         looked = clock()
         if observer is not None:

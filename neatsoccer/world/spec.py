@@ -395,7 +395,8 @@ def validate_world(spec: WorldSpec) -> None:
             f"({ball.radius}); lower it or physics.physics_dt so it cannot tunnel")
 
     names: list[str] = []
-    colours = {ball.colour: "ball"}
+    colours = {fld.wall_colour: "the walls"}
+    _claim_colour(colours, ball.colour, "ball.colour", "the ball")
     for i, goal in enumerate(spec.goals):
         _claim_colour(colours, goal.colour, f"goals[{i}].colour", f"the {goal.side} goal")
     if ball.start.face != "none":

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Literal
+from typing import Literal, NamedTuple
 
 from neatsoccer.world.geometry import FieldGeometry
 
@@ -50,9 +50,11 @@ class Event:
     hit: bool = False
 
 
-@dataclass(frozen=True)
-class RobotState:
-    """A robot's pose and sensors at the end of a control tick. Metres, radians, m/s, rad/s."""
+class RobotState(NamedTuple):
+    """A robot's pose and sensors at the end of a control tick. Metres, radians, m/s, rad/s.
+
+    (A NamedTuple rather than a frozen dataclass: the world builds several every tick, and a
+    NamedTuple is as immutable and several times cheaper to create.)"""
 
     name: str
     role: str
@@ -82,8 +84,7 @@ class RobotState:
         return "left" if self.attacks == "right" else "right"
 
 
-@dataclass(frozen=True)
-class BallState:
+class BallState(NamedTuple):
     """The ball at the end of a control tick. Metres and m/s."""
 
     x: float
@@ -96,8 +97,7 @@ class BallState:
     """Name of the last robot to touch the ball, or None."""
 
 
-@dataclass(frozen=True)
-class WorldView:
+class WorldView(NamedTuple):
     """A read-only snapshot of the world for sensors, scripted controllers and fitness."""
 
     tick: int

@@ -10,11 +10,9 @@ from neatsoccer.report.network_diagram import draw_network
 
 
 @pytest.fixture(scope="module")
-def tiny_run(tmp_path_factory):
-    from conftest import write_tiny_experiment
-
+def tiny_run(tmp_path_factory, experiment_writer):
     folder = tmp_path_factory.mktemp("report")
-    experiment = write_tiny_experiment(folder / "exp", generations=2, ticks=15)
+    experiment = experiment_writer(folder / "exp", generations=2, ticks=15)
     run_dir = folder / "run"
     assert main(["evolve", str(experiment), "--run-dir", str(run_dir), "--quiet"]) == 0
     return run_dir

@@ -58,6 +58,8 @@ BAD_CASES = [
     ("unknown role", 'role = "goalie"', 'role = "striker"', "robots[1].role", "'striker'"),
     ("unknown colour", 'colour = "red"', 'colour = "mauve"', "ball.colour", "'mauve'"),
     ("colour used twice", 'colour = "red"', 'colour = "blue"', "goals[0].colour", "'blue'"),
+    ("robot in the wall colour", 'role = "player"', 'role = "player"\ncolour = "white"',
+     "robots[0].colour", "'white'"),
     ("start region outside the field", "x = [0.6, 1.6]", "x = [0.6, 3.6]",
      "robots[0].start.x", "[0.6, 3.6]"),
     ("control tick not a whole number of physics steps", "control_dt = 0.1", "control_dt = 0.13",

@@ -1,0 +1,192 @@
+"""Camera cost per frame, against the physics it rides on.
+
+    .venv/bin/python benchmarks/camera.py [--quick] [--out FILE]
+
+Prints JSON: microseconds per frame for the analytic camera, the image camera (render alone,
+extraction alone, both, and both with noise), and both modes in a CameraRig of the three robots'
+cameras (per camera frame), at the default resolution and at 2x and 4x it, and
+the physics measured in the same run: ``pymunk_step_us`` (one ``Space.step`` of the phase-2
+world) and ``world_tick_us`` (one ``World.step`` control tick: 5 physics steps plus the world's
+own bookkeeping). ``ratios`` divide each camera figure by both.
+
+Frames are the three robots' views of 180 phase-2 scenes: 12 trials (start poses drawn from the
+world file) of 15 ticks of random play, in trial order as a trial runner would see them. Each
+figure is the best of several repeats, so it measures the code, not the neighbours.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from neatsoccer.vision import (  # noqa: E402
+    DEFAULT_NOISE,
+    NOISE_OFF,
+    Camera,
+    CameraRig,
+    CameraSpec,
+)
+from neatsoccer.world.loading import load_world  # noqa: E402
+from neatsoccer.world.state import Action  # noqa: E402
+from neatsoccer.world.world import World  # noqa: E402
+
+RESOLUTIONS = ((64, 48), (128, 96), (256, 192))
+WORLD = "phase2_v1"
+
+
+def best_us(run: Callable[[], int], repeats: int) -> float:
+    """Best over ``repeats`` of microseconds per item; ``run`` returns how many items it did."""
+    best = float("inf")
+    for _ in range(repeats):
+        start = time.perf_counter()
+        items = run()
+        best = min(best, (time.perf_counter() - start) / items * 1e6)
+    return best
+
+
+def random_play(world: World, rng: np.random.Generator) -> dict[str, Action]:
+    return {n: Action(float(rng.uniform(-1, 1)), float(rng.uniform(-1, 1))) for n in world.robots}
+
+
+def scenes(trials: int, ticks: int) -> list:
+    """Views as a trial produces them: one world per trial, stepped with random play."""
+    spec = load_world(WORLD)
+    views = []
+    for seed in range(trials):
+        rng = np.random.default_rng(seed)
+        world = World.from_rng(spec, rng)
+        for _ in range(ticks):
+            views.append(world.view())
+            world.step(random_play(world, rng))
+    return views
+
+
+def physics(repeats: int, ticks: int) -> dict[str, float]:
+    spec = load_world(WORLD)
+
+    def world_ticks() -> int:
+        rng = np.random.default_rng(0)
+        world = World.from_rng(spec, rng)
+        actions = [random_play(world, rng) for _ in range(ticks)]
+        start = time.perf_counter()
+        for action in actions:
+            world.step(action)
+        world_ticks.elapsed = time.perf_counter() - start  # type: ignore[attr-defined]
+        return ticks
+
+    def space_steps() -> int:
+        rng = np.random.default_rng(0)
+        world = World.from_rng(spec, rng)
+        for _ in range(5):
+            world.step(random_play(world, rng))  # get things moving
+        dt = spec.physics.physics_dt
+        step = world.space.step
+        for _ in range(ticks * spec.physics.substeps):
+            step(dt)
+        return ticks * spec.physics.substeps
+
+    def timed_world() -> float:
+        best = float("inf")
+        for _ in range(repeats):
+            world_ticks()
+            best = min(best, world_ticks.elapsed / ticks * 1e6)  # type: ignore[attr-defined]
+        return best
+
+    return {"pymunk_step_us": best_us(space_steps, repeats), "world_tick_us": timed_world()}
+
+
+def camera_figures(width: int, height: int, views: list, repeats: int) -> dict[str, float]:
+    def camera(mode: str, noise=NOISE_OFF) -> dict[str, Camera]:
+        spec = CameraSpec(mode=mode, width_px=width, height_px=height, noise=noise)
+        return {name: Camera(spec, name) for name in views[0].robots}
+
+    frames = [(name, view) for view in views for name in view.robots]
+    analytic, image = camera("analytic"), camera("image")
+    analytic_noisy, image_noisy = camera("analytic", DEFAULT_NOISE), camera("image",
+                                                                            DEFAULT_NOISE)
+    images = [image[name].image(view) for name, view in frames]
+
+    def each(cameras: dict[str, Camera], call: str, rng=None) -> Callable[[], int]:
+        def run() -> int:
+            for name, view in frames:
+                method = getattr(cameras[name], call)
+                method(view) if rng is None else method(view, rng)
+            return len(frames)
+        return run
+
+    def extraction() -> int:
+        extract = image["player"].extract
+        for picture in images:
+            extract(picture)
+        return len(images)
+
+    def rig(mode: str, noise=NOISE_OFF) -> Callable[[], int]:
+        spec = CameraSpec(mode=mode, width_px=width, height_px=height, noise=noise)
+        cameras = CameraRig(spec, tuple(views[0].robots))
+        generator = None if noise is NOISE_OFF else np.random.default_rng(2)
+
+        def run() -> int:
+            for view in views:
+                cameras.observe(view, generator)
+            return len(views) * len(cameras.robots)
+        return run
+
+    rng = np.random.default_rng(1)
+    return {
+        "analytic_rig_us": best_us(rig("analytic"), repeats),
+        "analytic_rig_noisy_us": best_us(rig("analytic", DEFAULT_NOISE), repeats),
+        "image_rig_us": best_us(rig("image"), repeats),
+        "analytic_us": best_us(each(analytic, "observe"), repeats),
+        "analytic_noisy_us": best_us(each(analytic_noisy, "observe", rng), repeats),
+        "layers_us": best_us(each(analytic, "layers"), repeats),
+        "image_render_us": best_us(each(image, "image"), repeats),
+        "extraction_us": best_us(extraction, repeats),
+        "image_us": best_us(each(image, "observe"), repeats),
+        "image_noisy_us": best_us(each(image_noisy, "observe", rng), repeats),
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="fewer scenes and repeats")
+    parser.add_argument("--out", type=Path, help="also write the JSON here")
+    args = parser.parse_args(argv)
+    repeats = 3 if args.quick else 7
+    views = scenes(4 if args.quick else 12, 5 if args.quick else 15)
+    result: dict = {
+        "benchmark": "camera", "world": WORLD, "frames": 3 * len(views), "repeats": repeats,
+        "python": platform.python_version(), "numpy": np.__version__,
+        "opencv": cv2.__version__, "machine": platform.machine(),
+    }
+    result.update(physics(repeats, 100 if args.quick else 400))
+    result["resolutions"] = {}
+    for width, height in RESOLUTIONS:
+        figures = camera_figures(width, height, views, repeats)
+        figures["ratios_to_pymunk_step"] = {k.removesuffix("_us"): round(
+            v / result["pymunk_step_us"], 2) for k, v in figures.items()}
+        figures["ratios_to_world_tick"] = {k.removesuffix("_us"): round(
+            v / result["world_tick_us"], 2) for k, v in figures.items()
+            if not isinstance(v, dict)}
+        result["resolutions"][f"{width}x{height}"] = {
+            k: round(v, 1) if isinstance(v, float) else v for k, v in figures.items()}
+    result["pymunk_step_us"] = round(result["pymunk_step_us"], 2)
+    result["world_tick_us"] = round(result["world_tick_us"], 1)
+    text = json.dumps(result, indent=2)
+    print(text)
+    if args.out:
+        args.out.write_text(text + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,222 @@
+"""The robot-eye camera: the entry point other layers use.
+
+``Camera(spec, robot).observe(view, rng)`` returns the :class:`~neatsoccer.vision.blobs.Blobs`
+the robot sees this control tick. In ``image`` mode it draws a perspective image of the layers
+(nearest first, exact palette colours, no anti-aliasing), corrupts it, and extracts blobs with
+OpenCV; in ``analytic`` mode it computes the noise-free blobs straight from the layers and
+corrupts those. Both modes then drop sightings and apply perceptual decay.
+
+A Camera holds per-trial state (the afterimage), so call :meth:`Camera.reset` between trials.
+:class:`CameraRig` runs several robots' cameras of one spec together, with identical results.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from neatsoccer.vision.analytic import AnalyticBlobs
+from neatsoccer.vision.blobs import BlobExtractor, Blobs, rows_from_boxes
+from neatsoccer.vision.colours import BACKDROP, BGR_TABLE, COLOUR_NAMES, FLOOR, colour_index
+from neatsoccer.vision.decay import Afterimage
+from neatsoccer.vision.noise import corrupt_image, corrupt_rows
+from neatsoccer.vision.raycast import CameraPose, ColumnCaster, Layers
+from neatsoccer.vision.raycast import camera_pose as _camera_pose
+from neatsoccer.vision.spec import CameraSpec
+from neatsoccer.world.state import WorldView
+
+
+class Painter:
+    """Draws a camera's visible runs into a BGR uint8 image, exactly: no anti-aliasing, every
+    pixel an exact palette colour, the floor below the horizon and the backdrop above it."""
+
+    def __init__(self, width_px: int, height_px: int) -> None:
+        self.width = width_px
+        self.height = height_px
+        self.horizon = height_px // 2
+        """First floor row: the first whose centre is not above the image centre."""
+        labels = len(BGR_TABLE) + 1
+        self._above = np.zeros((labels, 3), np.uint8)
+        self._below = np.zeros((labels, 3), np.uint8)
+        self._above[1:] = self._below[1:] = BGR_TABLE
+        self._above[0] = BGR_TABLE[BACKDROP]
+        self._below[0] = BGR_TABLE[FLOOR]
+        self._cells = (height_px + 1) * width_px
+        self._columns = np.arange(width_px)
+
+    def paint(self, colour: np.ndarray, top: np.ndarray, bottom: np.ndarray) -> np.ndarray:
+        """The image of disjoint runs: in column ``c``, rows ``top[l, c]`` to ``bottom[l, c]``
+        (exclusive) have colour index ``colour[l, c]``; all arrays (L, W)."""
+        # A difference image: +label where a run starts, -label where it stops; summing down
+        # each column gives every pixel its run's label (0 where no run covers it).
+        label = (colour + 1).ravel()
+        width = self.width
+        starts = (top * width + self._columns).ravel()
+        stops = (bottom * width + self._columns).ravel()
+        steps = np.bincount(np.concatenate((starts, stops)),
+                            np.concatenate((label, -label)), self._cells)
+        labels = steps.reshape(self.height + 1, width)[:-1].cumsum(axis=0).astype(np.intp)
+        image = np.empty((self.height, width, 3), np.uint8)
+        h = self.horizon
+        np.take(self._above, labels[:h], axis=0, out=image[:h])
+        np.take(self._below, labels[h:], axis=0, out=image[h:])
+        return image
+
+
+class Camera:
+    """One robot's camera. ``spec`` says what it is; ``robot`` names the robot carrying it."""
+
+    def __init__(self, spec: CameraSpec, robot: str) -> None:
+        self.spec = spec
+        self.robot = robot
+        self.colours = spec.colours
+        self._caster = ColumnCaster(spec)
+        width, height = spec.width_px, spec.height_px
+        class_of_colour = np.full(len(COLOUR_NAMES), -1, dtype=np.int64)
+        for i, name in enumerate(spec.colours):
+            class_of_colour[colour_index(name)] = i
+        self._class_of_colour = class_of_colour
+        self._analytic = AnalyticBlobs(class_of_colour, len(spec.colours), width, height)
+        self._extractor = BlobExtractor(spec.colours, spec.colour_tolerance, spec.min_blob_px)
+        self._painter = Painter(width, height)
+        decaying = np.array([name in spec.decay_colours for name in spec.colours])
+        self._afterimage = Afterimage(spec.decay_ticks, decaying)
+        self._checked_geometry: object = None
+
+    # -- the observation ------------------------------------------------------------------
+
+    def observe(self, view: WorldView, rng: np.random.Generator | None = None) -> Blobs:
+        """The blobs this robot sees in ``view`` (one call per control tick).
+
+        ``rng`` is the trial's camera generator: the spec's noise draws from it, a fixed
+        number of draws per frame whatever the scene. ``None`` gives the noise-free blobs
+        (perceptual decay still applies).
+        """
+        layers = self.layers(view)
+        if self.spec.mode == "image":
+            top, bottom = self._analytic.visible(layers)
+            return self._from_image(self._painter.paint(layers.colour, top, bottom), view, rng)
+        self._check_colours(view)
+        return self._finish(self._analytic.boxes(layers), view, rng)
+
+    def _from_image(self, image: np.ndarray, view: WorldView,
+                    rng: np.random.Generator | None) -> Blobs:
+        if rng is not None:
+            image = corrupt_image(image, self.spec.noise, rng)
+        return self._finish(self._extractor.boxes(image), view, rng)
+
+    def _finish(self, boxes: np.ndarray, view: WorldView,
+                rng: np.random.Generator | None) -> Blobs:
+        """Pixel boxes to blob rows, then blob noise and perceptual decay."""
+        spec = self.spec
+        rows = rows_from_boxes(boxes, spec.width_px, spec.height_px, spec.min_blob_px)
+        if rng is not None:
+            rows = corrupt_rows(rows, spec.noise, rng, spec.mode, spec.width_px,
+                                spec.height_px)
+        rows = self._afterimage.apply(rows, view.tick)
+        return Blobs(self.colours, rows)
+
+    def reset(self) -> None:
+        """Forget the afterimage: call at the start of every trial."""
+        self._afterimage.reset()
+
+    # -- parts, for debugging, replay and benchmarks ---------------------------------------
+
+    def layers(self, view: WorldView) -> Layers:
+        """What each pixel column sees (see :mod:`neatsoccer.vision.raycast`)."""
+        if self.robot not in view.robots:
+            raise KeyError(f"camera on {self.robot!r}: no such robot in the view; robots: "
+                           f"{', '.join(view.robots)}")
+        return self._caster.cast(view, self.robot)
+
+    def image(self, view: WorldView, rng: np.random.Generator | None = None) -> np.ndarray:
+        """The (height_px, width_px, 3) BGR uint8 image; corrupted by the spec's pixel noise
+        and colour jitter when ``rng`` is given, clean otherwise."""
+        image = self._paint(self.layers(view))
+        if rng is not None:
+            image = corrupt_image(image, self.spec.noise, rng)
+        return image
+
+    def _paint(self, layers: Layers) -> np.ndarray:
+        top, bottom = self._analytic.visible(layers)
+        return self._painter.paint(layers.colour, top, bottom)
+
+    def extract(self, image: np.ndarray) -> Blobs:
+        """Blob extraction alone, on any BGR uint8 image (no noise, no decay)."""
+        return self._extractor.extract(image)
+
+    def analytic(self, view: WorldView) -> Blobs:
+        """The analytic noise-free blobs (no noise, no decay), whatever the spec's mode."""
+        self._check_colours(view)
+        boxes = self._analytic.boxes(self.layers(view))
+        return Blobs(self.colours, rows_from_boxes(boxes, self.spec.width_px,
+                                                   self.spec.height_px, self.spec.min_blob_px))
+
+    def pose(self, view: WorldView) -> CameraPose:
+        """Where the camera is in ``view``: metres and radians, world frame."""
+        return _camera_pose(view.robots[self.robot])
+
+    def _check_colours(self, view: WorldView) -> None:
+        """The analytic mode needs each colour class on at most one object (fact 2 of
+        :mod:`neatsoccer.vision.analytic`). World files guarantee it; hand-built views may not.
+        Colours are fixed for a world, so this checks once per world (its geometry object)."""
+        if view.geometry is self._checked_geometry:
+            return
+        owners = [view.ball.colour] + [r.colour for name, r in view.robots.items()
+                                       if name != self.robot]
+        walls = {w.colour for w in view.geometry.walls}
+        classes = [c for c in owners if c in self.colours]
+        if len(set(classes)) != len(classes) or walls & set(classes):
+            raise ValueError(f"camera on {self.robot!r}: two objects share a colour class "
+                             f"(ball and robots: {owners}; walls: {sorted(walls)}); the "
+                             "analytic camera needs one object per colour class; use "
+                             "mode = 'image'")
+        self._checked_geometry = view.geometry
+
+
+class CameraRig:
+    """The cameras of several robots with one spec, computed together each control tick.
+
+    ``rig.observe(view, rng)`` gives the same blobs as calling each robot's
+    :meth:`Camera.observe` in ``robots`` order with the same generator (noise included), in
+    about the time of one or two: a camera's arrays are small, so numpy's cost is per call, and
+    the rig makes each call once for all its cameras.
+    """
+
+    def __init__(self, spec: CameraSpec, robots: Sequence[str]) -> None:
+        if not robots or len(set(robots)) != len(robots):
+            raise ValueError(f"a camera rig needs distinct robot names, got {list(robots)}")
+        self.spec = spec
+        self.robots = tuple(robots)
+        self.colours = spec.colours
+        self.cameras = {name: Camera(spec, name) for name in self.robots}
+        first = self.cameras[self.robots[0]]
+        self._caster = first._caster
+        self._analytic = first._analytic
+        self._painter = first._painter
+
+    def observe(self, view: WorldView, rng: np.random.Generator | None = None
+                ) -> dict[str, Blobs]:
+        """Each robot's blobs in ``view``, by robot name (see :meth:`Camera.observe`)."""
+        missing = [name for name in self.robots if name not in view.robots]
+        if missing:
+            raise KeyError(f"camera rig on {missing[0]!r}: no such robot in the view; robots: "
+                           f"{', '.join(view.robots)}")
+        layers = self._caster.cast_many(view, self.robots)
+        cameras = [self.cameras[name] for name in self.robots]
+        if self.spec.mode == "image":
+            top, bottom = self._analytic.visible(layers)
+            return {camera.robot: camera._from_image(
+                self._painter.paint(layers.colour[i], top[i], bottom[i]), view, rng)
+                for i, camera in enumerate(cameras)}
+        for camera in cameras:
+            camera._check_colours(view)
+        boxes = self._analytic.boxes(layers)
+        return {camera.robot: camera._finish(boxes[i], view, rng)
+                for i, camera in enumerate(cameras)}
+
+    def reset(self) -> None:
+        """Forget every camera's afterimage: call at the start of every trial."""
+        for camera in self.cameras.values():
+            camera.reset()

@@ -1,0 +1,36 @@
+"""Fixtures for the camera tests (helpers live in vision_scenes.py)."""
+
+from __future__ import annotations
+
+import pytest
+from vision_scenes import ball, robot, view
+
+from neatsoccer.vision import NOISE_OFF, CameraSpec
+from neatsoccer.world.geometry import field_geometry
+
+
+@pytest.fixture(scope="session")
+def geometry(phase2):
+    return field_geometry(phase2)
+
+
+@pytest.fixture()
+def clean_spec():
+    return CameraSpec(noise=NOISE_OFF)
+
+
+@pytest.fixture()
+def scene(geometry):
+    """scene(ball=(x, y), player=(x, y, heading), others=[(name, colour, x, y, heading)])
+
+    The player's camera is what the tests look through. Robots not named stand behind the
+    player's back, out of its view.
+    """
+
+    def make(ball_at=(1.0, 0.0), player=(0.0, 0.0, 0.0), others=None, tick=0):
+        if others is None:
+            others = [("defender", "grey", -2.5, 2.0, 0.0), ("goalie", "yellow", -2.5, -2.0, 0.0)]
+        robots = [robot("player", "green", *player)] + [robot(*o) for o in others]
+        return view(geometry, robots, ball(*ball_at), tick)
+
+    return make
