@@ -79,3 +79,20 @@ def test_trial_stops_at_a_goal(phase1):
 def test_unknown_robot_is_an_error(phase1):
     with pytest.raises(ValueError, match="no robot 'defender' in world phase1_static_v1"):
         run_trial(phase1, 1, {"defender": Chaser()})
+
+
+def test_camera_rig_gives_the_same_trial_as_separate_cameras(phase2):
+    from neatsoccer.vision.camera import Camera, CameraRig
+    from neatsoccer.vision.spec import CameraSpec
+
+    spec = CameraSpec()  # noise on: the rig must draw from the generator in the same order
+    rig = run_trial(phase2, 3, controllers(), CameraRig(spec, ["player", "defender"]),
+                    TrialOptions(ticks=80))
+    separate = run_trial(phase2, 3, controllers(), {"player": Camera(spec, "player"),
+                                                   "defender": Camera(spec, "defender")},
+                         TrialOptions(ticks=80))
+    assert rig.blob_colours == separate.blob_colours
+    for name in ("player", "defender"):
+        assert np.array_equal(rig.blobs[name], separate.blobs[name])
+        assert rig.blobs[name][:, :, 0].any()  # something was seen
+    assert np.array_equal(rig.poses, separate.poses)
