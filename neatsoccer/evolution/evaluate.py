@@ -51,6 +51,7 @@ class EvaluationContext:
     goalie: str
     """Controller name of the scripted goalie (``goalie`` or ``goalie:<mode>``)."""
     ticks: int
+    stop_on_goal: bool = False
 
 
 @dataclass(frozen=True)
@@ -123,7 +124,8 @@ class MatchWorker:
             controllers[self.goalie_robot] = self._goalie(job.goalie_mode)
         cameras = self._rig(tuple(context.roles[r].robot for r, e in entrants.items()
                                   if e is not None and r in context.roles))
-        options = TrialOptions(ticks=context.ticks, act_every={
+        options = TrialOptions(ticks=context.ticks, stop_on_goal=context.stop_on_goal,
+                               act_every={
             context.roles[r].robot: context.roles[r].act_every for r, e in entrants.items()
             if e is not None and r in context.roles})
         trace = run_trial(context.world, job.seed, controllers, cameras, options, timings)

@@ -164,6 +164,10 @@ class ExperimentConfig:
     """Matches per genome per generation (each on its own scenario)."""
     ticks: int = 250
     """Control ticks per trial (0.1 s each: 25 s)."""
+    stop_on_goal: bool = False
+    """End a training trial at its first goal. Off by default: the study's trials lasted all
+    their 250 steps, and the composite fitness is a per-tick sum with no goal term, so a trial
+    cut short at a goal would cost the scorer the rest of its ticks."""
     goalie: str = "goalie"
     """Controller of the scripted goalie: ``goalie`` (the world file's mode) or
     ``goalie:static|track|active``. A curriculum overrides the mode."""
@@ -267,15 +271,11 @@ def _genome_keys() -> set[str]:
     """Every key neat-python 2.0.0's DefaultGenome reads (it accepts unknown ones silently)."""
     import neat
 
-    params = {"node_gene_type": neat.genes.DefaultNodeGene,
-              "connection_gene_type": neat.genes.DefaultConnectionGene}
-    config = neat.genome.DefaultGenomeConfig.__new__(neat.genome.DefaultGenomeConfig)
     keys = {"num_inputs", "num_outputs", "num_hidden", "feed_forward",
             "compatibility_disjoint_coefficient", "compatibility_weight_coefficient",
             "conn_add_prob", "conn_delete_prob", "node_add_prob", "node_delete_prob",
             "single_structural_mutation", "structural_mutation_surer", "initial_connection"}
-    del config
-    for gene in params.values():
+    for gene in (neat.genes.DefaultNodeGene, neat.genes.DefaultConnectionGene):
         keys.update(p.name for p in gene.get_config_params())
     return keys
 
@@ -320,8 +320,6 @@ def check_neat_ini(path: Path, num_inputs: int, num_outputs: int, recurrent: boo
                         "must be false for a recurrent role and true otherwise")
     try:
         load_neat_config(path)
-    except SpecError:
-        raise
     except Exception as exc:  # neat's own checks: missing keys, bad values
         raise SpecError(path, "", missing(), f"neat-python rejects it: {exc}") from None
 

@@ -149,7 +149,8 @@ class Coevolution:
             roles[role] = RoleSetup(self.robots[role], role_config.encoder, role_config.outputs,
                                     role_config.act_every, fitness.to_config())
         return EvaluationContext(self.experiment.world, self.config.camera, roles,
-                                 self.config.goalie, self.config.ticks)
+                                 self.config.goalie, self.config.ticks,
+                                 self.config.stop_on_goal)
 
     def run(self) -> RunState:
         """Evolve until the configured generations (or early stopping); checkpoint on the way
