@@ -10,15 +10,14 @@ is a SpecError naming the file, the key and the value.
 from __future__ import annotations
 
 import json
-import os
 import platform
-import tempfile
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from importlib import metadata
 from pathlib import Path
 from typing import Any
 
+from neatsoccer.atomic import atomic_write_text
 from neatsoccer.control.encoders import ENCODERS, make_encoder
 from neatsoccer.control.neat_controller import NetworkController, OutputMap
 from neatsoccer.control.network import NetworkSpec
@@ -125,15 +124,7 @@ def save_genome_file(record: GenomeRecord, path: str | Path) -> Path:
     """Write atomically (temporary file, fsync, rename): a reader never sees half a file."""
     path = Path(path)
     try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        text = json.dumps(record.to_json(), indent=1)
-        handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.",
-                                             suffix=".tmp")
-        with os.fdopen(handle, "w") as out:
-            out.write(text + "\n")
-            out.flush()
-            os.fsync(out.fileno())
-        os.replace(temporary, path)
+        atomic_write_text(path, json.dumps(record.to_json(), indent=1) + "\n")
     except OSError as exc:
         raise NeatsoccerError(f"{path}: cannot write genome file ({exc.strerror})") from None
     return path

@@ -19,6 +19,7 @@ from pathlib import Path
 from time import perf_counter
 from typing import Any
 
+from neatsoccer.atomic import atomic_write_text
 from neatsoccer.control.genome_file import GenomeRecord, genome_genes, save_genome_file
 from neatsoccer.control.network import NetworkSpec
 from neatsoccer.errors import NeatsoccerError
@@ -28,7 +29,7 @@ from neatsoccer.evolution.experiment import Experiment, load_experiment
 from neatsoccer.evolution.matches import Entrant, plan_matches
 from neatsoccer.evolution.population import RolePopulation
 from neatsoccer.evolution.stats import role_statistics
-from neatsoccer.evolution.storage import atomic_write_text, latest_checkpoint, save_checkpoint
+from neatsoccer.evolution.storage import latest_checkpoint, save_checkpoint
 from neatsoccer.fitness.registry import DEFAULT_MODULES, fitness_from_config
 
 RUN_CONFIG = "experiment.json"

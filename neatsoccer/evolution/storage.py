@@ -1,26 +1,23 @@
-"""Crash-safe files: atomic writes, and checkpoints with a JSON manifest.
+"""Checkpoints: the pickled state and a JSON manifest, each written atomically.
 
-Every file a run writes goes through :func:`atomic_write`: a temporary file in the same folder,
-flushed and fsynced, then renamed over the target, and the folder fsynced. A run killed at any
-point, even by SIGKILL in the middle of a write, leaves either the old file or the new one, never
-half of one (a stray ``.tmp`` at worst, which is ignored).
+Every file a run writes goes through :func:`neatsoccer.atomic.atomic_write`, so a run killed at
+any point leaves either the old file or the new one, never half of one.
 
 A checkpoint is two files: ``gen-NNNNN.pkl`` (the pickled state; pickle is what resuming
-neat-python objects needs) and, written after it, ``gen-NNNNN.json``, a manifest with the format,
-version, generation and the pickle's SHA-256. A checkpoint counts only once its manifest exists
-and the digest matches.
+neat-python objects needs) and, written after it, ``gen-NNNNN.json``, a manifest with the
+format, version, generation and the pickle's SHA-256. A checkpoint counts only once its
+manifest exists and the digest matches.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
-import os
 import pickle
-import tempfile
 from pathlib import Path
 from typing import Any
 
+from neatsoccer.atomic import atomic_write, atomic_write_text
 from neatsoccer.errors import NeatsoccerError
 
 CHECKPOINT_FORMAT = "neatsoccer-checkpoint"
@@ -29,31 +26,6 @@ CHECKPOINT_VERSION = 1
 
 class CheckpointError(NeatsoccerError):
     """A checkpoint is missing, corrupt, foreign or of an unsupported version."""
-
-
-def atomic_write(path: Path, data: bytes) -> None:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(handle, "wb") as out:
-            out.write(data)
-            out.flush()
-            os.fsync(out.fileno())
-        os.replace(temporary, path)
-    except BaseException:
-        if os.path.exists(temporary):
-            os.unlink(temporary)
-        raise
-    folder = os.open(path.parent, os.O_RDONLY)
-    try:
-        os.fsync(folder)
-    finally:
-        os.close(folder)
-
-
-def atomic_write_text(path: Path, text: str) -> None:
-    atomic_write(path, text.encode())
 
 
 def checkpoint_paths(folder: Path, generation: int) -> tuple[Path, Path]:
