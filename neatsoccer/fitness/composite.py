@@ -21,7 +21,12 @@ term                          condition at tick ``t``                           
 ``goal_area_small``           otherwise, area > small threshold                      2    -
 ``goal_in_sight``             target goal's blob seen (area >= goal_sight_threshold) -    6
 ``closer_to_goal``            robot-to-target-goal distance fell by > min_progress   -    3
+``goals_scored``              per goal in the target goal (not per tick)             0    0
+``goals_conceded``            minus one per goal in the robot's own goal             0    0
 ============================  ====================================================  ==== ====
+
+The two goal terms are not in Fig. 3 and are off by default: the study scored only behaviour on
+the way to a goal. Give them a weight to reward the goal itself.
 
 The *target goal* is the goal the robot attacks (``trace.attacks``): blue for the player,
 purple for the defender. Camera terms read the robot's own blobs (``trace.blobs[robot]``); a
@@ -87,8 +92,12 @@ PLAYER_WEIGHTS: dict[str, float] = {
     "ball_closer_to_goal": 6.0,
     "goal_area_large": 4.0,
     "goal_area_small": 2.0,
+    "goals_scored": 0.0,
+    "goals_conceded": 0.0,
 }
-"""Fig. 3a's multipliers, per tick."""
+"""Fig. 3a's multipliers, per tick; then two per-goal terms that Fig. 3 does not have (0 by
+default): ``goals_scored`` per goal in the goal the robot attacks, ``goals_conceded`` (a
+penalty) per goal in the one it defends."""
 
 DEFENDER_WEIGHTS: dict[str, float] = {
     "ball_middle": 2.0,
@@ -99,8 +108,10 @@ DEFENDER_WEIGHTS: dict[str, float] = {
     "ball_in_gripper": 4.0,
     "goal_in_sight": 6.0,
     "closer_to_goal": 3.0,
+    "goals_scored": 0.0,
+    "goals_conceded": 0.0,
 }
-"""Fig. 3b's multipliers, per tick."""
+"""Fig. 3b's multipliers, per tick; then the per-goal terms, as for the player."""
 
 COMMON_SETTINGS: dict[str, float] = {
     "middle_half_width": 1.0 / 3.0,
@@ -169,6 +180,8 @@ def _common_counts(trace: Trace, robot: str, params: Mapping[str, float],
         "ball_in_gripper": float(beam.sum()),
         "closer_to_ball": float(decreased(distance, min_progress).sum()),
         "ball_closer_to_goal": float(decreased(ball_goal, min_progress).sum()),
+        "goals_scored": float(trace.goals_for(robot)),
+        "goals_conceded": -float(trace.goals_against(robot)),
     }
 
 
@@ -202,6 +215,10 @@ def _check_common(params: Mapping[str, float], where: ConfigLocation) -> None:
                           "must be between 0 (flat, as Fig. 3) and 1 (scaled by proximity)")
     if params["proximity_floor"] <= 0:
         raise where.error("proximity_floor", params["proximity_floor"], "must be > 0 metres")
+    for name in ("goals_scored", "goals_conceded"):
+        if params[name] < 0:
+            raise where.error(name, params[name], "must be >= 0 (goals_conceded is subtracted, "
+                                                  "so a goal never lowers the scorer's fitness)")
 
 
 def _check_player(params: Mapping[str, float], where: ConfigLocation) -> None:

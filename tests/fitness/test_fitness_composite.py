@@ -246,10 +246,25 @@ def test_default_weights_are_fig_3():
     assert PLAYER_WEIGHTS == {"ball_middle": 2, "ball_left": 1, "ball_right": 1,
                               "ball_in_gripper": 3, "closer_to_ball": 3,
                               "ball_closer_to_goal": 6, "goal_area_large": 4,
-                              "goal_area_small": 2}
+                              "goal_area_small": 2, "goals_scored": 0, "goals_conceded": 0}
     assert DEFENDER_WEIGHTS == {"ball_middle": 2, "ball_left": 1, "ball_right": 1,
                                 "closer_to_ball": 3, "ball_closer_to_goal": 6,
-                                "ball_in_gripper": 4, "goal_in_sight": 6, "closer_to_goal": 3}
+                                "ball_in_gripper": 4, "goal_in_sight": 6, "closer_to_goal": 3,
+                                "goals_scored": 0, "goals_conceded": 0}
+
+
+def test_goal_terms_are_off_by_default_and_count_goals_when_weighted():
+    scored = TraceBuilder(ticks=T).goal("left", tick=4)     # the player attacks the left goal
+    conceded = TraceBuilder(ticks=T).goal("right", tick=4)
+    assert fired(player_terms(scored)) == set()
+    weights = {"goals_scored": 100, "goals_conceded": 40}
+    assert player_terms(scored, weights)["goals_scored"] == 100
+    assert player_terms(scored, weights)["goals_conceded"] == 0
+    assert player_terms(conceded, weights)["goals_conceded"] == -40
+    assert player_terms(conceded, weights)["goals_scored"] == 0
+    # For the defender (attacking the right goal) the same goals count the other way round.
+    assert defender_terms(conceded, weights)["goals_scored"] == 100
+    assert defender_terms(scored, weights)["goals_conceded"] == -40
 
 
 def test_overriding_one_weight_leaves_the_others():
