@@ -18,6 +18,7 @@ from typing import Protocol
 
 from neatsoccer.control.protocol import Observation
 from neatsoccer.errors import NeatsoccerError
+from neatsoccer.world.colours import ROLE_COLOURS, ROLES
 from neatsoccer.world.spec import WorldSpec
 
 CAMERA_THIRD = 1.0 / 3.0
@@ -93,10 +94,12 @@ class Paper7Encoder:
 class BlobsEncoder:
     """Three inputs per tracked colour, then the robot's touch senses.
 
-    Tracked, in order: the ball, the goal the robot attacks, the goal it defends, then every
-    other robot in world-file order. For each: ``<what>_x`` (blob centre, -1 left to +1 right;
-    0 when unseen), ``<what>_size`` (square root of the blob's area fraction, which shrinks
-    roughly as 1/distance), ``<what>_seen`` (0 or 1). Then ``breakbeam`` and ``stalled`` (0/1).
+    Tracked, in order: the ball, the goal the robot attacks, the goal it defends, then the
+    robot of each other role (player, defender, goalie order; always unseen where the world
+    has no such robot, so the layout is the same in every world). For each: ``<what>_x``
+    (blob centre, -1 left to +1 right; 0 when unseen), ``<what>_size`` (square root of the
+    blob's area fraction, which shrinks roughly as 1/distance), ``<what>_seen`` (0 or 1).
+    Then ``breakbeam`` and ``stalled`` (0 or 1).
     It uses nothing but the robot's own camera and sensors.
     """
 
@@ -116,8 +119,8 @@ class BlobsEncoder:
             raise ValueError(f"the blobs encoder needs a camera on {observation.robot!r}")
         inputs: list[float] = []
         for _, colour in self.targets:
-            blob = blobs[colour]
-            if blob.seen:
+            blob = blobs.get(colour)
+            if blob is not None and blob.seen:
                 inputs.extend((blob.x, math.sqrt(blob.area), 1.0))
             else:
                 inputs.extend((0.0, 0.0, 0.0))
@@ -137,13 +140,18 @@ def _paper7(spec: WorldSpec, robot: str) -> Paper7Encoder:
 
 
 def _blobs(spec: WorldSpec, robot: str) -> BlobsEncoder:
+    # The layout depends only on the robot's role, never on which robots a world has: a slot
+    # per other role (in ROLES order), unseen where that robot is absent. So a genome evolved
+    # in phase 2 plays phase 1 and back.
     me = spec.robot(robot)
-    targets: list[tuple[str, str]] = [("ball", spec.ball.colour),
-                                      ("goal", spec.goal(me.attacks).colour)]
     defended = "left" if me.attacks == "right" else "right"
-    if any(g.side == defended for g in spec.goals):
-        targets.append(("own_goal", spec.goal(defended).colour))
-    targets.extend((other.name, other.colour) for other in spec.robots if other.name != robot)
+    own_goal = next((g.colour for g in spec.goals if g.side == defended), None)
+    targets: list[tuple[str, str]] = [("ball", spec.ball.colour),
+                                      ("goal", spec.goal(me.attacks).colour),
+                                      ("own_goal", own_goal or "")]
+    present = {r.role: r.colour for r in spec.robots}
+    targets.extend((role, present.get(role, ROLE_COLOURS[role]))
+                   for role in ROLES if role != me.role)
     return BlobsEncoder(targets=tuple(targets))
 
 

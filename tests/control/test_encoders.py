@@ -80,6 +80,12 @@ def test_blobs_encoder_layout(phase2):
     assert "goal_seen" in names and "own_goal_seen" in names
     assert "defender_x" in names and "goalie_x" in names and "player_x" not in names
     assert names[-2:] == ("breakbeam", "stalled")
+    assert len(names) == 17
+    # The same layout in a world without a defender: its slot is there, and never seen.
+    from neatsoccer.world.loading import load_world
+
+    phase1 = load_world("phase1_static_v1")
+    assert make_encoder("blobs", phase1, "player").input_names == names
     obs = observation(player_view(phase2), "player",
                       blobs(red=FakeBlob(True, -0.5, 0.0, 0.1, 0.1, 0.04),
                             grey=FakeBlob(True, 0.25, 0.0, 0.1, 0.1, 0.09)))
