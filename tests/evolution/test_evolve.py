@@ -128,3 +128,28 @@ def test_existing_run_dir_is_refused_and_left_alone(tiny_experiment, tmp_path, c
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "a run already exists here" in err
     assert (tmp_path / "run" / "statistics.jsonl").read_bytes() == before
+
+
+def test_early_stopping_on_a_plateau(tiny_experiment, tmp_path):
+    exp = tiny_experiment(generations=5, extra="""
+[early_stop]
+enabled = true
+patience = 1
+min_improvement = 100.0
+""")
+    run_dir = tmp_path / "run"
+    assert evolve(exp, "--run-dir", run_dir) == 0
+    stats = stats_of(run_dir)
+    assert len(stats) == 2  # generation 1 did not beat generation 0 a hundredfold
+    assert stats[-1].get("stopped_early") is True
+    assert main(["resume", str(run_dir), "--quiet"]) == 0  # nothing more to do
+    assert len(stats_of(run_dir)) == 2
+
+
+def test_progress_lines_without_a_terminal(tiny_experiment, tmp_path, capsys):
+    exp = tiny_experiment()
+    assert main(["evolve", str(exp), "--run-dir", str(tmp_path / "run")]) == 0
+    err = capsys.readouterr().err.splitlines()
+    generation_lines = [line for line in err if line.startswith("gen ")]
+    assert [line.split()[1] for line in generation_lines] == ["1/2", "2/2"]
+    assert "player best" in generation_lines[0] and "defender best" in generation_lines[0]
