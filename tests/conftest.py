@@ -59,18 +59,22 @@ def grown_genomes():
 
 
 def write_tiny_experiment(folder: Path, pop_size: int = 6, generations: int = 2, ticks: int = 20,
-                          extra: str = "", phase: int = 2, backend: str = "serial") -> Path:
+                          extra: str = "", phase: int = 2, backend: str = "serial",
+                          recurrent: bool = False) -> Path:
     """A tiny copy of the default experiment: population 6, 2 generations, 20 ticks."""
     folder.mkdir(parents=True, exist_ok=True)
     for role in ("player", "defender"):
         text = (CONFIGS / f"neat_{role}.ini").read_text()
         text = re.sub(r"(?m)^pop_size\s*=.*$", f"pop_size = {pop_size}", text)
+        if recurrent:
+            text = re.sub(r"(?m)^feed_forward\s*=.*$", "feed_forward = False", text)
         (folder / f"neat_{role}.ini").write_text(text)
     defender = "" if phase == 1 else """
 [roles.defender]
 neat_config = "neat_defender.ini"
 kick = false
 act_every = 4
+recurrent = """ + str(recurrent).lower() + """
 """
     world = "phase1_active_v1" if phase == 1 else "phase2_v1"
     path = folder / "tiny.toml"
@@ -84,6 +88,7 @@ ticks = {ticks}
 
 [roles.player]
 neat_config = "neat_player.ini"
+recurrent = {str(recurrent).lower()}
 {defender}
 [backend]
 kind = "{backend}"

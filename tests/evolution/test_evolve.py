@@ -153,3 +153,14 @@ def test_progress_lines_without_a_terminal(tiny_experiment, tmp_path, capsys):
     generation_lines = [line for line in err if line.startswith("gen ")]
     assert [line.split()[1] for line in generation_lines] == ["1/2", "2/2"]
     assert "player best" in generation_lines[0] and "defender best" in generation_lines[0]
+
+
+def test_recurrent_networks_by_config(tiny_experiment, tmp_path):
+    exp = tiny_experiment(recurrent=True, generations=3)
+    assert evolve(exp, "--run-dir", tmp_path / "run") == 0
+    record = load_genome_file(tmp_path / "run" / "champions" / "player.json")
+    assert record.network.recurrent
+    # A recurrent INI with a feed-forward role (or the reverse) is refused.
+    ini = exp.parent / "neat_player.ini"
+    ini.write_text(ini.read_text().replace("feed_forward = False", "feed_forward = True"))
+    assert evolve(exp, "--run-dir", tmp_path / "other") == 2
