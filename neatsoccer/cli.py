@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import argparse
 import sys
-import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
@@ -53,15 +52,6 @@ def _cmd_check_world(args: argparse.Namespace) -> int:
     return 0
 
 
-def _cmd_demo(args: argparse.Namespace) -> int:
-    from neatsoccer.world.demo import run_demo
-
-    summary = run_demo(args.world, seed=args.seed, ticks=args.ticks)
-    for line in summary:
-        print(line)
-    return 0
-
-
 def _backend_overrides(args: argparse.Namespace) -> dict:
     options = {}
     if args.backend is not None:
@@ -74,11 +64,12 @@ def _backend_overrides(args: argparse.Namespace) -> dict:
     return options
 
 
-def _export(run, folder: str, started: float) -> None:
+def _export(run, folder: str) -> None:
     from neatsoccer.evolution.export import export_champions
 
+    evolving = sum(line["wall_time_s"] for line in run.state.stats)
     for path in export_champions(run, folder, command=" ".join(sys.argv),
-                                 wall_time_s=time.perf_counter() - started):
+                                 wall_time_s=evolving):
         print(f"exported {path}")
 
 
@@ -87,7 +78,6 @@ def _cmd_evolve(args: argparse.Namespace) -> int:
     from neatsoccer.evolution.loop import RUN_CONFIG, Coevolution
     from neatsoccer.evolution.reporting import ConsoleReporter
 
-    started = time.perf_counter()
     experiment = with_overrides(
         load_experiment(args.experiment), generations=args.generations, seed=args.seed,
         ticks=args.ticks, trials=args.trials, camera_mode=args.camera)
@@ -102,7 +92,7 @@ def _cmd_evolve(args: argparse.Namespace) -> int:
     run.run()
     print(f"run directory: {run_dir}")
     if args.export:
-        _export(run, args.export_dir, started)
+        _export(run, args.export_dir)
     return 0
 
 
@@ -110,13 +100,12 @@ def _cmd_resume(args: argparse.Namespace) -> int:
     from neatsoccer.evolution.loop import Coevolution
     from neatsoccer.evolution.reporting import ConsoleReporter
 
-    started = time.perf_counter()
     run = Coevolution.resume(args.run_dir, [ConsoleReporter(quiet=args.quiet)],
                              _backend_overrides(args), generations=args.generations)
     run.run()
     print(f"run directory: {args.run_dir}")
     if args.export:
-        _export(run, args.export_dir, started)
+        _export(run, args.export_dir)
     return 0
 
 
@@ -293,12 +282,6 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument("--seed", type=_non_negative_int, default=0)
     check.set_defaults(run=_cmd_check_world)
 
-    demo = commands.add_parser("demo", help="play one trial of scripted random play and print "
-                                            "its events")
-    demo.add_argument("world", nargs="?", default="phase2_v1", help="world id or file")
-    demo.add_argument("--seed", type=_non_negative_int, default=1)
-    demo.add_argument("--ticks", type=_positive_int, default=250)
-    demo.set_defaults(run=_cmd_demo)
 
     trial = commands.add_parser("trial", help="play one trial with named controllers and print "
                                               "its events")

@@ -33,17 +33,17 @@ def test_check_world_bad_file_is_one_line_and_exit_2(tmp_path, capsys):
 
 
 def test_bad_command_line_value_is_one_line_and_exit_2():
-    result = subprocess.run([sys.executable, "-m", "neatsoccer", "demo", "--seed", "minus"],
+    result = subprocess.run([sys.executable, "-m", "neatsoccer", "trial", "--seed", "minus"],
                             capture_output=True, text=True)
     assert result.returncode == 2
     assert result.stderr.count("\n") == 1 and "--seed" in result.stderr
 
 
-def test_demo_runs_through_module_entry_point():
-    result = subprocess.run([sys.executable, "-m", "neatsoccer", "demo", "phase2_v1", "--seed",
+def test_trial_runs_through_module_entry_point():
+    result = subprocess.run([sys.executable, "-m", "neatsoccer", "trial", "phase2_v1", "--seed",
                              "3", "--ticks", "30"], capture_output=True, text=True, check=True)
-    assert result.stdout.startswith("world phase2_v1, seed 3")
-    assert "after 30 ticks" in result.stdout
+    assert result.stdout.startswith("world phase2_v1, scenario seed 3")
+    assert " s; " in result.stdout.splitlines()[-1]
 
 
 def test_trial_prints_events_and_saves_last_frame(tmp_path, capsys):

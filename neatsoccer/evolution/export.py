@@ -12,7 +12,8 @@ from neatsoccer.control.genome_file import load_genome_file, save_genome_file
 def export_champions(run: Any, folder: str | Path, command: str = "",
                      wall_time_s: float | None = None) -> list[Path]:
     """Copy each role's latest champion to ``folder`` as ``<experiment>-seed<S>-<role>.json``,
-    adding how it was made (command, seed, generations, wall time) to its provenance."""
+    adding how it was made (command, seed, generations, and the seconds the generations took,
+    summed from the statistics) to its provenance."""
     folder = Path(folder)
     paths = []
     for role in run.config.evolved:

@@ -71,42 +71,129 @@ def camera_pose(robot: RobotState) -> CameraPose:
                       robot.y + half * math.sin(robot.heading), robot.heading)
 
 
-class _Boxes:
-    """Slab-method constants for the walls and room for the other robots, in one buffer.
+class _Walls:
+    """Slab-method constants of a field's walls, metres: walls never move, so built once a world.
 
-    ``frame`` (2, K, 2) holds each box's unit axes (its length direction, then its width
+    ``frame`` (2, K, 2) holds each wall box's unit axes (its length direction, then its width
     direction), ``offset`` (2, K) the box centre's coordinates along them, ``half`` (2, K) its
-    half length and half width: metres. Walls come first and never change; robot rows are
-    rewritten every frame.
+    half length and half width.
     """
 
-    def __init__(self, geometry: FieldGeometry, robots: int) -> None:
+    def __init__(self, geometry: FieldGeometry) -> None:
         walls = [w for w in geometry.walls if (w.x1 - w.x0) or (w.y1 - w.y0)]
-        self.n_walls = len(walls)
-        self.n_boxes = self.n_walls + robots
-        self.frame = np.zeros((2, self.n_boxes, 2))
-        self.offset = np.zeros((2, self.n_boxes))
-        self.half = np.zeros((2, self.n_boxes))
+        self.geometry = geometry
+        self.count = len(walls)
+        self.frame = np.zeros((2, self.count, 2))
+        self.offset = np.zeros((2, self.count))
+        self.half = np.zeros((2, self.count))
         self.colours = np.array([colour_index(w.colour) for w in walls], dtype=np.int64)
         for i, wall in enumerate(walls):
             dx, dy = wall.x1 - wall.x0, wall.y1 - wall.y0
             length = math.hypot(dx, dy)
-            self._set(i, (wall.x0 + wall.x1) / 2, (wall.y0 + wall.y1) / 2, dx / length,
-                      dy / length, length / 2, wall.thickness / 2)
+            cos, sin = dx / length, dy / length
+            x, y = (wall.x0 + wall.x1) / 2, (wall.y0 + wall.y1) / 2
+            self.frame[0, i] = cos, sin
+            self.frame[1, i] = -sin, cos
+            self.offset[0, i] = cos * x + sin * y
+            self.offset[1, i] = cos * y - sin * x
+            self.half[:, i] = length / 2, wall.thickness / 2
 
-    def _set(self, i: int, x: float, y: float, cos: float, sin: float, half_length: float,
-             half_width: float) -> None:
-        frame, offset, half = self.frame, self.offset, self.half
-        frame[0, i, 0], frame[0, i, 1] = cos, sin
-        frame[1, i, 0], frame[1, i, 1] = -sin, cos
-        offset[0, i] = cos * x + sin * y
-        offset[1, i] = cos * y - sin * x
-        half[0, i], half[1, i] = half_length, half_width
 
-    def set_robots(self, robots: list[RobotState]) -> None:
-        for i, r in enumerate(robots, start=self.n_walls):
-            self._set(i, r.x, r.y, math.cos(r.heading), math.sin(r.heading), r.length / 2,
-                      r.width / 2)
+class _Workspace:
+    """What :meth:`ColumnCaster.cast_many` needs for one world and one set of cameras.
+
+    Boxes are the walls, then the robots in the view's order; the slab test has a row per box
+    axis: rows 0 to B - 1 the boxes' length axes, rows B to 2B - 1 their width axes. Every
+    constant is laid out at the full (rows, N * W) size of the arrays it meets, because at a
+    camera's size numpy is several times slower on a broadcast operand than on a plain one.
+    """
+
+    def __init__(self, caster: ColumnCaster, walls: _Walls, view: WorldView,
+                 cameras: tuple[str, ...]) -> None:
+        everyone = list(view.robots.values())
+        self.walls = walls
+        self.names = tuple(view.robots)
+        self.statics = [(r.colour, r.length, r.width) for r in everyone]
+        self.ball_colour = view.ball.colour
+        n_walls, n_robots, n_cameras = walls.count, len(everyone), len(cameras)
+        boxes = n_walls + n_robots
+        width = caster.spec.width_px
+        columns = n_cameras * width
+        self.n_walls, self.n_boxes, self.n_cameras = n_walls, boxes, n_cameras
+        self.layers = FIRST_ROBOT_LAYER + n_robots
+        # (2B, 3): each row's unit axis and minus its box centre's offset along it, so one
+        # matrix product gives every camera's position along every axis, less the offset.
+        self.axes = np.zeros((2 * boxes, 3))
+        axes = self.axes.reshape(2, boxes, 3)
+        axes[:, :n_walls, :2] = walls.frame
+        axes[:, :n_walls, 2] = -walls.offset
+        self.frame = self.axes[:, :2]
+        robot_slots = []
+        for i in range(n_robots):
+            k = n_walls + i
+            # A robot's values, in the order cast_many lists them: cos, sin (length axis),
+            # -sin, cos (width axis), then minus the two offsets.
+            robot_slots += (3 * k, 3 * k + 1, 3 * (boxes + k), 3 * (boxes + k) + 1,
+                            3 * k + 2, 3 * (boxes + k) + 2)
+        self.robot_slots = np.array(robot_slots, dtype=np.intp)
+        half = np.zeros((2, boxes))
+        half[:, :n_walls] = walls.half
+        for i, robot in enumerate(everyone):
+            half[:, n_walls + i] = robot.length / 2, robot.width / 2
+        half = np.repeat(half.reshape(-1, 1), columns, axis=1)
+        self.neg_half = -half
+        self.half = half
+        names = list(self.names)
+        self.camera_robot = [names.index(name) for name in cameras]
+        # A camera never sees its own robot: +inf slab bounds on that robot's length axis
+        # put both crossings at the same infinity, so the box is missed in every column.
+        for i, r in enumerate(self.camera_robot):
+            cells = slice(i * width, (i + 1) * width)
+            self.neg_half[n_walls + r, cells] = np.inf
+            self.half[n_walls + r, cells] = np.inf
+        self.limit = np.tile(caster.depth_limit_above, (boxes, n_cameras))
+        self.wall_colours = walls.colours
+        colour = np.zeros((n_cameras, self.layers, width), dtype=np.int64)
+        colour[:, BALL_LAYER] = colour_index(view.ball.colour)
+        for i, robot in enumerate(everyone):
+            colour[:, FIRST_ROBOT_LAYER + i] = colour_index(robot.colour)
+        self.colour = colour
+        self.scales: np.ndarray | None = None
+        self.scales_radius: float | None = None
+        self.trig = np.empty((2, n_cameras))
+        self.rays = np.empty((2, n_cameras, width))
+        self.positions = np.ones((3, n_cameras, width))
+        """Each camera's x, y (and a 1 for the offsets) repeated across its columns."""
+        self.along = np.empty((2 * boxes, columns))
+        self.inverse = np.empty((2 * boxes, columns))
+        self.low = np.empty((2 * boxes, columns))
+        self.hit = np.empty((boxes, columns), dtype=bool)
+        self.ball = np.empty((5, n_cameras, width))
+        self.ball_seen = np.empty((2, n_cameras, width), dtype=bool)
+
+    def fits(self, view: WorldView) -> bool:
+        """Whether this workspace was built for ``view``'s world: its geometry, robots (names,
+        colours, sizes) and ball colour."""
+        geometry = self.walls.geometry
+        if view.geometry is not geometry and view.geometry != geometry:
+            return False
+        if tuple(view.robots) != self.names or view.ball.colour != self.ball_colour:
+            return False
+        return [(r.colour, r.length, r.width) for r in view.robots.values()] == self.statics
+
+    def spans_scales(self, caster: ColumnCaster, ball_radius: float) -> np.ndarray:
+        """(2, N, L, W) pixels times metres: the focal length times each layer's top edge
+        height below the camera (0) and times the camera's height (1)."""
+        if self.scales is None or ball_radius != self.scales_radius:
+            spec = caster.spec
+            heights = np.full(self.layers, spec.robot_height_m)
+            heights[WALL_LAYER] = spec.wall_height_m
+            heights[BALL_LAYER] = 2 * ball_radius
+            scales = np.empty((2, self.n_cameras, self.layers, spec.width_px))
+            scales[0] = (caster.focal_px * (spec.mount_height_m - heights))[:, None]
+            scales[1] = caster.focal_px * spec.mount_height_m
+            self.scales, self.scales_radius = scales, ball_radius
+        return self.scales
 
 
 class ColumnCaster:
@@ -123,22 +210,30 @@ class ColumnCaster:
         """(W,) tangent of each column's angle to the right of the optical axis."""
         self._norm_sq = 1.0 + u * u
         self._inv_norm_sq = 1.0 / self._norm_sq
-        self._ray_basis = np.stack((np.ones(width), u))
-        """(2, W): ray c's direction is (forward, right) @ (1, u[c])."""
-        self._columns = np.arange(width)
+        self._u_signed = np.stack((u, -u))[:, None, :]
+        """(2, 1, W): u and -u, which turn (sin, cos) of a heading into the rays' offsets."""
         self.depth_limit = spec.range_m / np.sqrt(self._norm_sq)
         """(W,) optical depth at which each column's ray reaches ``range_m``."""
-        self._geometry: FieldGeometry | None = None
-        self._boxes: _Boxes | None = None
-        self._scale_cache: dict[tuple[int, float], np.ndarray] = {}
+        self.depth_limit_above = np.nextafter(self.depth_limit, np.inf)
+        """(W,) the least depth beyond the limit: ``depth <= limit`` is
+        ``depth < depth_limit_above``."""
+        # Outward unit normals (ahead, right components) of the outermost columns' rays.
+        self._left_normal = (u[0] / math.hypot(1.0, u[0]), -1.0 / math.hypot(1.0, u[0]))
+        self._right_normal = (-u[-1] / math.hypot(1.0, u[-1]), 1.0 / math.hypot(1.0, u[-1]))
+        self._walls: _Walls | None = None
+        self._workspaces: dict[tuple[str, ...], _Workspace] = {}
 
-    def _boxes_for(self, geometry: FieldGeometry, robots: int) -> _Boxes:
-        boxes = self._boxes
-        if boxes is None or boxes.n_boxes - boxes.n_walls != robots or (
-                geometry is not self._geometry and geometry != self._geometry):
-            boxes = self._boxes = _Boxes(geometry, robots)
-        self._geometry = geometry
-        return boxes
+    def _workspace(self, view: WorldView, cameras: tuple[str, ...]) -> _Workspace:
+        work = self._workspaces.get(cameras)
+        if work is not None and work.fits(view):
+            return work
+        walls = self._walls
+        if walls is None or (view.geometry is not walls.geometry
+                             and view.geometry != walls.geometry):
+            walls = self._walls = _Walls(view.geometry)
+            self._workspaces.clear()
+        work = self._workspaces[cameras] = _Workspace(self, walls, view, cameras)
+        return work
 
     def cast(self, view: WorldView, robot: str) -> Layers:
         """The layers seen by ``robot``'s camera in ``view``: arrays (L, W)."""
@@ -149,106 +244,139 @@ class ColumnCaster:
         """The layers seen by several robots' cameras at once: arrays (N, L, W), camera ``i``
         on ``robots[i]``. One pass over all cameras costs little more than one, because at a
         camera's size numpy's cost is per call, not per element."""
-        everyone = list(view.robots.values())
-        boxes = self._boxes_for(view.geometry, len(everyone))
-        boxes.set_robots(everyone)
-        n_walls, n_boxes = boxes.n_walls, boxes.n_boxes
-        poses = [camera_pose(view.robots[name]) for name in robots]
-        cameras = len(poses)
-        ox = np.array([p.x for p in poses])
-        oy = np.array([p.y for p in poses])
-        heading = np.array([p.heading for p in poses])
-        ch, sh = np.cos(heading)[:, None], np.sin(heading)[:, None]
+        work = self._workspace(view, tuple(robots))
+        everyone = view.robots
+        values = []
+        for r in everyone.values():
+            cos, sin, x, y = math.cos(r.heading), math.sin(r.heading), r.x, r.y
+            values += (cos, sin, -sin, cos, -(cos * x + sin * y), -(cos * y - sin * x))
+        work.axes.ravel()[work.robot_slots] = values
+        xs, ys, headings = [], [], []
+        for name in robots:
+            r = everyone[name]
+            half = r.length / 2
+            xs.append(r.x + half * math.cos(r.heading))
+            ys.append(r.y + half * math.sin(r.heading))
+            headings.append(r.heading)
+        n_walls, boxes, cameras = work.n_walls, work.n_boxes, work.n_cameras
         spec = self.spec
         width = spec.width_px
-        u = self.u
-        limit = self.depth_limit
-        layers = FIRST_ROBOT_LAYER + len(everyone)
+        columns = cameras * width
 
         # Slab method in each box's frame. Ray c of a camera leaves along forward + u[c] *
-        # right; one matrix product turns every camera's rays into every box's frame. Rows:
-        # each box's length axis, then each box's width axis.
-        frame = boxes.frame.reshape(2 * n_boxes, 2)
-        local = (frame @ np.stack((ox, oy)) - boxes.offset.reshape(-1, 1))[:, :, None]
-        half = boxes.half.reshape(-1, 1, 1)
-        rays = np.stack((ch + u * sh, sh - u * ch)).reshape(2, cameras * width)
+        # right, i.e. (cos + u sin, sin - u cos) in the world; matrix products turn every
+        # camera's rays and position into every box's frame.
+        trig = work.trig
+        heading = np.array(headings)
+        np.cos(heading, out=trig[0])
+        np.sin(heading, out=trig[1])
+        rays = work.rays
+        np.multiply(self._u_signed, trig[::-1, :, None], out=rays)
+        rays += trig[:, :, None]
+        positions = work.positions
+        positions[:2] = np.array((xs, ys))[:, :, None]
+        along = np.matmul(work.axes, positions.reshape(3, columns), out=work.along)
+        # Where each ray crosses each slab's two faces: (+-half - position) / direction.
         with np.errstate(divide="ignore", invalid="ignore"):
-            inverse = (1.0 / (frame @ rays)).reshape(2 * n_boxes, cameras, width)
-            low = (-half - local) * inverse
-            high = (half - local) * inverse
-        first = np.minimum(low, high)
-        last = np.maximum(low, high)
-        enter = np.maximum(first[:n_boxes], first[n_boxes:])
-        leave = np.minimum(last[:n_boxes], last[n_boxes:])
+            inverse = np.matmul(work.frame, rays.reshape(2, columns), out=work.inverse)
+            np.divide(1.0, inverse, out=inverse)
+            low = np.subtract(work.neg_half, along, out=work.low)
+            high = np.subtract(work.half, along, out=along)
+            low *= inverse
+            high *= inverse
+        first = np.minimum(low, high, out=inverse)
+        last = np.maximum(low, high, out=high)
+        enter = np.maximum(first[:boxes], first[boxes:], out=low[:boxes])
+        leave = np.minimum(last[:boxes], last[boxes:], out=low[boxes:])
         np.maximum(enter, NEAR_M, out=enter)
-        near = np.where((leave > enter) & (enter <= limit), enter, np.inf)
-        names = list(view.robots)
-        for i, name in enumerate(robots):
-            near[n_walls + names.index(name), i] = np.inf  # a camera never sees its own robot
+        looks_down = spec.robot_height_m <= spec.mount_height_m
+        if looks_down:
+            leave = leave.copy()  # its robot rows give the robots' far top edges below
+        # A hit: entered before leaving, and within range (enter <= limit).
+        hit = np.less(enter, np.minimum(leave, work.limit, out=low[boxes:]), out=work.hit)
+        near = np.where(hit, enter, np.inf).reshape(boxes, cameras, width)
 
         # Depths of each layer's top edge (0) and nearest face (1), projected together.
-        edges = np.empty((2, cameras, layers, width))
+        edges = np.empty((2, cameras, work.layers, width))
         depth = edges[1]
-        colour = np.empty(depth.shape, dtype=np.int64)
         walls = near[:n_walls]
-        depth[:, WALL_LAYER] = walls.min(axis=0)
-        colour[:, WALL_LAYER] = boxes.colours[walls.argmin(axis=0)]
+        walls.min(axis=0, out=depth[:, WALL_LAYER])
+        colour = work.colour.copy()
+        colour[:, WALL_LAYER] = work.wall_colours[walls.argmin(axis=0)]
         depth[:, FIRST_ROBOT_LAYER:] = near[n_walls:].transpose(1, 0, 2)
-        for i, other in enumerate(everyone):
-            colour[:, FIRST_ROBOT_LAYER + i] = colour_index(other.colour)
-
-        # The ball: an upright cylinder; solve |camera + t * ray - centre| = radius.
         ball = view.ball
-        qx, qy = ball.x - ox[:, None], ball.y - oy[:, None]
-        b = (qx * ch + qy * sh) + u * (qx * sh - qy * ch)
-        disc = b * b - self._norm_sq * (qx * qx + qy * qy - ball.radius * ball.radius)
-        root = np.sqrt(np.maximum(disc, 0.0))
-        ball_near = np.maximum((b - root) * self._inv_norm_sq, NEAR_M)
-        # The camera is never inside the ball, so the ball is ahead on a ray where b > 0.
-        ball_seen = (disc > 0) & (b > 0) & (ball_near <= limit)
-        depth[:, BALL_LAYER] = np.where(ball_seen, ball_near, np.inf)
-        colour[:, BALL_LAYER] = colour_index(ball.colour)
+        ball_top = self._ball(work, ball, xs, ys, trig, depth[:, BALL_LAYER])
 
         # The top edge: the nearest face's top, or the farthest's where the camera looks
         # down on the layer's top (the ball, under the default mounting).
-        top_depth = edges[0]
-        top_depth[:] = depth
-        mount = spec.mount_height_m
-        if 2 * ball.radius <= mount:
-            top_depth[:, BALL_LAYER] = np.where(ball_seen, (b + root) * self._inv_norm_sq,
-                                                np.inf)
-        if spec.robot_height_m <= mount:
-            top_depth[:, FIRST_ROBOT_LAYER:] = np.where(
-                np.isfinite(depth[:, FIRST_ROBOT_LAYER:]), leave[n_walls:].transpose(1, 0, 2),
-                np.inf)
-        return self._spans(edges, ball.radius, colour)
+        edges[0] = depth
+        if ball_top is not None:
+            top, seen = ball_top
+            np.copyto(edges[0, :, BALL_LAYER], top, where=seen)
+        if looks_down:
+            edges[0, :, FIRST_ROBOT_LAYER:] = np.where(
+                np.isfinite(depth[:, FIRST_ROBOT_LAYER:]),
+                leave[n_walls:].reshape(-1, cameras, width).transpose(1, 0, 2), np.inf)
 
-    def _scales(self, layers: int, ball_radius: float) -> np.ndarray:
-        """(2, L, 1) pixels times metres: the focal length times each layer's top edge height
-        below the camera (row 0) and times the camera's height (row 1)."""
-        key = (layers, ball_radius)
-        scales = self._scale_cache.get(key)
-        if scales is None:
-            spec = self.spec
-            heights = np.full(layers, spec.robot_height_m)
-            heights[WALL_LAYER] = spec.wall_height_m
-            heights[BALL_LAYER] = 2 * ball_radius
-            scales = np.empty((2, layers, 1))
-            scales[0, :, 0] = self.focal_px * (spec.mount_height_m - heights)
-            scales[1] = self.focal_px * spec.mount_height_m
-            self._scale_cache[key] = scales
-        return scales
-
-    def _spans(self, edges: np.ndarray, ball_radius: float, colour: np.ndarray) -> Layers:
-        """Rows covered: those whose centre lies between the projected top and bottom.
-
-        ``edges`` (2, N, L, W) holds the depth of each layer's top edge and of its nearest face,
-        metres; the bottom is where the nearest face meets the floor. A layer at infinite
-        depth projects to an empty run on the horizon.
-        """
-        height = self.spec.height_px
-        scales = self._scales(colour.shape[-2], ball_radius)[:, None]
-        rows = np.ceil((self.centre_row - 0.5) + scales / edges)
-        np.minimum(np.maximum(rows, 0, out=rows), height, out=rows)
+        # Rows covered: those whose centre lies between the projected top and bottom; the
+        # bottom is where the nearest face meets the floor. A layer at infinite depth
+        # projects to an empty run on the horizon.
+        rows = np.divide(work.spans_scales(self, ball.radius), edges)
+        rows += self.centre_row - 0.5
+        np.ceil(rows, out=rows)
+        np.maximum(rows, 0, out=rows)
+        np.minimum(rows, spec.height_px, out=rows)
         rows = rows.astype(np.int64)
-        return Layers(edges[1], rows[0], rows[1], colour)
+        return Layers(depth, rows[0], rows[1], colour)
+
+    def _ball(self, work: _Workspace, ball, xs: list[float], ys: list[float],
+              trig: np.ndarray, depth: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+        """Writes the ball layer's depth (N, W) into ``depth``: an upright cylinder, solving
+        ``|camera + t * ray - centre| = radius``. Returns the far top edge's depths and where
+        they apply, when the camera looks down on the ball's top, else None."""
+        radius = ball.radius
+        terms = []
+        outside = True
+        for x, y, ch, sh in zip(xs, ys, *trig.tolist(), strict=True):
+            qx, qy = ball.x - x, ball.y - y
+            ahead, right = qx * ch + qy * sh, qx * sh - qy * ch
+            terms += (ahead, right, qx * qx + qy * qy - radius * radius)
+            if outside:
+                outside = self._out_of_view(ahead, right, radius)
+        if outside:
+            # Every column's ray misses the ball by far more than rounding: none sees it.
+            depth.fill(np.inf)
+            return None
+        cameras = len(xs)
+        terms = np.array(terms).reshape(cameras, 3).T[:, :, None]
+        b, disc, root, near, scratch = work.ball
+        np.multiply(self.u, terms[1], out=b)
+        b += terms[0]
+        np.multiply(b, b, out=disc)
+        disc -= np.multiply(self._norm_sq, terms[2], out=scratch)
+        np.maximum(disc, 0.0, out=root)
+        np.sqrt(root, out=root)
+        np.subtract(b, root, out=near)
+        near *= self._inv_norm_sq
+        np.maximum(near, NEAR_M, out=near)
+        # The camera is never inside the ball, so the ball is ahead on a ray where b > 0.
+        seen, test = work.ball_seen
+        np.greater(disc, 0, out=seen)
+        seen &= np.greater(b, 0, out=test)
+        seen &= np.less(near, self.depth_limit_above, out=test)
+        depth.fill(np.inf)
+        np.copyto(depth, near, where=seen)
+        if 2 * radius > self.spec.mount_height_m:
+            return None
+        np.add(b, root, out=scratch)
+        scratch *= self._inv_norm_sq
+        return scratch, seen
+
+    def _out_of_view(self, ahead: float, right: float, radius: float) -> bool:
+        """Whether a disc ``ahead`` metres in front of the camera and ``right`` metres to its
+        right lies wholly behind it, beyond its range, or outside its outermost columns'
+        rays, each by a margin (a micrometre) far above the rounding of the exact test."""
+        reach = radius + 1e-6
+        return (ahead < -reach or ahead > self.spec.range_m + reach
+                or self._left_normal[0] * ahead + self._left_normal[1] * right > reach
+                or self._right_normal[0] * ahead + self._right_normal[1] * right > reach)
