@@ -4,7 +4,9 @@
 
 Prints JSON: microseconds per frame for the analytic camera, the image camera (render alone,
 extraction alone, both, and both with noise), and both modes in a CameraRig of the three robots'
-cameras (per camera frame), at the default resolution and at 2x and 4x it, and
+cameras (per camera frame), at the default resolution and at 2x and 4x it; ``rig_call_us``, the
+reference workload's rig (the player's and the defender's cameras, default resolution) per
+``CameraRig.observe`` call, noise-free and with the default noise, in both modes; and
 the physics measured in the same run: ``pymunk_step_us`` (one ``Space.step`` of the phase-2
 world) and ``world_tick_us`` (one ``World.step`` control tick: 5 physics steps plus the world's
 own bookkeeping). ``ratios`` divide each camera figure by both.
@@ -156,6 +158,25 @@ def camera_figures(width: int, height: int, views: list, repeats: int) -> dict[s
     }
 
 
+def rig_calls(views: list, repeats: int) -> dict[str, float]:
+    """Microseconds per ``CameraRig.observe`` call of the evolution loop's rig: the player's
+    and the defender's cameras at the default resolution."""
+    robots = ("player", "defender")
+    figures = {}
+    for mode in ("analytic", "image"):
+        for label, noise in (("", NOISE_OFF), ("_noisy", DEFAULT_NOISE)):
+            rig = CameraRig(CameraSpec(mode=mode, noise=noise), robots)
+            generator = None if noise is NOISE_OFF else np.random.default_rng(2)
+
+            def run(rig=rig, generator=generator) -> int:
+                for view in views:
+                    rig.observe(view, generator)
+                return len(views)
+
+            figures[f"{mode}{label}_us"] = round(best_us(run, repeats), 1)
+    return figures
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer scenes and repeats")
@@ -169,6 +190,10 @@ def main(argv: list[str] | None = None) -> int:
         "opencv": cv2.__version__, "machine": platform.machine(),
     }
     result.update(physics(repeats, 100 if args.quick else 400))
+    result["rig_call_us"] = rig_calls(views, repeats)
+    result["rig_call_ratios_to_world_tick"] = {
+        k.removesuffix("_us"): round(v / result["world_tick_us"], 2)
+        for k, v in result["rig_call_us"].items()}
     result["resolutions"] = {}
     for width, height in RESOLUTIONS:
         figures = camera_figures(width, height, views, repeats)

@@ -62,6 +62,16 @@ class Blobs(Mapping[str, Blob]):
         self._rows = rows
 
     @classmethod
+    def _trusted(cls, colours: tuple[str, ...], index: dict[str, int], rows: np.ndarray
+                 ) -> Blobs:
+        """A camera's own fast constructor: ``rows`` is already a (C, 6) float64 array that
+        nothing else writes to, and ``index`` maps ``colours`` to rows."""
+        blobs = cls.__new__(cls)
+        rows.flags.writeable = False
+        blobs._colours, blobs._index, blobs._rows = colours, index, rows
+        return blobs
+
+    @classmethod
     def unseen(cls, colours: tuple[str, ...]) -> Blobs:
         """Nothing seen in any colour."""
         return cls(colours, np.zeros((len(colours), len(BLOB_FIELDS))))
@@ -117,15 +127,19 @@ def rows_from_boxes(boxes: np.ndarray, width_px: int, height_px: int,
                     min_blob_px: int) -> np.ndarray:
     """Blob rows from pixel boxes.
 
-    ``boxes`` is (C, 5) integers per colour: left column, top row, width and height of the
+    ``boxes`` is (..., C, 5) integers per colour: left column, top row, width and height of the
     bounding box in pixels, and the pixel count. A colour whose count is below ``min_blob_px``
     becomes unseen. Both camera modes end here, so equal boxes give bit-identical rows.
     """
-    rows = np.zeros((len(boxes), 6))
+    boxes = np.asarray(boxes)
+    rows = np.zeros((*boxes.shape[:-1], 6))
+    flat = rows.reshape(-1, 6)
     pixels = width_px * height_px
-    for i, (left, top, w, h, count) in enumerate(np.asarray(boxes).tolist()):
+    # Python's int / int is the correctly rounded quotient; a few seen colours a frame make
+    # this cheaper than array arithmetic.
+    for i, (left, top, w, h, count) in enumerate(boxes.reshape(-1, 5).tolist()):
         if count >= min_blob_px:
-            rows[i] = (1.0, (2 * left + w) / width_px - 1.0, (2 * top + h) / height_px - 1.0,
+            flat[i] = (1.0, (2 * left + w) / width_px - 1.0, (2 * top + h) / height_px - 1.0,
                        w / width_px, h / height_px, count / pixels)
     return rows
 

@@ -20,8 +20,8 @@ from neatsoccer.vision.analytic import AnalyticBlobs
 from neatsoccer.vision.blobs import BlobExtractor, Blobs, rows_from_boxes
 from neatsoccer.vision.colours import BACKDROP, BGR_TABLE, COLOUR_NAMES, FLOOR, colour_index
 from neatsoccer.vision.decay import Afterimage
-from neatsoccer.vision.noise import corrupt_image, corrupt_rows
-from neatsoccer.vision.raycast import CameraPose, ColumnCaster, Layers
+from neatsoccer.vision.noise import corrupt_image, corrupt_rows, noisy_rows_from_boxes
+from neatsoccer.vision.raycast import WALL_LAYER, CameraPose, Cast, ColumnCaster, Layers
 from neatsoccer.vision.raycast import camera_pose as _camera_pose
 from neatsoccer.vision.spec import CameraSpec
 from neatsoccer.world.state import WorldView
@@ -71,6 +71,8 @@ class Camera:
         self.spec = spec
         self.robot = robot
         self.colours = spec.colours
+        self._index = {name: i for i, name in enumerate(spec.colours)}
+        self._robots = (robot,)
         self._caster = ColumnCaster(spec)
         width, height = spec.width_px, spec.height_px
         class_of_colour = np.full(len(COLOUR_NAMES), -1, dtype=np.int64)
@@ -93,12 +95,13 @@ class Camera:
         number of draws per frame whatever the scene. ``None`` gives the noise-free blobs
         (perceptual decay still applies).
         """
-        layers = self.layers(view)
-        if self.spec.mode == "image":
-            top, bottom = self._analytic.visible(layers)
-            return self._from_image(self._painter.paint(layers.colour, top, bottom), view, rng)
-        self._check_colours(view)
-        return self._finish(self._analytic.boxes(layers), view, rng)
+        self._check_robot(view)
+        return _observe((self,), self._robots, view, rng)[0]
+
+    def _check_robot(self, view: WorldView) -> None:
+        if self.robot not in view.robots:
+            raise KeyError(f"camera on {self.robot!r}: no such robot in the view; robots: "
+                           f"{', '.join(view.robots)}")
 
     def _from_image(self, image: np.ndarray, view: WorldView,
                     rng: np.random.Generator | None) -> Blobs:
@@ -114,8 +117,11 @@ class Camera:
         if rng is not None:
             rows = corrupt_rows(rows, spec.noise, rng, spec.mode, spec.width_px,
                                 spec.height_px)
-        rows = self._afterimage.apply(rows, view.tick)
-        return Blobs(self.colours, rows)
+        return self._remember(rows, view.tick)
+
+    def _remember(self, rows: np.ndarray, tick: int) -> Blobs:
+        """Blobs of this frame's rows (C, 6), after perceptual decay."""
+        return Blobs._trusted(self.colours, self._index, self._afterimage.apply(rows, tick))
 
     def reset(self) -> None:
         """Forget the afterimage: call at the start of every trial."""
@@ -125,22 +131,27 @@ class Camera:
 
     def layers(self, view: WorldView) -> Layers:
         """What each pixel column sees (see :mod:`neatsoccer.vision.raycast`)."""
-        if self.robot not in view.robots:
-            raise KeyError(f"camera on {self.robot!r}: no such robot in the view; robots: "
-                           f"{', '.join(view.robots)}")
+        self._check_robot(view)
         return self._caster.cast(view, self.robot)
 
     def image(self, view: WorldView, rng: np.random.Generator | None = None) -> np.ndarray:
         """The (height_px, width_px, 3) BGR uint8 image; corrupted by the spec's pixel noise
         and colour jitter when ``rng`` is given, clean otherwise."""
-        image = self._paint(self.layers(view))
+        self._check_robot(view)
+        robots = (self.robot,)
+        cast = self._caster.cast_layer_major(view, robots)
+        image = self._paint(cast, self._analytic.bottom_of(cast, cast.layer_colours), 0)
         if rng is not None:
             image = corrupt_image(image, self.spec.noise, rng)
         return image
 
-    def _paint(self, layers: Layers) -> np.ndarray:
-        top, bottom = self._analytic.visible(layers)
-        return self._painter.paint(layers.colour, top, bottom)
+    def _paint(self, cast: Cast, bottom: np.ndarray, camera: int) -> np.ndarray:
+        """The clean image of camera ``camera`` of layer-major layers, whose visible runs end
+        at ``bottom`` (L, N, W)."""
+        colour = np.repeat(cast.layer_colours[:, None], self.spec.width_px, axis=1)
+        colour[WALL_LAYER] = cast.wall_colour[camera]
+        return self._painter.paint(colour, cast.start[:, camera].astype(np.intp),
+                                   bottom[:, camera].astype(np.intp))
 
     def extract(self, image: np.ndarray) -> Blobs:
         """Blob extraction alone, on any BGR uint8 image (no noise, no decay)."""
@@ -191,10 +202,7 @@ class CameraRig:
         self.robots = tuple(robots)
         self.colours = spec.colours
         self.cameras = {name: Camera(spec, name) for name in self.robots}
-        first = self.cameras[self.robots[0]]
-        self._caster = first._caster
-        self._analytic = first._analytic
-        self._painter = first._painter
+        self._cameras = tuple(self.cameras.values())
 
     def observe(self, view: WorldView, rng: np.random.Generator | None = None
                 ) -> dict[str, Blobs]:
@@ -203,20 +211,38 @@ class CameraRig:
         if missing:
             raise KeyError(f"camera rig on {missing[0]!r}: no such robot in the view; robots: "
                            f"{', '.join(view.robots)}")
-        layers = self._caster.cast_many(view, self.robots)
-        cameras = [self.cameras[name] for name in self.robots]
-        if self.spec.mode == "image":
-            top, bottom = self._analytic.visible(layers)
-            return {camera.robot: camera._from_image(
-                self._painter.paint(layers.colour[i], top[i], bottom[i]), view, rng)
-                for i, camera in enumerate(cameras)}
-        for camera in cameras:
-            camera._check_colours(view)
-        boxes = self._analytic.boxes(layers)
-        return {camera.robot: camera._finish(boxes[i], view, rng)
-                for i, camera in enumerate(cameras)}
+        return dict(zip(self.robots, _observe(self._cameras, self.robots, view, rng),
+                        strict=True))
 
     def reset(self) -> None:
         """Forget every camera's afterimage: call at the start of every trial."""
         for camera in self.cameras.values():
             camera.reset()
+
+
+_NO_CLASSES = np.zeros(0, dtype=np.intp)
+
+
+def _observe(cameras: Sequence[Camera], robots: tuple[str, ...], view: WorldView,
+             rng: np.random.Generator | None) -> list[Blobs]:
+    """Each camera's blobs in ``view``, computed together (the cameras share a spec; the
+    first one's caster and blob finder serve them all; ``robots`` names their robots). Draws
+    from ``rng`` as the cameras' own calls would, one camera after another."""
+    lead = cameras[0]
+    spec = lead.spec
+    caster = lead._caster
+    cast = caster.cast_layer_major(view, robots)
+    layer_colours = cast.layer_colours
+    if spec.mode == "image":
+        bottom = lead._analytic.bottom_of(cast, layer_colours)
+        return [camera._from_image(lead._paint(cast, bottom, i), view, rng)
+                for i, camera in enumerate(cameras)]
+    for camera in cameras:
+        camera._check_colours(view)
+    found, classes = lead._analytic.found_of(cast, layer_colours)
+    if found is None:  # nothing seen: rows of zeros, but the noise's draws all the same
+        found, classes = np.zeros((len(cameras), 0, 5), dtype=np.int64), _NO_CLASSES
+    rows = noisy_rows_from_boxes(found, classes, len(spec.colours), spec.noise, rng,
+                                 spec.width_px, spec.height_px, spec.min_blob_px)
+    tick = view.tick
+    return [camera._remember(rows[i], tick) for i, camera in enumerate(cameras)]

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from neatsoccer.vision.blobs import AREA, HEIGHT, SEEN, WIDTH, X, Y
+from neatsoccer.vision.blobs import SEEN
 from neatsoccer.vision.spec import CameraMode, NoiseSpec
 
 
@@ -28,10 +28,14 @@ def corrupt_image(image: np.ndarray, noise: NoiseSpec, rng: np.random.Generator)
         return image
     noisy = image.astype(np.float32)
     if noise.colour_jitter > 0:
-        noisy += rng.uniform(-noise.colour_jitter, noise.colour_jitter, 3).astype(np.float32)
+        shift = rng.uniform(-noise.colour_jitter, noise.colour_jitter, 3).astype(np.float32)
+        # Channel by channel: numpy is slow to broadcast a 3-vector over an image.
+        for channel, value in enumerate(shift):
+            plane = noisy[..., channel]
+            np.add(plane, value, out=plane)
     if noise.pixel_sigma > 0:
-        noisy += rng.standard_normal(image.shape, dtype=np.float32) * np.float32(
-            noise.pixel_sigma)
+        grain = rng.standard_normal(image.shape, dtype=np.float32)
+        noisy += np.multiply(grain, np.float32(noise.pixel_sigma), out=grain)
     np.rint(noisy, out=noisy)
     np.clip(noisy, 0, 255, out=noisy)
     return noisy.astype(np.uint8)
@@ -43,42 +47,96 @@ def corrupt_rows(rows: np.ndarray, noise: NoiseSpec, rng: np.random.Generator,
 
     Draws: in analytic mode with ``blob_jitter_px > 0``, 4 normals per colour (left, right,
     top and bottom edge, in pixels); then, if ``drop_probability > 0``, one uniform per colour.
+    Rows (N, C, 6) of N cameras make those draws camera after camera, as N calls would.
     """
-    jitter = mode == "analytic" and noise.blob_jitter_px > 0
-    if not jitter and noise.drop_probability <= 0:
+    jitter = noise.blob_jitter_px if mode == "analytic" and noise.blob_jitter_px > 0 else 0.0
+    drop = noise.drop_probability
+    if not jitter and drop <= 0:
         return rows
-    colours = rows.shape[0]
-    edges = rng.standard_normal((colours, 4)).tolist() if jitter else None
-    dropped = (rng.random(colours) < noise.drop_probability).tolist() \
-        if noise.drop_probability > 0 else [False] * colours
     out = rows.copy()
-    for i, row in enumerate(rows.tolist()):
-        if row[SEEN] <= 0:
-            continue
-        if dropped[i]:
-            out[i] = 0.0
-        elif edges is not None:
-            out[i] = _jittered(row, [e * noise.blob_jitter_px for e in edges[i]], width_px,
-                               height_px)
+    frames = out.reshape(-1, *rows.shape[-2:])
+    colours = frames.shape[1]
+    for frame in frames:
+        edges = rng.standard_normal((colours, 4)).tolist() if jitter else None
+        dropped = (rng.random(colours) < drop).tolist() if drop > 0 else None
+        seen = frame[:, SEEN].tolist()
+        for i in range(colours):
+            if seen[i] <= 0:
+                continue
+            if dropped is not None and dropped[i]:
+                frame[i] = 0.0
+            elif edges is not None:
+                left, right, top, bottom = edges[i]
+                frame[i] = _jittered(frame[i].tolist(), left * jitter, right * jitter,
+                                     top * jitter, bottom * jitter, width_px, height_px)
     return out
 
 
-def _jittered(row: list[float], edges: list[float], width_px: int,
-              height_px: int) -> list[float]:
-    """A seen blob row with its box's left, right, top and bottom edges moved by ``edges``
-    pixels (kept inside the image and at least a pixel across), its area scaled with the box."""
-    result = list(row)
-    area = row[AREA]
-    for size, centre, extent, low, high in ((width_px, X, WIDTH, edges[0], edges[1]),
-                                            (height_px, Y, HEIGHT, edges[2], edges[3])):
-        half = size / 2
-        start = (row[centre] + 1 - row[extent]) * half + low
-        stop = (row[centre] + 1 + row[extent]) * half + high
-        start = min(max(start, 0.0), size - 1.0)
-        stop = min(max(stop, start + 1.0), float(size))
-        new = (stop - start) / size
-        area *= new / row[extent]
-        result[centre] = (start + stop) / size - 1
-        result[extent] = new
-    result[AREA] = area
-    return result
+def _jittered(row: list[float], left: float, right: float, top: float, bottom: float,
+              width_px: int, height_px: int) -> list[float]:
+    """A seen blob row with its box's left, right, top and bottom edges moved by that many
+    pixels (kept inside the image and at least a pixel across), its area scaled with the box.
+    """
+    _, x, y, width, height, area = row
+    half = width_px / 2
+    start = (x + 1 - width) * half + left
+    stop = (x + 1 + width) * half + right
+    start = min(max(start, 0.0), width_px - 1.0)
+    stop = min(max(stop, start + 1.0), float(width_px))
+    new_width = (stop - start) / width_px
+    area *= new_width / width
+    x = (start + stop) / width_px - 1
+    half = height_px / 2
+    start = (y + 1 - height) * half + top
+    stop = (y + 1 + height) * half + bottom
+    start = min(max(start, 0.0), height_px - 1.0)
+    stop = min(max(stop, start + 1.0), float(height_px))
+    new_height = (stop - start) / height_px
+    area *= new_height / height
+    y = (start + stop) / height_px - 1
+    return [row[SEEN], x, y, new_width, new_height, area]
+
+
+def noisy_rows_from_boxes(boxes: np.ndarray, classes: np.ndarray, colours: int,
+                          noise: NoiseSpec, rng: np.random.Generator | None, width_px: int,
+                          height_px: int, min_blob_px: int) -> np.ndarray:
+    """The analytic camera's finish in one pass, for N cameras: blob rows (N, C, 6) from
+    boxes (N, C', 5) of the colour rows ``classes`` (C' of the ``colours`` C; the others are
+    unseen), then (with a generator) their blob noise, camera after camera. The same rows and
+    the same draws as ``rows_from_boxes`` then ``corrupt_rows`` in analytic mode."""
+    rows = np.zeros((len(boxes), colours, 6))
+    jitter = noise.blob_jitter_px if rng is not None else 0.0
+    drop = noise.drop_probability if rng is not None else 0.0
+    pixels = width_px * height_px
+    classes = classes.tolist()
+    for frame, found in zip(rows, boxes.tolist(), strict=True):
+        edges = rng.standard_normal((colours, 4)).tolist() if jitter > 0 else None
+        chance = rng.random(colours).tolist() if drop > 0 else None
+        for i, (left, top, w, h, count) in zip(classes, found, strict=True):
+            if count < min_blob_px or (chance is not None and chance[i] < drop):
+                continue
+            # Python's int / int is the correctly rounded quotient, as in rows_from_boxes.
+            x, y = (2 * left + w) / width_px - 1.0, (2 * top + h) / height_px - 1.0
+            width, height, area = w / width_px, h / height_px, count / pixels
+            if edges is None:
+                frame[i] = (1.0, x, y, width, height, area)
+                continue
+            # _jittered, inline: this runs for every seen blob of every frame.
+            e_left, e_right, e_top, e_bottom = edges[i]
+            half = width_px / 2
+            start = (x + 1 - width) * half + e_left * jitter
+            stop = (x + 1 + width) * half + e_right * jitter
+            start = min(max(start, 0.0), width_px - 1.0)
+            stop = min(max(stop, start + 1.0), float(width_px))
+            new_width = (stop - start) / width_px
+            area *= new_width / width
+            x = (start + stop) / width_px - 1
+            half = height_px / 2
+            start = (y + 1 - height) * half + e_top * jitter
+            stop = (y + 1 + height) * half + e_bottom * jitter
+            start = min(max(start, 0.0), height_px - 1.0)
+            stop = min(max(stop, start + 1.0), float(height_px))
+            new_height = (stop - start) / height_px
+            area *= new_height / height
+            frame[i] = (1.0, x, (start + stop) / height_px - 1, new_width, new_height, area)
+    return rows

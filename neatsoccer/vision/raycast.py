@@ -13,10 +13,17 @@ Coordinates: the ray of column ``c`` leaves the camera along ``forward + u[c] * 
 ``u[c]`` is the tangent of the column's angle right of the optical axis. With that unnormalised
 direction the ray parameter ``t`` is the depth along the optical axis, so a point at depth ``t``
 and height ``z`` projects to row ``cy + f * (mount_height - z) / t`` with no cosine correction.
+
+Speed: a camera's arrays are small, so numpy's cost is per call and per byte, and several times
+higher on broadcast operands. The caster keeps, per world and set of cameras, every constant at
+the size of the arrays it meets and every scratch array, and casts all cameras in one pass.
+Its arithmetic is fixed: the same operations in the same order (including which matrix products
+numpy hands to BLAS) give the same bits, which evolved controllers and reproducible runs rely on.
 """
 
 from __future__ import annotations
 
+import bisect
 import math
 from collections.abc import Sequence
 from typing import NamedTuple
@@ -71,6 +78,26 @@ def camera_pose(robot: RobotState) -> CameraPose:
                       robot.y + half * math.sin(robot.heading), robot.heading)
 
 
+class Cast(NamedTuple):
+    """Layers of N cameras cast together, laid out layer-major for the camera's own use:
+    arrays (L, N, W). :meth:`ColumnCaster.cast_many` gives them as :class:`Layers`."""
+
+    depth: np.ndarray
+    """(L, N, W) float64, as :attr:`Layers.depth`."""
+    start: np.ndarray
+    """(L, N, W) int16, as :attr:`Layers.start`."""
+    end: np.ndarray
+    """(L, N, W) int16, as :attr:`Layers.end`."""
+    wall_colour: np.ndarray
+    """(N, W) int16: the wall layer's colour index (the other layers' are ``layer_colours``)."""
+    seen: tuple[int, ...]
+    """The layers that some camera sees in some column (the wall layer always counts): every
+    other layer is at infinite depth throughout, an empty run on the horizon."""
+    layer_colours: np.ndarray
+    """(L,) each layer's colour index, -1 for the wall layer (whose colour is ``wall_colour``).
+    """
+
+
 class _Walls:
     """Slab-method constants of a field's walls, metres: walls never move, so built once a world.
 
@@ -86,7 +113,7 @@ class _Walls:
         self.frame = np.zeros((2, self.count, 2))
         self.offset = np.zeros((2, self.count))
         self.half = np.zeros((2, self.count))
-        self.colours = np.array([colour_index(w.colour) for w in walls], dtype=np.int64)
+        self.colours = np.array([colour_index(w.colour) for w in walls], dtype=np.int16)
         for i, wall in enumerate(walls):
             dx, dy = wall.x1 - wall.x0, wall.y1 - wall.y0
             length = math.hypot(dx, dy)
@@ -100,104 +127,128 @@ class _Walls:
 
 
 class _Workspace:
-    """What :meth:`ColumnCaster.cast_many` needs for one world and one set of cameras.
+    """What :meth:`ColumnCaster.cast_many` needs for one world and one set of N cameras.
 
     Boxes are the walls, then the robots in the view's order; the slab test has a row per box
-    axis: rows 0 to B - 1 the boxes' length axes, rows B to 2B - 1 their width axes. Every
-    constant is laid out at the full (rows, N * W) size of the arrays it meets, because at a
-    camera's size numpy is several times slower on a broadcast operand than on a plain one.
+    axis: rows 0 to B - 1 the boxes' length axes, rows B to 2B - 1 their width axes. Constants
+    that meet (rows, N, W) arrays are stored at that size, and scratch arrays are kept, because
+    at a camera's size numpy is several times slower on broadcast operands and fresh arrays.
     """
 
     def __init__(self, caster: ColumnCaster, walls: _Walls, view: WorldView,
                  cameras: tuple[str, ...]) -> None:
+        for name in cameras:
+            if name not in view.robots:
+                raise KeyError(f"camera on {name!r}: no such robot in the view; robots: "
+                               f"{', '.join(view.robots)}")
         everyone = list(view.robots.values())
         self.walls = walls
         self.names = tuple(view.robots)
         self.statics = [(r.colour, r.length, r.width) for r in everyone]
         self.ball_colour = view.ball.colour
+        self.ball_radius = view.ball.radius
         n_walls, n_robots, n_cameras = walls.count, len(everyone), len(cameras)
         boxes = n_walls + n_robots
         width = caster.spec.width_px
-        columns = n_cameras * width
         self.n_walls, self.n_boxes, self.n_cameras = n_walls, boxes, n_cameras
-        self.layers = FIRST_ROBOT_LAYER + n_robots
-        # (2B, 3): each row's unit axis and minus its box centre's offset along it, so one
-        # matrix product gives every camera's position along every axis, less the offset.
-        self.axes = np.zeros((2 * boxes, 3))
-        axes = self.axes.reshape(2, boxes, 3)
-        axes[:, :n_walls, :2] = walls.frame
-        axes[:, :n_walls, 2] = -walls.offset
-        self.frame = self.axes[:, :2]
+        self.layers = layers = FIRST_ROBOT_LAYER + n_robots
+        # frame (2B, 2), each row's unit axis, and offset (2B,), the box centre's coordinate
+        # along it, share one buffer, so one assignment rewrites every robot's values.
+        self.constants = np.zeros(6 * boxes)
+        self.frame = self.constants[:4 * boxes].reshape(2 * boxes, 2)
+        self.offset = self.constants[4 * boxes:]
+        self.frame.reshape(2, boxes, 2)[:, :n_walls] = walls.frame
+        self.offset.reshape(2, boxes)[:, :n_walls] = walls.offset
         robot_slots = []
         for i in range(n_robots):
             k = n_walls + i
             # A robot's values, in the order cast_many lists them: cos, sin (length axis),
-            # -sin, cos (width axis), then minus the two offsets.
-            robot_slots += (3 * k, 3 * k + 1, 3 * (boxes + k), 3 * (boxes + k) + 1,
-                            3 * k + 2, 3 * (boxes + k) + 2)
+            # -sin, cos (width axis), then the two offsets.
+            robot_slots += (2 * k, 2 * k + 1, 2 * (boxes + k), 2 * (boxes + k) + 1,
+                            4 * boxes + k, 5 * boxes + k)
         self.robot_slots = np.array(robot_slots, dtype=np.intp)
         half = np.zeros((2, boxes))
         half[:, :n_walls] = walls.half
         for i, robot in enumerate(everyone):
             half[:, n_walls + i] = robot.length / 2, robot.width / 2
-        half = np.repeat(half.reshape(-1, 1), columns, axis=1)
-        self.neg_half = -half
-        self.half = half
+        half = np.repeat(half.reshape(-1, 1), n_cameras, axis=1)
+        self.half_bounds = np.stack((-half, half))
+        """(2, 2B, N): minus and plus each box axis's half extent, the slab test's bounds."""
         names = list(self.names)
-        self.camera_robot = [names.index(name) for name in cameras]
-        # A camera never sees its own robot: +inf slab bounds on that robot's length axis
-        # put both crossings at the same infinity, so the box is missed in every column.
-        for i, r in enumerate(self.camera_robot):
-            cells = slice(i * width, (i + 1) * width)
-            self.neg_half[n_walls + r, cells] = np.inf
-            self.half[n_walls + r, cells] = np.inf
-        self.limit = np.tile(caster.depth_limit_above, (boxes, n_cameras))
+        # A camera never sees its own robot: +inf bounds on that robot's length axis put both
+        # crossings at the same infinity, so the box is missed in every column.
+        for i, name in enumerate(cameras):
+            self.half_bounds[:, n_walls + names.index(name), i] = np.inf
+        self.limit = np.broadcast_to(caster.depth_limit_above,
+                                     (boxes, n_cameras, width)).copy()
+        """(B, N, W) the least depth beyond each column's range."""
         self.wall_colours = walls.colours
-        colour = np.zeros((n_cameras, self.layers, width), dtype=np.int64)
-        colour[:, BALL_LAYER] = colour_index(view.ball.colour)
-        for i, robot in enumerate(everyone):
-            colour[:, FIRST_ROBOT_LAYER + i] = colour_index(robot.colour)
-        self.colour = colour
-        self.scales: np.ndarray | None = None
-        self.scales_radius: float | None = None
+        colours = [colour_index(view.ball.colour)] + [colour_index(r.colour) for r in everyone]
+        self.layer_colours = np.array([-1, *colours], dtype=np.int64)
+        """(L,) each layer's colour index; -1 for the wall layer, whose colour varies."""
+        # Scratch arrays, and the views of them a frame uses.
         self.trig = np.empty((2, n_cameras))
+        self.trig_swapped = self.trig[::-1, :, None]
+        self.trig_column = self.trig[:, :, None]
         self.rays = np.empty((2, n_cameras, width))
-        self.positions = np.ones((3, n_cameras, width))
-        """Each camera's x, y (and a 1 for the offsets) repeated across its columns."""
-        self.along = np.empty((2 * boxes, columns))
-        self.inverse = np.empty((2 * boxes, columns))
-        self.low = np.empty((2 * boxes, columns))
-        self.hit = np.empty((boxes, columns), dtype=bool)
+        self.rays_flat = self.rays.reshape(2, n_cameras * width)
+        self.offset_column = self.offset[:, None]
+        self.bounds = np.empty((2, 2 * boxes, n_cameras))
+        self.crossings = np.empty((2, 2 * boxes, n_cameras, width))
+        self.low, self.high = self.crossings
+        self.inverse = np.empty((2 * boxes, n_cameras * width))
+        self.inverse_3d = self.inverse.reshape(2 * boxes, n_cameras, width)
+        self.enter, self.leave = self.low[:boxes], self.low[boxes:]
+        self.reach = self.high[:boxes]
+        self.miss = np.empty((boxes, n_cameras, width), dtype=bool)
+        self.robot_misses = self.miss[n_walls:].reshape(n_robots, -1)
+        # Per layer: the depths of its top edges (0) and nearest faces (1), or its first and
+        # one-past-last rows, so that the layers up to the last one seen are one block.
+        self.edges_shape = (layers, 2, n_cameras, width)
+        self.rows_shape = (layers, 2, n_cameras, width)
+        self.scaled = np.empty(self.rows_shape)
+        self.whole = np.empty(self.rows_shape, dtype=np.int32)
         self.ball = np.empty((5, n_cameras, width))
         self.ball_seen = np.empty((2, n_cameras, width), dtype=bool)
+        # (L, 2, N, W) pixels times metres: the focal length times each layer's top edge
+        # height below the camera (0) and times the camera's height (1).
+        spec = caster.spec
+        heights = np.full(layers, spec.robot_height_m)
+        heights[WALL_LAYER] = spec.wall_height_m
+        heights[BALL_LAYER] = 2 * self.ball_radius
+        self.scales = np.empty((layers, 2, n_cameras, width))
+        self.scales[:, 0] = (caster.focal_px * (spec.mount_height_m - heights))[:, None, None]
+        self.scales[:, 1] = caster.focal_px * spec.mount_height_m
 
     def fits(self, view: WorldView) -> bool:
         """Whether this workspace was built for ``view``'s world: its geometry, robots (names,
-        colours, sizes) and ball colour."""
+        colours, sizes) and ball."""
         geometry = self.walls.geometry
-        if view.geometry is not geometry and view.geometry != geometry:
+        if view.geometry is not geometry:
+            if view.geometry != geometry:
+                return False
+            # An equal world (each trial builds its own): remember this one, so that the
+            # rest of its frames pass on identity rather than a comparison of every wall.
+            self.walls.geometry = view.geometry
+        ball = view.ball
+        if ball.colour != self.ball_colour or ball.radius != self.ball_radius:
             return False
-        if tuple(view.robots) != self.names or view.ball.colour != self.ball_colour:
+        statics = self.statics
+        if len(view.robots) != len(statics):
             return False
-        return [(r.colour, r.length, r.width) for r in view.robots.values()] == self.statics
-
-    def spans_scales(self, caster: ColumnCaster, ball_radius: float) -> np.ndarray:
-        """(2, N, L, W) pixels times metres: the focal length times each layer's top edge
-        height below the camera (0) and times the camera's height (1)."""
-        if self.scales is None or ball_radius != self.scales_radius:
-            spec = caster.spec
-            heights = np.full(self.layers, spec.robot_height_m)
-            heights[WALL_LAYER] = spec.wall_height_m
-            heights[BALL_LAYER] = 2 * ball_radius
-            scales = np.empty((2, self.n_cameras, self.layers, spec.width_px))
-            scales[0] = (caster.focal_px * (spec.mount_height_m - heights))[:, None]
-            scales[1] = caster.focal_px * spec.mount_height_m
-            self.scales, self.scales_radius = scales, ball_radius
-        return self.scales
+        for (name, r), known, (colour, length, width) in zip(view.robots.items(), self.names,
+                                                             statics, strict=True):
+            if name != known or r.colour != colour or r.length != length or r.width != width:
+                return False
+        return True
 
 
 class ColumnCaster:
     """Casts one camera's column rays. Built once per camera; ``cast`` once per frame."""
+
+    BALL_COLUMNS_BY_HAND = 24
+    """Columns (over all cameras) up to which the ball is solved column by column in Python:
+    cheaper than numpy's fixed cost per call while the ball is small in the picture."""
 
     def __init__(self, spec: CameraSpec) -> None:
         self.spec = spec
@@ -217,9 +268,15 @@ class ColumnCaster:
         self.depth_limit_above = np.nextafter(self.depth_limit, np.inf)
         """(W,) the least depth beyond the limit: ``depth <= limit`` is
         ``depth < depth_limit_above``."""
+        self._columns = (u.tolist(), self._norm_sq.tolist(), self._inv_norm_sq.tolist(),
+                         self.depth_limit_above.tolist())
+        self._angles = np.arctan(u).tolist()
         # Outward unit normals (ahead, right components) of the outermost columns' rays.
         self._left_normal = (u[0] / math.hypot(1.0, u[0]), -1.0 / math.hypot(1.0, u[0]))
         self._right_normal = (-u[-1] / math.hypot(1.0, u[-1]), 1.0 / math.hypot(1.0, u[-1]))
+        self._robots_look_down = spec.robot_height_m <= spec.mount_height_m
+        self._horizon = min(max(math.ceil(self.centre_row - 0.5), 0), height)
+        """The first and one-past-last row of a layer at infinite depth."""
         self._walls: _Walls | None = None
         self._workspaces: dict[tuple[str, ...], _Workspace] = {}
 
@@ -244,24 +301,39 @@ class ColumnCaster:
         """The layers seen by several robots' cameras at once: arrays (N, L, W), camera ``i``
         on ``robots[i]``. One pass over all cameras costs little more than one, because at a
         camera's size numpy's cost is per call, not per element."""
-        work = self._workspace(view, tuple(robots))
+        cast = self.cast_layer_major(view, robots)
+        colour = np.empty(cast.depth.shape, dtype=np.int64)
+        colour[:] = cast.layer_colours[:, None, None]
+        colour[WALL_LAYER] = cast.wall_colour
+
+        def camera_major(a: np.ndarray) -> np.ndarray:
+            return np.ascontiguousarray(a.transpose(1, 0, 2), dtype=np.int64 if a.dtype.kind
+                                        == "i" else a.dtype)
+
+        return Layers(camera_major(cast.depth), camera_major(cast.start),
+                      camera_major(cast.end), camera_major(colour))
+
+    def cast_layer_major(self, view: WorldView, robots: Sequence[str]) -> Cast:
+        """The layers seen by several robots' cameras at once, layer-major (see :class:`Cast`):
+        what the camera itself uses."""
+        cameras = tuple(robots)
+        work = self._workspaces.get(cameras)
+        if work is None or not work.fits(view):
+            work = self._workspace(view, cameras)
         everyone = view.robots
         values = []
         for r in everyone.values():
             cos, sin, x, y = math.cos(r.heading), math.sin(r.heading), r.x, r.y
-            values += (cos, sin, -sin, cos, -(cos * x + sin * y), -(cos * y - sin * x))
-        work.axes.ravel()[work.robot_slots] = values
+            values += (cos, sin, -sin, cos, cos * x + sin * y, cos * y - sin * x)
+        work.constants[work.robot_slots] = values
         xs, ys, headings = [], [], []
-        for name in robots:
+        for name in cameras:
             r = everyone[name]
             half = r.length / 2
             xs.append(r.x + half * math.cos(r.heading))
             ys.append(r.y + half * math.sin(r.heading))
             headings.append(r.heading)
-        n_walls, boxes, cameras = work.n_walls, work.n_boxes, work.n_cameras
-        spec = self.spec
-        width = spec.width_px
-        columns = cameras * width
+        n_walls, boxes = work.n_walls, work.n_boxes
 
         # Slab method in each box's frame. Ray c of a camera leaves along forward + u[c] *
         # right, i.e. (cos + u sin, sin - u cos) in the world; matrix products turn every
@@ -270,85 +342,104 @@ class ColumnCaster:
         heading = np.array(headings)
         np.cos(heading, out=trig[0])
         np.sin(heading, out=trig[1])
-        rays = work.rays
-        np.multiply(self._u_signed, trig[::-1, :, None], out=rays)
-        rays += trig[:, :, None]
-        positions = work.positions
-        positions[:2] = np.array((xs, ys))[:, :, None]
-        along = np.matmul(work.axes, positions.reshape(3, columns), out=work.along)
+        rays = np.multiply(self._u_signed, work.trig_swapped, out=work.rays)
+        rays += work.trig_column
+        frame = work.frame
+        local = frame @ np.array((xs, ys))
+        local -= work.offset_column
         # Where each ray crosses each slab's two faces: (+-half - position) / direction.
+        np.copyto(work.crossings, np.subtract(work.half_bounds, local, out=work.bounds)[..., None])
+        low, high, inverse = work.low, work.high, work.inverse_3d
         with np.errstate(divide="ignore", invalid="ignore"):
-            inverse = np.matmul(work.frame, rays.reshape(2, columns), out=work.inverse)
-            np.divide(1.0, inverse, out=inverse)
-            low = np.subtract(work.neg_half, along, out=work.low)
-            high = np.subtract(work.half, along, out=along)
+            np.reciprocal(np.matmul(frame, work.rays_flat, out=work.inverse), out=work.inverse)
             low *= inverse
             high *= inverse
         first = np.minimum(low, high, out=inverse)
         last = np.maximum(low, high, out=high)
-        enter = np.maximum(first[:boxes], first[boxes:], out=low[:boxes])
-        leave = np.minimum(last[:boxes], last[boxes:], out=low[boxes:])
+        enter = np.maximum(first[:boxes], first[boxes:], out=work.enter)
+        leave = np.minimum(last[:boxes], last[boxes:], out=work.leave)
+        # (low is free now: enter and leave live in it; reach lives in high.)
         np.maximum(enter, NEAR_M, out=enter)
-        looks_down = spec.robot_height_m <= spec.mount_height_m
+        looks_down = self._robots_look_down
         if looks_down:
             leave = leave.copy()  # its robot rows give the robots' far top edges below
-        # A hit: entered before leaving, and within range (enter <= limit).
-        hit = np.less(enter, np.minimum(leave, work.limit, out=low[boxes:]), out=work.hit)
-        near = np.where(hit, enter, np.inf).reshape(boxes, cameras, width)
+        # A hit: entered before leaving, and within range (enter <= limit); else +inf. (NaN,
+        # from a face exactly on a ray along it, is a miss.)
+        miss = np.less(enter, np.minimum(leave, work.limit, out=work.reach), out=work.miss)
+        np.logical_not(miss, out=miss)
+        robots_missed = np.logical_and.reduce(work.robot_misses, axis=1).tolist()
+        np.putmask(enter, miss, np.inf)
+        near = enter
 
         # Depths of each layer's top edge (0) and nearest face (1), projected together.
-        edges = np.empty((2, cameras, work.layers, width))
-        depth = edges[1]
+        edges = np.empty(work.edges_shape)
+        depth = edges[:, 1]
         walls = near[:n_walls]
-        walls.min(axis=0, out=depth[:, WALL_LAYER])
-        colour = work.colour.copy()
-        colour[:, WALL_LAYER] = work.wall_colours[walls.argmin(axis=0)]
-        depth[:, FIRST_ROBOT_LAYER:] = near[n_walls:].transpose(1, 0, 2)
+        wall_colour = work.wall_colours[walls.argmin(axis=0)]
+        np.minimum.reduce(walls, axis=0, out=depth[WALL_LAYER])
+        depth[FIRST_ROBOT_LAYER:] = near[n_walls:]
         ball = view.ball
-        ball_top = self._ball(work, ball, xs, ys, trig, depth[:, BALL_LAYER])
+        ball_top = self._ball(work, ball, xs, ys, trig, depth[BALL_LAYER])
+        seen = (WALL_LAYER, *((BALL_LAYER,) if ball_top is not None else ()),
+                *(FIRST_ROBOT_LAYER + i for i, missed in enumerate(robots_missed)
+                  if not missed))
 
         # The top edge: the nearest face's top, or the farthest's where the camera looks
         # down on the layer's top (the ball, under the default mounting).
-        edges[0] = depth
-        if ball_top is not None:
-            top, seen = ball_top
-            np.copyto(edges[0, :, BALL_LAYER], top, where=seen)
+        edges[:, 0] = depth
+        if ball_top:
+            top = edges[BALL_LAYER, 0]
+            if isinstance(ball_top, list):
+                for i, j, far in ball_top:
+                    top[i, j] = far
+            else:
+                far, where = ball_top
+                np.copyto(top, far, where=where)
         if looks_down:
-            edges[0, :, FIRST_ROBOT_LAYER:] = np.where(
-                np.isfinite(depth[:, FIRST_ROBOT_LAYER:]),
-                leave[n_walls:].reshape(-1, cameras, width).transpose(1, 0, 2), np.inf)
+            edges[FIRST_ROBOT_LAYER:, 0] = np.where(
+                np.isfinite(depth[FIRST_ROBOT_LAYER:]), leave[n_walls:], np.inf)
 
         # Rows covered: those whose centre lies between the projected top and bottom; the
         # bottom is where the nearest face meets the floor. A layer at infinite depth
-        # projects to an empty run on the horizon.
-        rows = np.divide(work.spans_scales(self, ball.radius), edges)
-        rows += self.centre_row - 0.5
-        np.ceil(rows, out=rows)
-        np.maximum(rows, 0, out=rows)
-        np.minimum(rows, spec.height_px, out=rows)
-        rows = rows.astype(np.int64)
-        return Layers(depth, rows[0], rows[1], colour)
+        # projects to an empty run on the horizon, so only layers up to the last one seen
+        # need the arithmetic.
+        rows = np.empty(work.rows_shape, dtype=np.int16)
+        cut = seen[-1] + 1
+        if cut < work.layers:
+            rows[cut:] = self._horizon
+        scaled = np.divide(work.scales[:cut], edges[:cut], out=work.scaled[:cut])
+        scaled += self.centre_row - 0.5
+        whole = np.ceil(scaled, out=work.whole[:cut], casting="unsafe")
+        np.maximum(whole, 0, out=whole)
+        np.minimum(whole, self.spec.height_px, out=rows[:cut], casting="unsafe")
+        return Cast(depth, rows[:, 0], rows[:, 1], wall_colour, seen, work.layer_colours)
 
-    def _ball(self, work: _Workspace, ball, xs: list[float], ys: list[float],
-              trig: np.ndarray, depth: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    def _ball(self, work: _Workspace, ball, xs: list[float], ys: list[float], trig: np.ndarray,
+              depth: np.ndarray) -> list | tuple[np.ndarray, np.ndarray] | None:
         """Writes the ball layer's depth (N, W) into ``depth``: an upright cylinder, solving
-        ``|camera + t * ray - centre| = radius``. Returns the far top edge's depths and where
-        they apply, when the camera looks down on the ball's top, else None."""
+        ``|camera + t * ray - centre| = radius``. Returns None if no column sees it, else the
+        far top edge where the camera looks down on the ball's top: a list of (camera,
+        column, depth), or arrays of depths and where they apply (empty when it does not look
+        down)."""
         radius = ball.radius
         terms = []
-        outside = True
+        spans = []
+        candidates = 0
         for x, y, ch, sh in zip(xs, ys, *trig.tolist(), strict=True):
             qx, qy = ball.x - x, ball.y - y
             ahead, right = qx * ch + qy * sh, qx * sh - qy * ch
             terms += (ahead, right, qx * qx + qy * qy - radius * radius)
-            if outside:
-                outside = self._out_of_view(ahead, right, radius)
-        if outside:
+            span = self._ball_columns(ahead, right, radius)
+            spans.append(span)
+            candidates += span[1] - span[0]
+        depth.fill(np.inf)
+        if not candidates:
             # Every column's ray misses the ball by far more than rounding: none sees it.
-            depth.fill(np.inf)
             return None
-        cameras = len(xs)
-        terms = np.array(terms).reshape(cameras, 3).T[:, :, None]
+        looks_down = 2 * radius <= self.spec.mount_height_m
+        if candidates <= self.BALL_COLUMNS_BY_HAND:
+            return self._ball_by_hand(terms, spans, depth, looks_down)
+        terms = np.array(terms).reshape(len(xs), 3).T[:, :, None]
         b, disc, root, near, scratch = work.ball
         np.multiply(self.u, terms[1], out=b)
         b += terms[0]
@@ -364,19 +455,57 @@ class ColumnCaster:
         np.greater(disc, 0, out=seen)
         seen &= np.greater(b, 0, out=test)
         seen &= np.less(near, self.depth_limit_above, out=test)
-        depth.fill(np.inf)
         np.copyto(depth, near, where=seen)
-        if 2 * radius > self.spec.mount_height_m:
+        if not seen.any():
             return None
+        if not looks_down:
+            return []
         np.add(b, root, out=scratch)
         scratch *= self._inv_norm_sq
         return scratch, seen
 
-    def _out_of_view(self, ahead: float, right: float, radius: float) -> bool:
-        """Whether a disc ``ahead`` metres in front of the camera and ``right`` metres to its
-        right lies wholly behind it, beyond its range, or outside its outermost columns'
-        rays, each by a margin (a micrometre) far above the rounding of the exact test."""
+    def _ball_by_hand(self, terms: list[float], spans: list[tuple[int, int]],
+                      depth: np.ndarray, looks_down: bool) -> list | None:
+        """The numpy path's arithmetic, column by column in the given spans (the same
+        operations in the same order, so the same bits)."""
+        u, norm_sq, inv_norm_sq, limit = self._columns
+        sqrt = math.sqrt
+        top = []
+        seen = False
+        for i, (first, stop) in enumerate(spans):
+            ahead, right, c = terms[3 * i:3 * i + 3]
+            row = depth[i]
+            for j in range(first, stop):
+                b = u[j] * right + ahead
+                disc = b * b - norm_sq[j] * c
+                if disc > 0 and b > 0:
+                    root = sqrt(disc)
+                    near = (b - root) * inv_norm_sq[j]
+                    if near < NEAR_M:
+                        near = NEAR_M
+                    if near < limit[j]:
+                        seen = True
+                        row[j] = near
+                        if looks_down:
+                            top.append((i, j, (b + root) * inv_norm_sq[j]))
+        return top if seen else None
+
+    def _ball_columns(self, ahead: float, right: float, radius: float) -> tuple[int, int]:
+        """The columns ``[first, stop)`` whose rays may meet a disc ``ahead`` metres in front
+        of the camera and ``right`` metres to its right; every other column's ray misses it
+        by a margin (a micrometre, a microradian) far above the rounding of the exact test.
+        All columns when the disc is too close to bound cheaply."""
         reach = radius + 1e-6
-        return (ahead < -reach or ahead > self.spec.range_m + reach
-                or self._left_normal[0] * ahead + self._left_normal[1] * right > reach
-                or self._right_normal[0] * ahead + self._right_normal[1] * right > reach)
+        left_normal, right_normal = self._left_normal, self._right_normal
+        if (ahead < -reach or ahead > self.spec.range_m + reach
+                or left_normal[0] * ahead + left_normal[1] * right > reach
+                or right_normal[0] * ahead + right_normal[1] * right > reach):
+            return 0, 0
+        distance = math.hypot(ahead, right)
+        if distance < 1.5 * radius:
+            return 0, self.spec.width_px
+        centre = math.atan2(right, ahead)
+        spread = math.asin(radius / distance) + 1e-6
+        angles = self._angles
+        return (bisect.bisect_left(angles, centre - spread),
+                bisect.bisect_right(angles, centre + spread))
