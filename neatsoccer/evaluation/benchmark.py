@@ -61,8 +61,7 @@ def conditions_for(worlds: Sequence[str] | None) -> tuple[Condition, ...]:
     chosen = []
     for world in worlds:
         spec = load_world(world)
-        goalies = [r.goalie_mode for r in spec.robots if r.role == "goalie"]
-        chosen.append(Condition(world, (goalies[0] if goalies else None) or "active",
+        chosen.append(Condition(world, spec.goalie_mode,
                                 any(r.role == "defender" for r in spec.robots)))
     return tuple(chosen)
 

@@ -111,33 +111,30 @@ class MatchWorker:
     def play(self, job: MatchJob) -> MatchResult:
         context = self.context
         timings: dict[str, float] = {}
-        controllers: dict[str, Controller] = {}
-        entrants = {"player": job.player, "defender": job.defender}
-        for role, entrant in entrants.items():
-            if entrant is None or role not in context.roles:
-                continue
-            setup = context.roles[role]
-            controllers[setup.robot] = NetworkController(
-                self._network(entrant), self.encoders[role], setup.outputs,
-                label=f"{role}:{entrant.key}")
+        playing = {role: entrant for role, entrant in
+                   (("player", job.player), ("defender", job.defender))
+                   if entrant is not None and role in context.roles}
+        robots = {role: context.roles[role].robot for role in playing}
+        controllers: dict[str, Controller] = {
+            robots[role]: NetworkController(self._network(entrant), self.encoders[role],
+                                            context.roles[role].outputs,
+                                            label=f"{role}:{entrant.key}")
+            for role, entrant in playing.items()}
         if self.goalie_robot is not None:
             controllers[self.goalie_robot] = self._goalie(job.goalie_mode)
-        cameras = self._rig(tuple(context.roles[r].robot for r, e in entrants.items()
-                                  if e is not None and r in context.roles))
         options = TrialOptions(ticks=context.ticks, stop_on_goal=context.stop_on_goal,
-                               act_every={
-            context.roles[r].robot: context.roles[r].act_every for r, e in entrants.items()
-            if e is not None and r in context.roles})
-        trace = run_trial(context.world, job.seed, controllers, cameras, options, timings)
+                               act_every={robots[r]: context.roles[r].act_every
+                                          for r in playing})
+        trace = run_trial(context.world, job.seed, controllers,
+                          self._rig(tuple(robots.values())), options, timings)
         started = perf_counter()
         fitness = {}
         for role in job.score:
-            result = self.fitness[role].evaluate(trace, context.roles[role].robot)
+            result = self.fitness[role].evaluate(trace, robots[role])
             fitness[role] = (result.primary, dict(result.terms))
         timings["fitness"] = perf_counter() - started
         goals = {}
-        for role, entrant in entrants.items():
-            if entrant is not None and role in context.roles:
-                record = goal_record(trace, context.roles[role].robot)
-                goals[role] = (record.goals_for, record.goals_against, record.first_goal_tick)
+        for role in playing:
+            record = goal_record(trace, robots[role])
+            goals[role] = (record.goals_for, record.goals_against, record.first_goal_tick)
         return MatchResult(job.index, fitness, goals, trace.ticks, timings)

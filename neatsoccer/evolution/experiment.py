@@ -20,7 +20,7 @@ from neatsoccer.control.encoders import ENCODERS, make_encoder
 from neatsoccer.control.goalie import GOALIE_MODES
 from neatsoccer.control.neat_controller import OutputMap
 from neatsoccer.errors import SpecError, missing
-from neatsoccer.fitness.registry import fitness_from_config
+from neatsoccer.fitness.registry import DEFAULT_MODULES, Fitness, fitness_from_config
 from neatsoccer.strict_toml import FieldCheckError, load_dataclass, read_toml, to_plain
 from neatsoccer.vision.spec import CameraSpec
 from neatsoccer.world.loading import load_world
@@ -216,6 +216,9 @@ class Experiment:
     world: WorldSpec
     neat_configs: dict[str, Path]
     """Role -> absolute path of its NEAT INI."""
+    fitness: dict[str, Fitness]
+    """Role -> its fitness module with weights resolved (the role's default module if the
+    config names none)."""
 
 
 NEAT_SECTIONS = ("NEAT", "DefaultGenome", "DefaultSpeciesSet", "DefaultStagnation",
@@ -239,7 +242,7 @@ def load_experiment(path: str | Path) -> Experiment:
                            else _relative(path, config.world))
     except SpecError as exc:
         raise SpecError(path, "world", config.world, f"cannot load the world ({exc})") from None
-    neat_configs = {}
+    neat_configs, fitness = {}, {}
     for role in config.evolved:
         role_config = config.roles[role]
         key = f"roles.{role}"
@@ -251,15 +254,10 @@ def load_experiment(path: str | Path) -> Experiment:
         encoder = make_encoder(role_config.encoder, world, robots[0].name)
         check_neat_ini(ini, len(encoder.input_names), role_config.outputs.num_outputs,
                        role_config.recurrent, f"{key}.neat_config", path)
-        fitness_from_config(role_config.fitness or {"module": _default_module(role)}, path,
-                            f"{key}.fitness")
-    return Experiment(config=config, source=path, world=world, neat_configs=neat_configs)
-
-
-def _default_module(role: str) -> str:
-    from neatsoccer.fitness.registry import DEFAULT_MODULES
-
-    return DEFAULT_MODULES[role]
+        fitness[role] = fitness_from_config(
+            role_config.fitness or {"module": DEFAULT_MODULES[role]}, path, f"{key}.fitness")
+    return Experiment(config=config, source=path, world=world, neat_configs=neat_configs,
+                      fitness=fitness)
 
 
 def _relative(base: Path, target: str) -> Path:

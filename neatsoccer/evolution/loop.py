@@ -30,7 +30,6 @@ from neatsoccer.evolution.matches import Entrant, plan_matches
 from neatsoccer.evolution.population import RolePopulation
 from neatsoccer.evolution.stats import role_statistics
 from neatsoccer.evolution.storage import latest_checkpoint, save_checkpoint
-from neatsoccer.fitness.registry import DEFAULT_MODULES, fitness_from_config
 
 RUN_CONFIG = "experiment.json"
 STATS_FILE = "statistics.jsonl"
@@ -68,9 +67,8 @@ class Coevolution:
                             for role in self.config.evolved}
         robots = {r.role: r.name for r in experiment.world.robots}
         self.robots = {role: robots[role] for role in self.config.evolved}
-        world_goalie = [r.goalie_mode for r in experiment.world.robots if r.role == "goalie"]
         self.goalie = self.config.goalie.removeprefix("goalie:") if self.config.goalie != \
-            "goalie" else (world_goalie[0] if world_goalie and world_goalie[0] else "active")
+            "goalie" else experiment.world.goalie_mode
         if state is None:
             for population in self.populations.values():
                 population.create(self.config.seed)
@@ -102,11 +100,7 @@ class Coevolution:
             copy = run_dir / f"neat_{role}.ini"
             shutil.copyfile(ini, copy)
             resolved["roles"][role]["neat_config"] = copy.name
-            if not resolved["roles"][role]["fitness"]:
-                resolved["roles"][role]["fitness"] = {"module": DEFAULT_MODULES[role]}
-            resolved["roles"][role]["fitness"] = fitness_from_config(
-                resolved["roles"][role]["fitness"], experiment.source,
-                f"roles.{role}.fitness").to_config()
+            resolved["roles"][role]["fitness"] = experiment.fitness[role].to_config()
         if experiment.source.suffix == ".toml":
             shutil.copyfile(experiment.source, run_dir / "experiment.toml")
         atomic_write_text(run_dir / RUN_CONFIG, json.dumps(resolved, indent=1) + "\n")
@@ -145,10 +139,9 @@ class Coevolution:
         roles = {}
         for role in self.config.evolved:
             role_config = self.config.roles[role]
-            fitness = fitness_from_config(role_config.fitness or {
-                "module": DEFAULT_MODULES[role]}, None, f"roles.{role}.fitness")
             roles[role] = RoleSetup(self.robots[role], role_config.encoder, role_config.outputs,
-                                    role_config.act_every, fitness.to_config())
+                                    role_config.act_every,
+                                    self.experiment.fitness[role].to_config())
         return EvaluationContext(self.experiment.world, self.config.camera, roles,
                                  self.config.goalie, self.config.ticks,
                                  self.config.stop_on_goal)

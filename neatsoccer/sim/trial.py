@@ -125,12 +125,12 @@ def run_trial(spec: WorldSpec, seed: int | Sequence[int],
     events: list[Event] = []
 
     def record_state(view: WorldView) -> None:
-        robots = view.robots
-        poses.append([(robots[n].x, robots[n].y, robots[n].heading) for n in names])
+        robots = [view.robots[n] for n in names]
+        poses.append([(r.x, r.y, r.heading) for r in robots])
         ball = view.ball
         balls.append((ball.x, ball.y, ball.vx, ball.vy))
-        beams.append([robots[n].breakbeam for n in names])
-        stalls.append([robots[n].stalled for n in names])
+        beams.append([r.breakbeam for r in robots])
+        stalls.append([r.stalled for r in robots])
 
     clock = perf_counter if timings is not None else _no_clock
     spent = {"camera": 0.0, "controllers": 0.0, "simulation": 0.0}

@@ -78,7 +78,6 @@ class Robot:
         space.add(body, *shapes, control, pivot, gear)
         self.body = body
         self.control = control
-        self.pivot = pivot
         self._body = cp.handle(body)
         self._control = cp.handle(control)
         self._pivot = cp.handle(pivot)

@@ -360,6 +360,12 @@ class WorldSpec:
         raise KeyError(f"world {self.id} has no {side} goal")
 
     @property
+    def goalie_mode(self) -> str:
+        """The mode the file names for its scripted goalie; ``active`` if it names none."""
+        modes = [r.goalie_mode for r in self.robots if r.role == "goalie" and r.goalie_mode]
+        return modes[0] if modes else "active"
+
+    @property
     def robot_names(self) -> tuple[str, ...]:
         return tuple(r.name for r in self.robots)
 

@@ -212,9 +212,9 @@ class World:
     def kick_ball(self, impulse_x: float, impulse_y: float) -> None:
         """Give the ball an impulse (newton-seconds, world frame), capped at its top speed.
 
-        The cap must be applied here, not only in the ball's velocity function: pymunk moves
-        bodies with their current velocity before it calls that function, so an uncapped kick
-        would carry the ball one physics step at full speed, far enough to tunnel a wall.
+        The cap must be applied here, at the impulse: pymunk moves bodies with their current
+        velocity at the start of a step, so an uncapped kick would carry the ball one physics
+        step at full speed, far enough to tunnel a wall.
         """
         self.ball.apply_impulse_at_world_point((impulse_x, impulse_y), self.ball.position)
         vx, vy = self.ball.velocity
