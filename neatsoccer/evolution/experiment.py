@@ -149,6 +149,30 @@ class CurriculumStage:
 
 
 @dataclass(frozen=True)
+class ChampionConfig:
+    """How each generation's champion is chosen.
+
+    With ``trials = 0`` the champion is the fittest genome. Otherwise the ``candidates`` fittest
+    genomes of each role play ``trials`` more matches each, on scenarios of their own (never the
+    held-out ones), against the other role's fittest genome of the generation, and the champion
+    is the candidate with the best goal difference over those matches (its fitness breaks
+    ties). Selection still uses fitness alone; the champion is what is saved, exported, used as
+    the opponent by the ``champion`` and ``hall_of_fame`` pairings, and read by a curriculum.
+    Three trials per genome make the fittest genome largely the luckiest one; this re-judging
+    is what keeps "champion" from meaning that.
+    """
+
+    candidates: int = 1
+    trials: int = 0
+
+    def __post_init__(self) -> None:
+        if self.candidates < 1:
+            raise FieldCheckError("candidates", self.candidates, "must be >= 1")
+        if self.trials < 0:
+            raise FieldCheckError("trials", self.trials, "must be >= 0")
+
+
+@dataclass(frozen=True)
 class ExperimentConfig:
     """A whole experiment. The shipped default, ``configs/phase2.toml``, is the study's
     phase 2: player and defender co-evolved against the scripted active goalie."""
@@ -170,13 +194,18 @@ class ExperimentConfig:
     cut short at a goal would cost the scorer the rest of its ticks."""
     goalie: str = "goalie"
     """Controller of the scripted goalie: ``goalie`` (the world file's mode) or
-    ``goalie:static|track|active``. A curriculum overrides the mode."""
+    ``goalie:static|track|active``. A curriculum or ``goalie_modes`` overrides the mode."""
+    goalie_modes: tuple[str, ...] = ()
+    """Goalie modes to mix within each generation: trial t of every genome (and of every
+    champion re-judging) plays against ``goalie_modes[t % len]``. Empty: every trial uses the
+    ``goalie`` setting. Not together with a curriculum."""
     camera: CameraSpec = dc_field(default_factory=CameraSpec)
     pairing: PairingConfig = dc_field(default_factory=PairingConfig)
     backend: BackendConfig = dc_field(default_factory=BackendConfig)
     checkpoint: CheckpointConfig = dc_field(default_factory=CheckpointConfig)
     early_stop: EarlyStopConfig = dc_field(default_factory=EarlyStopConfig)
     curriculum: tuple[CurriculumStage, ...] = ()
+    champion: ChampionConfig = dc_field(default_factory=ChampionConfig)
     description: str = ""
 
     def __post_init__(self) -> None:
@@ -194,6 +223,13 @@ class ExperimentConfig:
         if self.goalie != "goalie" and self.goalie.removeprefix("goalie:") not in GOALIE_MODES:
             raise FieldCheckError("goalie", self.goalie,
                                   "must be 'goalie' or goalie:" + "|".join(GOALIE_MODES))
+        for mode in self.goalie_modes:
+            if mode not in GOALIE_MODES:
+                raise FieldCheckError("goalie_modes", mode,
+                                      f"unknown goalie mode; valid: {', '.join(GOALIE_MODES)}")
+        if self.goalie_modes and self.curriculum:
+            raise FieldCheckError("goalie_modes", list(self.goalie_modes),
+                                  "cannot be combined with a [[curriculum]]")
         if self.pairing.scheme == "rotation" and "defender" not in self.roles:
             object.__setattr__(self, "pairing",
                                dataclasses.replace(self.pairing, scheme="champion"))

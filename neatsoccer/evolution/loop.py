@@ -17,7 +17,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from time import perf_counter
-from typing import Any
+from typing import Any, NamedTuple
 
 from neatsoccer.atomic import atomic_write_text
 from neatsoccer.control.genome_file import GenomeRecord, genome_genes, save_genome_file
@@ -26,7 +26,7 @@ from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evolution.backends import Backend, make_backend
 from neatsoccer.evolution.evaluate import EvaluationContext, RoleSetup
 from neatsoccer.evolution.experiment import Experiment, load_experiment
-from neatsoccer.evolution.matches import Entrant, plan_matches
+from neatsoccer.evolution.matches import Entrant, plan_matches, plan_rejudging
 from neatsoccer.evolution.population import RolePopulation
 from neatsoccer.evolution.stats import role_statistics
 from neatsoccer.evolution.storage import latest_checkpoint, save_checkpoint
@@ -48,6 +48,16 @@ class RunState:
     best_fitness: float | None
     stale_generations: int
     stopped_early: bool = False
+
+
+class Rejudging(NamedTuple):
+    """What a generation's champion re-judging found."""
+
+    champions: dict[str, dict[str, Any]]
+    """Role -> the crowned candidate's record over its extra matches, and the candidates."""
+    evaluations: int
+    ticks: int
+    timings: dict[str, float]
 
 
 class Coevolution:
@@ -179,11 +189,11 @@ class Coevolution:
         generation = state.generation
         started = perf_counter()
         stages = config.curriculum
-        goalie_mode = stages[state.stage].goalie if stages else None
+        goalie_modes = (stages[state.stage].goalie,) if stages else config.goalie_modes
         entrants = {role: self._entrants(role) for role in self.populations}
         jobs = plan_matches(config.pairing.scheme, generation, config.seed, config.trials,
                             entrants["player"], entrants.get("defender", []), state.champions,
-                            state.hall_of_fame, goalie_mode)
+                            state.hall_of_fame, goalie_modes)
         results = backend.evaluate(jobs)
 
         primaries: dict[str, dict[int, list[float]]] = {r: {} for r in self.populations}
@@ -193,8 +203,7 @@ class Coevolution:
         ticks = 0
         for job, result in zip(jobs, results, strict=True):
             ticks += result.ticks
-            for key, seconds in result.timings.items():
-                timings[key] = timings.get(key, 0.0) + seconds
+            _add_timings(timings, result.timings)
             for role, (primary, role_terms) in result.fitness.items():
                 entrant = job.player if role == "player" else job.defender
                 assert entrant is not None
@@ -204,10 +213,12 @@ class Coevolution:
                     bucket[name] = bucket.get(name, 0.0) + value
                 goals[role].setdefault(entrant.key, []).append(result.goals[role][0])
 
-        line: dict[str, Any] = {"generation": generation, "goalie": goalie_mode or self.goalie,
+        line: dict[str, Any] = {"generation": generation,
+                                "goalie": "+".join(goalie_modes) if goalie_modes else self.goalie,
                                 "evaluations": len(jobs), "ticks": ticks, "roles": {}}
+        fitness: dict[str, dict[int, float]] = {}
         for role, population in self.populations.items():
-            fitness = {}
+            fitness[role] = {}
             for key in population.genomes:
                 played = primaries[role].get(key, [])
                 if not played:
@@ -215,16 +226,26 @@ class Coevolution:
                 # The sum over its matches, rescaled to `trials` matches where a scheme gave
                 # a genome more or fewer (the study summed over its 3 trials).
                 scale = config.trials / len(played)
-                fitness[key] = math.fsum(played) * scale
+                fitness[role][key] = math.fsum(played) * scale
                 terms[role][key] = {n: v * scale for n, v in terms[role][key].items()}
-            population.set_fitness(fitness)
-            champion = population.best()
+            population.set_fitness(fitness[role])
+
+        crowned, rejudged = self._crown(backend, generation, entrants, goalie_modes)
+        if rejudged is not None:
+            line["rejudged_evaluations"] = rejudged.evaluations
+            line["evaluations"] += rejudged.evaluations
+            line["ticks"] += rejudged.ticks
+            _add_timings(timings, rejudged.timings)
+        for role, population in self.populations.items():
+            champion = population.genomes[crowned[role]]
             champion_goals = goals[role][champion.key]
             all_goals = [g for per_genome in goals[role].values() for g in per_genome]
             line["roles"][role] = role_statistics(
-                fitness, terms[role], len(population.species.species), champion.key,
+                fitness[role], terms[role], len(population.species.species), champion.key,
                 sum(champion_goals), len(champion_goals),
                 sum(1 for g in all_goals if g > 0), len(all_goals))
+            if rejudged is not None:
+                line["roles"][role]["champion"]["rejudged"] = rejudged.champions[role]
             entrant = next(e for e in entrants[role] if e.key == champion.key)
             state.champions[role] = entrant
             state.hall_of_fame[role] = (state.hall_of_fame[role] + [entrant])[
@@ -247,6 +268,46 @@ class Coevolution:
         self.last_line = line
         self._emit("on_generation", line)
 
+    def _crown(self, backend: Backend, generation: int, entrants: dict[str, list[Entrant]],
+               goalie_modes: Sequence[str]) -> tuple[dict[str, int], Rejudging | None]:
+        """Each role's champion key, and what re-judging found (None when ``[champion]
+        trials`` is 0). See :class:`~neatsoccer.evolution.experiment.ChampionConfig`."""
+        rule = self.config.champion
+        ranked = {role: population.ranked() for role, population in self.populations.items()}
+        if rule.trials == 0:
+            return {role: genomes[0].key for role, genomes in ranked.items()}, None
+        by_key = {role: {e.key: e for e in role_entrants}
+                  for role, role_entrants in entrants.items()}
+        candidates = {role: [by_key[role][g.key] for g in genomes[:rule.candidates]]
+                      for role, genomes in ranked.items()}
+        opponents = {role: by_key[role][genomes[0].key] for role, genomes in ranked.items()}
+        jobs = plan_rejudging(generation, self.config.seed, rule.trials, candidates, opponents,
+                              goalie_modes)
+        records: dict[str, dict[int, dict[str, float]]] = {r: {} for r in candidates}
+        timings: dict[str, float] = {}
+        ticks = 0
+        for job, result in zip(jobs, backend.evaluate(jobs), strict=True):
+            ticks += result.ticks
+            _add_timings(timings, result.timings)
+            role = job.score[0]
+            entrant = job.player if role == "player" else job.defender
+            assert entrant is not None
+            scored, conceded, _ = result.goals[role]
+            record = records[role].setdefault(
+                entrant.key, {"matches": 0, "goals_for": 0, "goals_against": 0, "fitness": 0.0})
+            record["matches"] += 1
+            record["goals_for"] += scored
+            record["goals_against"] += conceded
+            record["fitness"] += result.fitness[role][0]
+        crowned, found = {}, {}
+        for role, role_records in records.items():
+            order = [e.key for e in candidates[role]]
+            crowned[role] = max(order, key=lambda k: (
+                role_records[k]["goals_for"] - role_records[k]["goals_against"],
+                role_records[k]["fitness"], -order.index(k)))
+            found[role] = {"candidates": order, **role_records[crowned[role]]}
+        return crowned, Rejudging(found, len(jobs), ticks, timings)
+
     def _entrants(self, role: str) -> list[Entrant]:
         population = self.populations[role]
         recurrent = self.config.roles[role].recurrent
@@ -260,7 +321,9 @@ class Coevolution:
             return
         stage = stages[state.stage]
         champion = line["roles"]["player"]["champion"]
-        rate = champion["goals"] / champion["matches"] if champion["matches"] else 0.0
+        judged = champion.get("rejudged", {"goals_for": champion["goals"],
+                                           "matches": champion["matches"]})
+        rate = judged["goals_for"] / judged["matches"] if judged["matches"] else 0.0
         played = line["generation"] + 1
         if (stage.until_generation is not None and played >= stage.until_generation) or \
                 (stage.until_scoring_rate is not None and rate >= stage.until_scoring_rate):
@@ -327,6 +390,11 @@ class Coevolution:
 
 def _plain_state(state: RunState) -> dict[str, Any]:
     return {f.name: getattr(state, f.name) for f in dataclasses.fields(state)}
+
+
+def _add_timings(total: dict[str, float], more: dict[str, float]) -> None:
+    for key, seconds in more.items():
+        total[key] = total.get(key, 0.0) + seconds
 
 
 def _generation_of(snapshot: bytes) -> int:

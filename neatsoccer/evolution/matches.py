@@ -16,6 +16,7 @@ from neatsoccer.control.network import NetworkSpec
 
 SCENARIO_STREAM = 7
 PAIRING_STREAM = 11
+CHAMPION_STREAM = 13
 
 
 @dataclass(frozen=True)
@@ -39,17 +40,26 @@ class MatchJob:
     defender: Entrant | None
     score: tuple[str, ...]
     goalie_mode: str | None
+    """The goalie's mode for this match; None: the experiment's ``goalie`` setting."""
 
 
-def scenario_seed(run_seed: int, generation: int, trial: int) -> tuple[int, ...]:
-    return (run_seed, generation, SCENARIO_STREAM, trial)
+def scenario_seed(run_seed: int, generation: int, trial: int,
+                  stream: int = SCENARIO_STREAM) -> tuple[int, ...]:
+    return (run_seed, generation, stream, trial)
+
+
+def goalie_for(goalie_modes: Sequence[str], trial: int) -> str | None:
+    """Trial ``trial``'s goalie mode when a generation mixes ``goalie_modes`` (None: no mix)."""
+    return goalie_modes[trial % len(goalie_modes)] if goalie_modes else None
 
 
 def plan_matches(scheme: str, generation: int, run_seed: int, trials: int,
                  players: Sequence[Entrant], defenders: Sequence[Entrant],
                  champions: dict[str, Entrant], hall_of_fame: dict[str, Sequence[Entrant]],
-                 goalie_mode: str | None) -> list[MatchJob]:
+                 goalie_modes: Sequence[str] = ()) -> list[MatchJob]:
     """The generation's matches, in a fixed order (results are assigned by this index).
+
+    Trial t plays against the goalie mode ``goalie_modes[t % len]`` (see :func:`goalie_for`).
 
     - phase 1 (no defenders): each player plays ``trials`` matches, one per scenario.
     - ``rotation``: player i meets defender (i + t) mod D in trial t; the match scores both
@@ -64,7 +74,7 @@ def plan_matches(scheme: str, generation: int, run_seed: int, trials: int,
 
     def add(trial: int, player: Entrant, defender: Entrant | None, score: tuple[str, ...]):
         jobs.append(MatchJob(len(jobs), trial, scenario_seed(run_seed, generation, trial),
-                             player, defender, score, goalie_mode))
+                             player, defender, score, goalie_for(goalie_modes, trial)))
 
     if not defenders:
         for player in players:
@@ -91,4 +101,25 @@ def plan_matches(scheme: str, generation: int, run_seed: int, trials: int,
     for defender in defenders:
         for trial in range(trials):
             add(trial, opponent("player", players[0]), defender, ("defender",))
+    return jobs
+
+
+def plan_rejudging(generation: int, run_seed: int, trials: int,
+                   candidates: dict[str, Sequence[Entrant]], opponents: dict[str, Entrant],
+                   goalie_modes: Sequence[str] = ()) -> list[MatchJob]:
+    """Extra matches that re-judge each role's champion candidates: ``trials`` each, on the
+    scenarios (run seed, generation, CHAMPION_STREAM, t), every candidate against the other
+    role's ``opponents`` entry (if that role is evolved). Each match scores only the candidate.
+    """
+    jobs: list[MatchJob] = []
+    for role, entrants in candidates.items():
+        for entrant in entrants:
+            for trial in range(trials):
+                if role == "player":
+                    player, defender = entrant, opponents.get("defender")
+                else:
+                    player, defender = opponents["player"], entrant
+                jobs.append(MatchJob(len(jobs), trial,
+                                     scenario_seed(run_seed, generation, trial, CHAMPION_STREAM),
+                                     player, defender, (role,), goalie_for(goalie_modes, trial)))
     return jobs

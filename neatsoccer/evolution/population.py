@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from neatsoccer.errors import SpecError
 from neatsoccer.evolution.experiment import load_neat_config
 
 ROLE_STREAM = {"player": 1, "defender": 2}
@@ -89,17 +90,34 @@ class RolePopulation:
         for key, genome in self.genomes.items():
             genome.fitness = float(fitness[key])
 
+    def ranked(self) -> list[Any]:
+        """The genomes, fittest first (the lowest key first among equals, so ties are
+        deterministic)."""
+        return sorted(self.genomes.values(), key=lambda g: (-g.fitness, g.key))
+
     def best(self) -> Any:
-        """The fittest genome (the lowest key among equals, so ties are deterministic)."""
-        return max(self.genomes.values(), key=lambda g: (g.fitness, -g.key))
+        """The fittest genome."""
+        return self.ranked()[0]
 
     def reproduce(self, seed: int) -> None:
         """neat's step from an evaluated generation to the next: reproduce, handle extinction,
         speciate."""
         generation = self.generation
         with neat_random(self._entropy(seed, generation + 1, 1)):
-            self.genomes = self.reproduction.reproduce(self.config, self.species,
-                                                       self.config.pop_size, generation)
+            try:
+                self.genomes = self.reproduction.reproduce(self.config, self.species,
+                                                           self.config.pop_size, generation)
+            except RuntimeError as exc:
+                if "min_species_size" not in str(exc):
+                    raise
+                # neat-python 2.0 refuses to reproduce when there are more species than
+                # pop_size can give min_species_size members each: a species-set setting.
+                threshold = self.config.species_set_config.compatibility_threshold
+                raise SpecError(self.ini, "DefaultSpeciesSet.compatibility_threshold",
+                                threshold, f"too low: generation {generation} split the "
+                                f"{self.role}s into {len(self.species.species)} species, more "
+                                f"than pop_size {self.config.pop_size} can give "
+                                f"min_species_size members each; raise it") from None
             if not self.species.species:
                 if not self.config.reset_on_extinction:
                     raise RuntimeError(f"{self.role}: every species went extinct and "

@@ -8,12 +8,18 @@ from typing import Any, TextIO
 
 
 def generation_summary(line: dict[str, Any], generations: int) -> str:
-    """``gen 3/30  player best 812.0 mean 401.2 sp 3 goals 1/3  defender ...  2.1 s``."""
+    """``gen 3/30  player best 812.0 mean 401.2 sp 3 goals 1/3  defender ...  2.1 s``; with
+    re-judged champions, ``goals 1/3 rejudged 7/12`` (the champion's goals in its extra
+    matches)."""
     parts = [f"gen {line['generation'] + 1}/{generations}"]
     for role, stats in line["roles"].items():
         fitness, champion = stats["fitness"], stats["champion"]
-        parts.append(f"{role} best {fitness['best']:.1f} mean {fitness['mean']:.1f} "
-                     f"sp {stats['species']} goals {champion['goals']}/{champion['matches']}")
+        text = (f"{role} best {fitness['best']:.1f} mean {fitness['mean']:.1f} "
+                f"sp {stats['species']} goals {champion['goals']}/{champion['matches']}")
+        if "rejudged" in champion:
+            judged = champion["rejudged"]
+            text += f" rejudged {judged['goals_for']}/{judged['matches']}"
+        parts.append(text)
     parts.append(f"goalie {line['goalie']}")
     parts.append(f"{line['wall_time_s']:.1f} s")
     if line.get("stopped_early"):

@@ -30,6 +30,10 @@ CASES = [
     ("missing INI", 'neat_config = "neat_player.ini"', 'neat_config = "nope.ini"',
      "roles.player.neat_config ="),
     ("unknown world", 'world = "phase2_v1"', 'world = "phase9_v1"', "world = 'phase9_v1'"),
+    ("unknown goalie mode in the mix", "trials = 2", 'trials = 2\ngoalie_modes = ["track", "asleep"]',
+     "goalie_modes = 'asleep': unknown goalie mode"),
+    ("no champion candidates", 'kind = "serial"', 'kind = "serial"\n[champion]\ncandidates = 0',
+     "champion.candidates = 0: must be >= 1"),
 ]
 
 
@@ -42,6 +46,15 @@ def test_bad_experiment_file(tiny_experiment, tmp_path, capsys, what, old, new, 
     assert err.count("\n") == 1, err
     assert str(path) in err and message in err, err
     assert not (tmp_path / "run").exists()
+
+
+def test_goalie_mix_and_curriculum_are_exclusive(tiny_experiment, tmp_path, capsys):
+    path = tiny_experiment(extra='[[curriculum]]\ngoalie = "static"\n')
+    path.write_text(path.read_text().replace("trials = 2", 'trials = 2\ngoalie_modes = ["track"]'))
+    code, err = run_cli(capsys, "evolve", path, "--run-dir", tmp_path / "run")
+    assert code == 2 and err.count("\n") == 1, err
+    assert str(path) in err
+    assert "goalie_modes = ['track']: cannot be combined with a [[curriculum]]" in err
 
 
 @pytest.mark.parametrize("old, new, message", [
@@ -88,3 +101,17 @@ def test_population_state_reads_counters_without_advancing_them(tiny_experiment)
         assert first[key] == second[key]
     assert first["genome_next"] == 7  # six genomes, keys 1..6
     assert re.fullmatch(r"count\(7\)", repr(population.reproduction.genome_indexer))
+
+
+def test_too_many_species_is_a_clear_error_and_the_checkpoint_survives(tiny_experiment, tmp_path,
+                                                                       capsys):
+    path = tiny_experiment(generations=3)
+    ini = path.parent / "neat_player.ini"
+    ini.write_text(re.sub(r"(?m)^compatibility_threshold\s*=.*$",
+                          "compatibility_threshold = 0.01", ini.read_text()))
+    code, err = run_cli(capsys, "evolve", path, "--run-dir", tmp_path / "run")
+    assert code == 2 and err.count("\n") == 1, err
+    # The run reads its own copy of the INI, so that is the file named.
+    copy = tmp_path / "run" / "neat_player.ini"
+    assert f"{copy}: DefaultSpeciesSet.compatibility_threshold = 0.01: too low" in err
+    assert (tmp_path / "run" / "checkpoints" / "gen-00000.json").is_file()

@@ -83,9 +83,15 @@ def test_sigkill_while_writing_a_checkpoint(experiment, tmp_path, straight, suff
     resume_and_compare(run_dir, straight)
 
 
-def test_sigkill_at_a_random_moment_repeatedly(experiment, tmp_path, straight):
+def test_sigkill_at_a_random_moment_repeatedly(tiny_experiment, tmp_path):
+    # Long enough (in generations) that every kill below lands while the run is under way:
+    # a tiny generation takes about 0.1 s, and each kill comes at most 0.3 s into a run.
+    experiment = tiny_experiment(generations=16)
+    assert main(["evolve", str(experiment), "--run-dir", str(tmp_path / "straight"),
+                 "--quiet"]) == 0
+    straight = stats_of(tmp_path / "straight"), champion_files(tmp_path / "straight")
     run_dir = tmp_path / "random"
-    delays = iter([0.35, 0.8, 0.5, 1.1, 0.6, 0.9, 0.4])
+    delays = iter([0.12, 0.3, 0.05, 0.22, 0.17, 0.08, 0.27])
     args = ("evolve", experiment, "--run-dir", run_dir, "--quiet", "--resume")
     kills = 0
     for delay in delays:

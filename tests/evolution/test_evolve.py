@@ -8,6 +8,7 @@ import pytest
 
 from neatsoccer.cli import main
 from neatsoccer.control.genome_file import load_genome_file
+from neatsoccer.evolution.matches import Entrant
 from neatsoccer.evolution.stats import deterministic_part
 
 
@@ -109,6 +110,77 @@ goalie = "track"
     assert [line["goalie"] for line in stats] == ["static", "track", "track"]
     assert list(stats[0]["roles"]) == ["player"]
     assert stats[0]["evaluations"] == 6 * 2
+
+
+def test_goalie_modes_mix_within_a_generation(tiny_experiment, tmp_path):
+    exp = tiny_experiment(phase=1, generations=1)
+    exp.write_text(exp.read_text().replace(
+        "trials = 2", 'trials = 4\ngoalie_modes = ["static", "track", "active"]'))
+    assert evolve(exp, "--run-dir", tmp_path / "run") == 0
+    assert stats_of(tmp_path / "run")[0]["goalie"] == "static+track+active"
+
+
+def test_goalie_modes_cycle_per_trial():
+    from neatsoccer.evolution.matches import plan_matches
+
+    players = [Entrant("player", key, None, 0) for key in (1, 2)]
+    jobs = plan_matches("champion", 0, 1, 4, players, [], {}, {}, ("static", "track", "active"))
+    assert [job.goalie_mode for job in jobs[:4]] == ["static", "track", "active", "static"]
+    assert [job.goalie_mode for job in plan_matches("champion", 0, 1, 2, players, [], {}, {})] \
+        == [None] * 4
+
+
+def test_rejudging_crowns_a_candidate_on_extra_matches(tiny_experiment, tmp_path):
+    exp = tiny_experiment(extra="[champion]\ncandidates = 3\ntrials = 4\n")
+    assert evolve(exp, "--run-dir", tmp_path / "run") == 0
+    for line in stats_of(tmp_path / "run"):
+        assert line["rejudged_evaluations"] == 2 * 3 * 4  # two roles, 3 candidates, 4 trials
+        assert line["evaluations"] == 6 * 2 + line["rejudged_evaluations"]
+        for role in ("player", "defender"):
+            champion = line["roles"][role]["champion"]
+            judged = champion["rejudged"]
+            assert judged["matches"] == 4 and len(judged["candidates"]) == 3
+            assert champion["key"] in judged["candidates"]
+    # The crowned genome is the one saved, and re-judging is reproducible on another backend.
+    record = load_genome_file(tmp_path / "run" / "champions" / "player.json")
+    assert record.genes["key"] == stats_of(tmp_path / "run")[-1]["roles"]["player"]["champion"]["key"]
+    assert evolve(exp, "--run-dir", tmp_path / "p2", "--backend", "process",
+                  "--workers", "2") == 0
+    assert stats_of(tmp_path / "p2") == stats_of(tmp_path / "run")
+    from neatsoccer.evolution.reporting import generation_summary
+
+    line = json.loads((tmp_path / "run" / "statistics.jsonl").read_text().splitlines()[0])
+    judged = line["roles"]["player"]["champion"]["rejudged"]
+    assert f"rejudged {judged['goals_for']}/4" in generation_summary(line, 2)
+
+
+def test_rejudging_picks_the_best_goal_difference(monkeypatch):
+    """The crown goes to the candidate with the best goal difference, not the fittest."""
+    from neatsoccer.evolution import loop as loop_module
+    from neatsoccer.evolution.evaluate import MatchResult
+
+    class Backend:
+        def evaluate(self, jobs):
+            # candidate 2 (the second fittest) scores in every match, the others never.
+            return [MatchResult(j.index, {"player": (1.0, {})},
+                                {"player": (1 if j.player.key == 2 else 0, 0, None)}, 10)
+                    for j in jobs]
+
+    class Population:
+        def __init__(self, keys):
+            self.keys = keys
+
+        def ranked(self):
+            return [type("G", (), {"key": k})() for k in self.keys]
+
+    run = object.__new__(loop_module.Coevolution)
+    run.config = type("C", (), {"champion": type("R", (), {"trials": 3, "candidates": 2})(),
+                                "seed": 1})()
+    run.populations = {"player": Population([1, 2, 3])}
+    entrants = {"player": [Entrant("player", k, None, 0) for k in (1, 2, 3)]}
+    crowned, found = run._crown(Backend(), 0, entrants, ())
+    assert crowned == {"player": 2}
+    assert found.champions["player"]["goals_for"] == 3 and found.evaluations == 6
 
 
 @pytest.mark.parametrize("scheme", ["champion", "hall_of_fame"])
