@@ -14,7 +14,11 @@ a fixed reference defender (the phase-2 world; ``--defender``, by default the sc
 - ``learning_curve.png``: the same as a plot, with each seed's Wilson interval.
 
 Run: ``python benchmarks/learning_curve.py --seeds 5 --trials 200`` (hours on 2 cores);
-``--seeds 2 --generations 5 --trials 40`` gives a quick look.
+``--seeds 2 --generations 5 --trials 40`` gives a quick look. ``--every K`` judges only every
+K-th generation (and the last), for long runs; ``--experiment`` picks another experiment.
+``--runs DIR [DIR ...]`` judges finished run directories instead of running evolution (the
+champion of every generation is kept in ``champions/player-genNNNN.json``, and wall time and
+evaluations come from ``statistics.jsonl``); one run per seed.
 """
 
 from __future__ import annotations
@@ -28,7 +32,7 @@ from pathlib import Path
 from neatsoccer.evaluation.benchmark import Condition, evaluate
 from neatsoccer.evaluation.wilson import wilson_interval
 from neatsoccer.evolution.experiment import load_experiment, with_overrides
-from neatsoccer.evolution.loop import Coevolution
+from neatsoccer.evolution.loop import STATS_FILE, Coevolution
 
 ROOT = Path(__file__).resolve().parents[1]
 CONDITIONS = (Condition("phase1_static_v1", "static", False),
@@ -40,8 +44,10 @@ CONDITIONS = (Condition("phase1_static_v1", "static", False),
 class ChampionJudge:
     """A loop subscriber: after each generation, evaluate the player champion."""
 
-    def __init__(self, trials: int, defender: str, workers: int, seed: int) -> None:
+    def __init__(self, trials: int, defender: str, workers: int, seed: int, every: int = 1,
+                 generations: int = 0) -> None:
         self.trials, self.defender, self.workers, self.seed = trials, defender, workers, seed
+        self.every, self.generations = every, generations
         self.rows: list[dict] = []
         self.wall = 0.0
         self.evaluations = 0
@@ -49,6 +55,9 @@ class ChampionJudge:
     def on_generation(self, run, line) -> None:
         self.wall += line["wall_time_s"]
         self.evaluations += line["evaluations"]
+        generation = line["generation"]
+        if generation % self.every and generation != self.generations - 1:
+            return
         champion = run.run_dir / "champions" / f"player-gen{line['generation']:04d}.json"
         results = evaluate(str(champion), CONDITIONS, self.trials, self.seed,
                            defender=self.defender, camera=run.config.camera,
@@ -61,6 +70,20 @@ class ChampionJudge:
                            for r in results}})
         rates = ", ".join(f"{r.condition.label} {r.rate:.0%}" for r in results)
         print(f"  seed {run.config.seed} gen {line['generation']}: {rates}", flush=True)
+
+
+class FinishedRun:
+    """A run directory, with what :class:`ChampionJudge` reads of a live run."""
+
+    def __init__(self, run_dir: Path) -> None:
+        self.run_dir = run_dir
+        self.config = load_experiment(run_dir / "experiment.json").config
+
+    def replay_to(self, judge: ChampionJudge) -> None:
+        lines = (self.run_dir / STATS_FILE).read_text().splitlines()
+        judge.generations = len(lines)
+        for text in lines:
+            judge.on_generation(self, json.loads(text))
 
 
 def first_reaching(rows: list[dict], label: str, level: float) -> dict | None:
@@ -84,28 +107,41 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--generations", type=int)
     parser.add_argument("--trials", type=int, default=200)
+    parser.add_argument("--every", type=int, default=1,
+                        help="judge every K-th generation (and the last)")
     parser.add_argument("--defender", default="chase")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--levels", type=float, nargs="+", default=[0.25, 0.5, 0.6, 0.7, 0.8,
                                                                    0.9])
+    parser.add_argument("--runs", type=Path, nargs="+",
+                        help="judge these finished run directories instead of evolving")
     parser.add_argument("--out", default="benchmarks/results")
     args = parser.parse_args()
+    if args.every < 1:
+        parser.error(f"--every {args.every}: must be >= 1")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    base = load_experiment(args.experiment)
+    base = load_experiment(args.runs[0] / "experiment.json" if args.runs else args.experiment)
     per_seed = {}
-    for seed in range(1, args.seeds + 1):
+    for run_dir in args.runs or ():
+        run = FinishedRun(run_dir)
+        judge = ChampionJudge(args.trials, args.defender, args.workers,
+                              seed=10_000 + run.config.seed, every=args.every)
+        run.replay_to(judge)
+        per_seed[run.config.seed] = judge.rows
+    for seed in range(1, args.seeds + 1) if not args.runs else ():
         experiment = with_overrides(base, seed=seed, generations=args.generations,
                                     backend="process", workers=args.workers)
-        judge = ChampionJudge(args.trials, args.defender, args.workers, seed=10_000 + seed)
+        judge = ChampionJudge(args.trials, args.defender, args.workers, seed=10_000 + seed,
+                              every=args.every, generations=experiment.config.generations)
         with tempfile.TemporaryDirectory() as folder:
             Coevolution.start(experiment, Path(folder) / "run", [judge]).run()
         per_seed[seed] = judge.rows
     labels = [c.label for c in CONDITIONS]
-    generations = min(len(rows) for rows in per_seed.values())
+    judged = min((rows for rows in per_seed.values()), key=len)
     summary = []
-    for g in range(generations):
-        entry = {"generation": g}
+    for g, row in enumerate(judged):
+        entry = {"generation": row["generation"]}
         for label in labels:
             rates = [per_seed[s][g]["conditions"][label]["rate"] for s in per_seed]
             entry[label] = dict(zip(("q1", "median", "q3"), quartiles(rates), strict=True))
@@ -113,7 +149,8 @@ def main() -> None:
     reached = {label: {str(level): {str(s): first_reaching(rows, label, level)
                                     for s, rows in per_seed.items()}
                        for level in args.levels} for label in labels}
-    report = {"experiment": base.config.name, "seeds": list(per_seed), "trials": args.trials,
+    report = {"experiment": base.config.name,
+              "runs": [str(r) for r in args.runs] if args.runs else None, "seeds": list(per_seed), "trials": args.trials,
               "defender": args.defender, "per_seed": per_seed, "median_iqr": summary,
               "first_reaching": reached}
     (out / "learning_curve.json").write_text(json.dumps(report, indent=1) + "\n")
@@ -138,6 +175,8 @@ def plot(per_seed, summary, labels, path: Path, trials: int) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    gens = [e["generation"] for e in summary]
+    spacing = (gens[-1] - gens[0]) / max(1, len(gens) - 1) if len(gens) > 1 else 1
     figure, axes = plt.subplots(1, len(labels), figsize=(4 * len(labels), 3.6), sharey=True)
     for axis, label in zip(axes, labels, strict=True):
         gens = [e["generation"] for e in summary]
@@ -146,7 +185,7 @@ def plot(per_seed, summary, labels, path: Path, trials: int) -> None:
                           [e[label]["q3"] for e in summary], color="grey", alpha=0.3,
                           label="IQR")
         for seed, rows in per_seed.items():
-            xs = [r["generation"] + 0.08 * (seed - 1) for r in rows]
+            xs = [r["generation"] + 0.08 * spacing * (seed - 1) for r in rows]
             cells = [r["conditions"][label] for r in rows]
             low = [c["rate"] - wilson_interval(c["goals"], c["trials"])[0] for c in cells]
             high = [wilson_interval(c["goals"], c["trials"])[1] - c["rate"] for c in cells]
