@@ -23,10 +23,16 @@ term                          condition at tick ``t``                           
 ``closer_to_goal``            robot-to-target-goal distance fell by > min_progress   -    3
 ``goals_scored``              per goal in the target goal (not per tick)             0    0
 ``goals_conceded``            minus one per goal in the robot's own goal             0    0
+``ball_farther_from_goal``    minus one when ball-to-target-goal distance rose by    0    0
+                              > min_progress
 ============================  ====================================================  ==== ====
 
-The two goal terms are not in Fig. 3 and are off by default: the study scored only behaviour on
-the way to a goal. Give them a weight to reward the goal itself.
+The last three terms are not in Fig. 3 and are off by default. The goal terms reward the goal
+itself (the study scored only behaviour on the way to one). ``ball_farther_from_goal`` closes a
+loophole of Fig. 3: ``ball_closer_to_goal`` pays for every tick the ball moves toward the goal
+and charges nothing for ticks it moves away, so a robot that rocks the ball to and fro in front
+of the goal earns it without ever scoring. With equal weights the two together pay for the net
+progress only.
 
 The *target goal* is the goal the robot attacks (``trace.attacks``): blue for the player,
 purple for the defender. Camera terms read the robot's own blobs (``trace.blobs[robot]``); a
@@ -76,6 +82,7 @@ from neatsoccer.fitness.signals import (
     ball_regions,
     camera_rows,
     decreased,
+    increased,
     normalised_proximity,
     require_robot,
     robot_goal_distance,
@@ -94,10 +101,12 @@ PLAYER_WEIGHTS: dict[str, float] = {
     "goal_area_small": 2.0,
     "goals_scored": 0.0,
     "goals_conceded": 0.0,
+    "ball_farther_from_goal": 0.0,
 }
-"""Fig. 3a's multipliers, per tick; then two per-goal terms that Fig. 3 does not have (0 by
-default): ``goals_scored`` per goal in the goal the robot attacks, ``goals_conceded`` (a
-penalty) per goal in the one it defends."""
+"""Fig. 3a's multipliers, per tick; then three terms that Fig. 3 does not have (0 by default):
+``goals_scored`` per goal in the goal the robot attacks, ``goals_conceded`` (a penalty) per goal
+in the one it defends, and ``ball_farther_from_goal`` (a penalty) per tick the ball moved away
+from the goal the robot attacks."""
 
 DEFENDER_WEIGHTS: dict[str, float] = {
     "ball_middle": 2.0,
@@ -110,8 +119,9 @@ DEFENDER_WEIGHTS: dict[str, float] = {
     "closer_to_goal": 3.0,
     "goals_scored": 0.0,
     "goals_conceded": 0.0,
+    "ball_farther_from_goal": 0.0,
 }
-"""Fig. 3b's multipliers, per tick; then the per-goal terms, as for the player."""
+"""Fig. 3b's multipliers, per tick; then the three extra terms, as for the player."""
 
 COMMON_SETTINGS: dict[str, float] = {
     "middle_half_width": 1.0 / 3.0,
@@ -180,6 +190,7 @@ def _common_counts(trace: Trace, robot: str, params: Mapping[str, float],
         "ball_in_gripper": float(beam.sum()),
         "closer_to_ball": float(decreased(distance, min_progress).sum()),
         "ball_closer_to_goal": float(decreased(ball_goal, min_progress).sum()),
+        "ball_farther_from_goal": -float(increased(ball_goal, min_progress).sum()),
         "goals_scored": float(trace.goals_for(robot)),
         "goals_conceded": -float(trace.goals_against(robot)),
     }
@@ -215,10 +226,10 @@ def _check_common(params: Mapping[str, float], where: ConfigLocation) -> None:
                           "must be between 0 (flat, as Fig. 3) and 1 (scaled by proximity)")
     if params["proximity_floor"] <= 0:
         raise where.error("proximity_floor", params["proximity_floor"], "must be > 0 metres")
-    for name in ("goals_scored", "goals_conceded"):
+    for name in ("goals_scored", "goals_conceded", "ball_farther_from_goal"):
         if params[name] < 0:
-            raise where.error(name, params[name], "must be >= 0 (goals_conceded is subtracted, "
-                                                  "so a goal never lowers the scorer's fitness)")
+            raise where.error(name, params[name], "must be >= 0 (goals_conceded and "
+                                                  "ball_farther_from_goal are subtracted)")
 
 
 def _check_player(params: Mapping[str, float], where: ConfigLocation) -> None:

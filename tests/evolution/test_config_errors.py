@@ -1,6 +1,7 @@
 """Bad experiment files, NEAT INIs and checkpoints: one line on stderr, exit status 2."""
 
 import re
+from pathlib import Path
 
 import pytest
 
@@ -115,3 +116,12 @@ def test_too_many_species_is_a_clear_error_and_the_checkpoint_survives(tiny_expe
     copy = tmp_path / "run" / "neat_player.ini"
     assert f"{copy}: DefaultSpeciesSet.compatibility_threshold = 0.01: too low" in err
     assert (tmp_path / "run" / "checkpoints" / "gen-00000.json").is_file()
+
+
+CONFIGS = sorted((Path(__file__).resolve().parents[2] / "configs").glob("*.toml"))
+
+
+@pytest.mark.parametrize("path", CONFIGS, ids=[p.stem for p in CONFIGS])
+def test_every_shipped_experiment_loads(path):
+    experiment = load_experiment(path)
+    assert experiment.config.name == path.stem

@@ -137,6 +137,28 @@ def test_ball_closer_to_the_target_goal():
     assert defender_terms(toward_purple)["ball_closer_to_goal"] == 6 * T
 
 
+def test_ball_farther_from_goal_is_off_by_default_and_charges_each_backward_tick():
+    away = TraceBuilder(ticks=T).ball_path((-1.0, 0), (0, 0))     # away from blue
+    assert player_terms(away)["ball_farther_from_goal"] == 0
+    assert player_terms(away, {"ball_farther_from_goal": 6})["ball_farther_from_goal"] == -6 * T
+    toward = TraceBuilder(ticks=T).ball_path((0, 0), (-1.0, 0))
+    assert player_terms(toward, {"ball_farther_from_goal": 6})["ball_farther_from_goal"] == 0
+    # For the defender, attacking purple, the two rolls swap.
+    assert defender_terms(away, {"ball_farther_from_goal": 6})["ball_farther_from_goal"] == 0
+    assert defender_terms(toward, {"ball_farther_from_goal": 6})["ball_farther_from_goal"] \
+        == -6 * T
+
+
+def test_with_equal_weights_rocking_the_ball_earns_nothing():
+    """The Fig. 3 loophole: to and fro pays ball_closer_to_goal on every forward tick."""
+    rocking = TraceBuilder(ticks=2 * T)
+    rocking.ball[:, 0] = -0.05 * np.minimum(np.arange(2 * T + 1), 2 * T - np.arange(2 * T + 1))
+    fig3 = player_terms(rocking)
+    assert fig3["ball_closer_to_goal"] == 6 * T and fig3["ball_farther_from_goal"] == 0
+    closed = player_terms(rocking, {"ball_farther_from_goal": 6})
+    assert closed["ball_closer_to_goal"] + closed["ball_farther_from_goal"] == 0
+
+
 def test_defender_closer_to_its_target_goal():
     toward = TraceBuilder(ticks=T).move("defender", (-1.8, 0), (-0.8, 0))
     assert defender_terms(toward)["closer_to_goal"] == 3 * T
@@ -246,11 +268,13 @@ def test_default_weights_are_fig_3():
     assert PLAYER_WEIGHTS == {"ball_middle": 2, "ball_left": 1, "ball_right": 1,
                               "ball_in_gripper": 3, "closer_to_ball": 3,
                               "ball_closer_to_goal": 6, "goal_area_large": 4,
-                              "goal_area_small": 2, "goals_scored": 0, "goals_conceded": 0}
+                              "goal_area_small": 2, "goals_scored": 0, "goals_conceded": 0,
+                              "ball_farther_from_goal": 0}
     assert DEFENDER_WEIGHTS == {"ball_middle": 2, "ball_left": 1, "ball_right": 1,
                                 "closer_to_ball": 3, "ball_closer_to_goal": 6,
                                 "ball_in_gripper": 4, "goal_in_sight": 6, "closer_to_goal": 3,
-                                "goals_scored": 0, "goals_conceded": 0}
+                                "goals_scored": 0, "goals_conceded": 0,
+                                "ball_farther_from_goal": 0}
 
 
 def test_goal_terms_are_off_by_default_and_count_goals_when_weighted():
