@@ -150,7 +150,8 @@ def main() -> None:
                                     for s, rows in per_seed.items()}
                        for level in args.levels} for label in labels}
     report = {"experiment": base.config.name,
-              "runs": [str(r) for r in args.runs] if args.runs else None, "seeds": list(per_seed), "trials": args.trials,
+              "runs": [str(r) for r in args.runs] if args.runs else None,
+              "seeds": list(per_seed), "trials": args.trials,
               "defender": args.defender, "per_seed": per_seed, "median_iqr": summary,
               "first_reaching": reached}
     (out / "learning_curve.json").write_text(json.dumps(report, indent=1) + "\n")

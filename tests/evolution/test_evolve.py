@@ -143,7 +143,8 @@ def test_rejudging_crowns_a_candidate_on_extra_matches(tiny_experiment, tmp_path
             assert champion["key"] in judged["candidates"]
     # The crowned genome is the one saved, and re-judging is reproducible on another backend.
     record = load_genome_file(tmp_path / "run" / "champions" / "player.json")
-    assert record.genes["key"] == stats_of(tmp_path / "run")[-1]["roles"]["player"]["champion"]["key"]
+    last = stats_of(tmp_path / "run")[-1]
+    assert record.genes["key"] == last["roles"]["player"]["champion"]["key"]
     assert evolve(exp, "--run-dir", tmp_path / "p2", "--backend", "process",
                   "--workers", "2") == 0
     assert stats_of(tmp_path / "p2") == stats_of(tmp_path / "run")
