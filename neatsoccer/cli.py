@@ -7,9 +7,12 @@ Every command calls library functions a user could call themselves. User-facing 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import signal
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
+from typing import Any
 
 from neatsoccer import __version__
 from neatsoccer.errors import NeatsoccerError
@@ -73,6 +76,28 @@ def _export(run, folder: str) -> None:
         print(f"exported {path}")
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, handled as Ctrl-C: the run checkpoints, its workers stop, the command exits."""
+
+
+@contextlib.contextmanager
+def _terminate_as_interrupt() -> Iterator[None]:
+    """While a run runs, SIGTERM (``kill``, a batch system's time limit) raises
+    :class:`Terminated`, so it ends like Ctrl-C instead of leaving worker processes behind."""
+    def handler(signum: int, frame: Any) -> None:
+        raise Terminated()
+
+    try:
+        previous = signal.signal(signal.SIGTERM, handler)
+    except ValueError:  # not the main thread: leave signals alone
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
 def _cmd_evolve(args: argparse.Namespace) -> int:
     from neatsoccer.evolution.experiment import load_experiment, with_overrides
     from neatsoccer.evolution.loop import RUN_CONFIG, Coevolution
@@ -89,7 +114,8 @@ def _cmd_evolve(args: argparse.Namespace) -> int:
         run = Coevolution.resume(run_dir, reporter, backend, generations=args.generations)
     else:
         run = Coevolution.start(experiment, run_dir, reporter, backend)
-    run.run()
+    with _terminate_as_interrupt():
+        run.run()
     print(f"run directory: {run_dir}")
     if args.export:
         _export(run, args.export_dir)
@@ -102,7 +128,8 @@ def _cmd_resume(args: argparse.Namespace) -> int:
 
     run = Coevolution.resume(args.run_dir, [ConsoleReporter(quiet=args.quiet)],
                              _backend_overrides(args), generations=args.generations)
-    run.run()
+    with _terminate_as_interrupt():
+        run.run()
     print(f"run directory: {args.run_dir}")
     if args.export:
         _export(run, args.export_dir)
@@ -412,6 +439,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except NeatsoccerError as exc:
         print(f"neatsoccer {args.command}: {exc}", file=sys.stderr)
         return EXIT_USAGE
+    except Terminated:
+        print(f"neatsoccer {args.command}: terminated (SIGTERM); checkpointed at the last "
+              "finished generation", file=sys.stderr)
+        return 128 + signal.SIGTERM
     except KeyboardInterrupt:
         print(f"neatsoccer {args.command}: interrupted", file=sys.stderr)
         return 130

@@ -7,6 +7,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
@@ -122,3 +123,44 @@ def test_ctrl_c_checkpoints_and_resumes(experiment, tmp_path, straight):
     if process.returncode == 130:
         assert "interrupted" in process.stderr.read()
     resume_and_compare(run_dir, straight)
+
+
+def test_sigterm_checkpoints_stops_the_workers_and_resumes(experiment, tmp_path, straight):
+    run_dir = tmp_path / "terminated"
+    process = cli("evolve", experiment, "--run-dir", run_dir, "--quiet", "--backend", "process",
+                  "--workers", "2")
+    stats = run_dir / "statistics.jsonl"
+    while process.poll() is None and not stats.exists():
+        time.sleep(0.02)
+    workers = _children(process.pid)
+    process.send_signal(signal.SIGTERM)
+    process.wait(timeout=120)
+    if process.returncode != 0:  # it may have finished first
+        assert process.returncode == 128 + signal.SIGTERM
+        assert "terminated (SIGTERM)" in process.stderr.read()
+    deadline = time.monotonic() + 10
+    while any(_alive(pid) for pid in workers) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not [pid for pid in workers if _alive(pid)], "worker processes outlived the run"
+    resume_and_compare(run_dir, straight)
+
+
+def _children(pid):
+    """Process ids whose parent is ``pid`` (Linux /proc)."""
+    out = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            out.append(int(stat.parent.name))
+    return out
+
+
+def _alive(pid):
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state != "Z"
