@@ -49,7 +49,8 @@ class AnalyticBlobs:
         for colour, cls in enumerate(self.class_of_colour.tolist()):
             if cls >= 0:
                 colour_of_class[cls] = colour
-        self._colour_of_class = colour_of_class
+        self.colour_of_class = colour_of_class
+        """(C,) each class's colour index."""
         self._plans: dict[tuple, _Plan] = {}
 
     # -- the camera's own path: layer-major ---------------------------------------------------
@@ -117,20 +118,25 @@ class AnalyticBlobs:
         return bottom
 
     def _plan(self, layer_colours: np.ndarray, cast: Cast) -> _Plan:
-        """Which layer can show each class: the ball's or a robot's layer for its colour, else
-        the wall layer (a goal colour, or a colour nothing in view wears); and which of those
-        layers anything is seen in. Cached: the colours are fixed for a world."""
+        """Which layer can show each class (:meth:`sources`: the wall layer for a goal colour,
+        or a colour nothing in view wears), and which of those layers anything is seen in.
+        Cached: the colours are fixed for a world."""
         key = (tuple(layer_colours.tolist()), cast.depth.shape[1], cast.seen)
         plan = self._plans.get(key)
         if plan is None:
-            source = np.full(self.n_classes, WALL_LAYER, dtype=np.intp)
-            for layer, colour in enumerate(key[0]):
-                cls = self.class_of_colour[colour] if colour >= 0 else -1
-                if layer != WALL_LAYER and cls >= 0:
-                    source[cls] = layer
-            plan = self._plans[key] = _Plan(source, self._colour_of_class, cast.seen,
-                                            key[1], self.width)
+            plan = self._plans[key] = _Plan(self.sources(layer_colours), self.colour_of_class,
+                                            cast.seen, key[1], self.width)
         return plan
+
+    def sources(self, layer_colours: np.ndarray) -> np.ndarray:
+        """(C,) the layer that can show each class, for the layers' colours (L,): the ball's
+        or a robot's layer for its colour, else the wall layer."""
+        source = np.full(self.n_classes, WALL_LAYER, dtype=np.intp)
+        for layer, colour in enumerate(layer_colours.tolist()):
+            cls = self.class_of_colour[colour] if colour >= 0 else -1
+            if layer != WALL_LAYER and cls >= 0:
+                source[cls] = layer
+        return source
 
     # -- any layers, camera-major ---------------------------------------------------------------
 

@@ -8,6 +8,8 @@ corrupts those. Both modes then drop sightings and apply perceptual decay.
 
 A Camera holds per-trial state (the afterimage), so call :meth:`Camera.reset` between trials.
 :class:`CameraRig` runs several robots' cameras of one spec together, with identical results.
+The analytic mode runs on numba-compiled kernels when numba imports, else on numpy, with
+identical results too (see :mod:`neatsoccer.vision.kernels`).
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from neatsoccer.vision.analytic import AnalyticBlobs
 from neatsoccer.vision.blobs import BlobExtractor, Blobs, rows_from_boxes
 from neatsoccer.vision.colours import BACKDROP, BGR_TABLE, COLOUR_NAMES, FLOOR, colour_index
 from neatsoccer.vision.decay import Afterimage
+from neatsoccer.vision.kernels import Kernels, check_kernels, default_kernels
 from neatsoccer.vision.noise import corrupt_image, corrupt_rows, noisy_rows_from_boxes
 from neatsoccer.vision.raycast import WALL_LAYER, CameraPose, Cast, ColumnCaster, Layers
 from neatsoccer.vision.raycast import camera_pose as _camera_pose
@@ -65,9 +68,11 @@ class Painter:
 
 
 class Camera:
-    """One robot's camera. ``spec`` says what it is; ``robot`` names the robot carrying it."""
+    """One robot's camera. ``spec`` says what it is; ``robot`` names the robot carrying it;
+    ``kernels`` what the analytic mode computes with (default: :func:`default_kernels
+    <neatsoccer.vision.kernels.default_kernels>`)."""
 
-    def __init__(self, spec: CameraSpec, robot: str) -> None:
+    def __init__(self, spec: CameraSpec, robot: str, kernels: Kernels | None = None) -> None:
         self.spec = spec
         self.robot = robot
         self.colours = spec.colours
@@ -85,6 +90,12 @@ class Camera:
         decaying = np.array([name in spec.decay_colours for name in spec.colours])
         self._afterimage = Afterimage(spec.decay_ticks, decaying)
         self._checked_geometry: object = None
+        self.kernels = default_kernels() if kernels is None else check_kernels(kernels)
+        self._compiled = None
+        if self.kernels == "numba":
+            from neatsoccer.vision.compiled import CompiledAnalytic
+
+            self._compiled = CompiledAnalytic(spec, self._caster, self._analytic)
 
     # -- the observation ------------------------------------------------------------------
 
@@ -195,13 +206,15 @@ class CameraRig:
     the rig makes each call once for all its cameras.
     """
 
-    def __init__(self, spec: CameraSpec, robots: Sequence[str]) -> None:
+    def __init__(self, spec: CameraSpec, robots: Sequence[str],
+                 kernels: Kernels | None = None) -> None:
         if not robots or len(set(robots)) != len(robots):
             raise ValueError(f"a camera rig needs distinct robot names, got {list(robots)}")
         self.spec = spec
         self.robots = tuple(robots)
         self.colours = spec.colours
-        self.cameras = {name: Camera(spec, name) for name in self.robots}
+        self.cameras = {name: Camera(spec, name, kernels) for name in self.robots}
+        self.kernels = self.cameras[self.robots[0]].kernels
         self._cameras = tuple(self.cameras.values())
 
     def observe(self, view: WorldView, rng: np.random.Generator | None = None
@@ -231,18 +244,21 @@ def _observe(cameras: Sequence[Camera], robots: tuple[str, ...], view: WorldView
     lead = cameras[0]
     spec = lead.spec
     caster = lead._caster
-    cast = caster.cast_layer_major(view, robots)
-    layer_colours = cast.layer_colours
     if spec.mode == "image":
-        bottom = lead._analytic.bottom_of(cast, layer_colours)
+        cast = caster.cast_layer_major(view, robots)
+        bottom = lead._analytic.bottom_of(cast, cast.layer_colours)
         return [camera._from_image(lead._paint(cast, bottom, i), view, rng)
                 for i, camera in enumerate(cameras)]
     for camera in cameras:
         camera._check_colours(view)
-    found, classes = lead._analytic.found_of(cast, layer_colours)
-    if found is None:  # nothing seen: rows of zeros, but the noise's draws all the same
-        found, classes = np.zeros((len(cameras), 0, 5), dtype=np.int64), _NO_CLASSES
-    rows = noisy_rows_from_boxes(found, classes, len(spec.colours), spec.noise, rng,
-                                 spec.width_px, spec.height_px, spec.min_blob_px)
+    if lead._compiled is not None:
+        rows = lead._compiled.rows(view, robots, rng)
+    else:
+        cast = caster.cast_layer_major(view, robots)
+        found, classes = lead._analytic.found_of(cast, cast.layer_colours)
+        if found is None:  # nothing seen: rows of zeros, but the noise's draws all the same
+            found, classes = np.zeros((len(cameras), 0, 5), dtype=np.int64), _NO_CLASSES
+        rows = noisy_rows_from_boxes(found, classes, len(spec.colours), spec.noise, rng,
+                                     spec.width_px, spec.height_px, spec.min_blob_px)
     tick = view.tick
     return [camera._remember(rows[i], tick) for i, camera in enumerate(cameras)]

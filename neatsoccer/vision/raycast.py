@@ -98,6 +98,23 @@ class Cast(NamedTuple):
     """
 
 
+class Projection(NamedTuple):
+    """N cameras' positions and rays in the frames of B boxes (walls, then robots), before the
+    slab test: what :meth:`ColumnCaster.project` gives both cast paths."""
+
+    work: _Workspace
+    """The caster's constants and scratch arrays for this world and these cameras."""
+    xs: list[float]
+    """(N,) metres: each camera's x (world frame)."""
+    ys: list[float]
+    """(N,) metres: each camera's y."""
+    positions: np.ndarray
+    """(2, N) metres: ``xs`` and ``ys`` as an array."""
+    local: np.ndarray
+    """(2B, N) metres: each camera's coordinate along each box axis (``work.frame`` times
+    ``positions``), before the box centre's offset is taken off."""
+
+
 class _Walls:
     """Slab-method constants of a field's walls, metres: walls never move, so built once a world.
 
@@ -196,6 +213,8 @@ class _Workspace:
         self.bounds = np.empty((2, 2 * boxes, n_cameras))
         self.crossings = np.empty((2, 2 * boxes, n_cameras, width))
         self.low, self.high = self.crossings
+        # Each ray's direction along each box axis (ColumnCaster.project), which the numpy
+        # path then turns into its reciprocal in place.
         self.inverse = np.empty((2 * boxes, n_cameras * width))
         self.inverse_3d = self.inverse.reshape(2 * boxes, n_cameras, width)
         self.enter, self.leave = self.low[:boxes], self.low[boxes:]
@@ -210,15 +229,19 @@ class _Workspace:
         self.whole = np.empty(self.rows_shape, dtype=np.int32)
         self.ball = np.empty((5, n_cameras, width))
         self.ball_seen = np.empty((2, n_cameras, width), dtype=bool)
-        # (L, 2, N, W) pixels times metres: the focal length times each layer's top edge
-        # height below the camera (0) and times the camera's height (1).
         spec = caster.spec
         heights = np.full(layers, spec.robot_height_m)
         heights[WALL_LAYER] = spec.wall_height_m
         heights[BALL_LAYER] = 2 * self.ball_radius
+        self.top_scales = caster.focal_px * (spec.mount_height_m - heights)
+        """(L,) pixels times metres: the focal length times each layer's top edge height
+        below the camera."""
+        self.bottom_scale = caster.focal_px * spec.mount_height_m
+        """Pixels times metres: the focal length times the camera's height."""
         self.scales = np.empty((layers, 2, n_cameras, width))
-        self.scales[:, 0] = (caster.focal_px * (spec.mount_height_m - heights))[:, None, None]
-        self.scales[:, 1] = caster.focal_px * spec.mount_height_m
+        """(L, 2, N, W) ``top_scales`` (0) and ``bottom_scale`` (1) at the size they meet."""
+        self.scales[:, 0] = self.top_scales[:, None, None]
+        self.scales[:, 1] = self.bottom_scale
 
     def fits(self, view: WorldView) -> bool:
         """Whether this workspace was built for ``view``'s world: its geometry, robots (names,
@@ -259,22 +282,24 @@ class ColumnCaster:
         u = (np.arange(width) + 0.5 - width / 2) / self.focal_px
         self.u = u
         """(W,) tangent of each column's angle to the right of the optical axis."""
-        self._norm_sq = 1.0 + u * u
-        self._inv_norm_sq = 1.0 / self._norm_sq
+        self.norm_sq = 1.0 + u * u
+        """(W,) squared length of each column's ray direction, ``1 + u * u``."""
+        self.inv_norm_sq = 1.0 / self.norm_sq
         self._u_signed = np.stack((u, -u))[:, None, :]
         """(2, 1, W): u and -u, which turn (sin, cos) of a heading into the rays' offsets."""
-        self.depth_limit = spec.range_m / np.sqrt(self._norm_sq)
+        self.depth_limit = spec.range_m / np.sqrt(self.norm_sq)
         """(W,) optical depth at which each column's ray reaches ``range_m``."""
         self.depth_limit_above = np.nextafter(self.depth_limit, np.inf)
         """(W,) the least depth beyond the limit: ``depth <= limit`` is
         ``depth < depth_limit_above``."""
-        self._columns = (u.tolist(), self._norm_sq.tolist(), self._inv_norm_sq.tolist(),
+        self._columns = (u.tolist(), self.norm_sq.tolist(), self.inv_norm_sq.tolist(),
                          self.depth_limit_above.tolist())
         self._angles = np.arctan(u).tolist()
         # Outward unit normals (ahead, right components) of the outermost columns' rays.
         self._left_normal = (u[0] / math.hypot(1.0, u[0]), -1.0 / math.hypot(1.0, u[0]))
         self._right_normal = (-u[-1] / math.hypot(1.0, u[-1]), 1.0 / math.hypot(1.0, u[-1]))
-        self._robots_look_down = spec.robot_height_m <= spec.mount_height_m
+        self.robots_look_down = spec.robot_height_m <= spec.mount_height_m
+        """Whether the camera sees the robots' tops (their far top edges bound them)."""
         self._horizon = min(max(math.ceil(self.centre_row - 0.5), 0), height)
         """The first and one-past-last row of a layer at infinite depth."""
         self._walls: _Walls | None = None
@@ -313,9 +338,11 @@ class ColumnCaster:
         return Layers(camera_major(cast.depth), camera_major(cast.start),
                       camera_major(cast.end), camera_major(colour))
 
-    def cast_layer_major(self, view: WorldView, robots: Sequence[str]) -> Cast:
-        """The layers seen by several robots' cameras at once, layer-major (see :class:`Cast`):
-        what the camera itself uses."""
+    def project(self, view: WorldView, robots: Sequence[str]) -> Projection:
+        """The first step of a cast, which both the numpy and the compiled paths take: every
+        camera's position and rays in every box's frame. Its two matrix products stay in numpy
+        whichever path follows, because BLAS decides their bits (fused multiply-adds or not,
+        by CPU), and the paths must agree on them."""
         cameras = tuple(robots)
         work = self._workspaces.get(cameras)
         if work is None or not work.fits(view):
@@ -333,7 +360,6 @@ class ColumnCaster:
             xs.append(r.x + half * math.cos(r.heading))
             ys.append(r.y + half * math.sin(r.heading))
             headings.append(r.heading)
-        n_walls, boxes = work.n_walls, work.n_boxes
 
         # Slab method in each box's frame. Ray c of a camera leaves along forward + u[c] *
         # right, i.e. (cos + u sin, sin - u cos) in the world; matrix products turn every
@@ -344,14 +370,22 @@ class ColumnCaster:
         np.sin(heading, out=trig[1])
         rays = np.multiply(self._u_signed, work.trig_swapped, out=work.rays)
         rays += work.trig_column
-        frame = work.frame
-        local = frame @ np.array((xs, ys))
+        positions = np.array((xs, ys))
+        local = work.frame @ positions
+        np.matmul(work.frame, work.rays_flat, out=work.inverse)
+        return Projection(work, xs, ys, positions, local)
+
+    def cast_layer_major(self, view: WorldView, robots: Sequence[str]) -> Cast:
+        """The layers seen by several robots' cameras at once, layer-major (see :class:`Cast`):
+        what the camera itself uses."""
+        work, xs, ys, _, local = self.project(view, robots)
+        n_walls, boxes, trig = work.n_walls, work.n_boxes, work.trig
         local -= work.offset_column
         # Where each ray crosses each slab's two faces: (+-half - position) / direction.
         np.copyto(work.crossings, np.subtract(work.half_bounds, local, out=work.bounds)[..., None])
         low, high, inverse = work.low, work.high, work.inverse_3d
         with np.errstate(divide="ignore", invalid="ignore"):
-            np.reciprocal(np.matmul(frame, work.rays_flat, out=work.inverse), out=work.inverse)
+            np.reciprocal(work.inverse, out=work.inverse)
             low *= inverse
             high *= inverse
         first = np.minimum(low, high, out=inverse)
@@ -360,7 +394,7 @@ class ColumnCaster:
         leave = np.minimum(last[:boxes], last[boxes:], out=work.leave)
         # (low is free now: enter and leave live in it; reach lives in high.)
         np.maximum(enter, NEAR_M, out=enter)
-        looks_down = self._robots_look_down
+        looks_down = self.robots_look_down
         if looks_down:
             leave = leave.copy()  # its robot rows give the robots' far top edges below
         # A hit: entered before leaving, and within range (enter <= limit); else +inf. (NaN,
@@ -444,11 +478,11 @@ class ColumnCaster:
         np.multiply(self.u, terms[1], out=b)
         b += terms[0]
         np.multiply(b, b, out=disc)
-        disc -= np.multiply(self._norm_sq, terms[2], out=scratch)
+        disc -= np.multiply(self.norm_sq, terms[2], out=scratch)
         np.maximum(disc, 0.0, out=root)
         np.sqrt(root, out=root)
         np.subtract(b, root, out=near)
-        near *= self._inv_norm_sq
+        near *= self.inv_norm_sq
         np.maximum(near, NEAR_M, out=near)
         # The camera is never inside the ball, so the ball is ahead on a ray where b > 0.
         seen, test = work.ball_seen
@@ -461,7 +495,7 @@ class ColumnCaster:
         if not looks_down:
             return []
         np.add(b, root, out=scratch)
-        scratch *= self._inv_norm_sq
+        scratch *= self.inv_norm_sq
         return scratch, seen
 
     def _ball_by_hand(self, terms: list[float], spans: list[tuple[int, int]],

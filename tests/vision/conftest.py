@@ -2,11 +2,33 @@
 
 from __future__ import annotations
 
+import os
+
 import pytest
 from vision_scenes import ball, robot, view
 
 from neatsoccer.vision import NOISE_OFF, CameraSpec
+from neatsoccer.vision.kernels import numba_imports
 from neatsoccer.world.geometry import field_geometry
+
+
+@pytest.fixture()
+def numba_kernels():
+    """The numba camera kernels' name; the test is skipped where numba is not installed, and
+    fails on CI, which must test them."""
+    if not numba_imports():
+        if os.environ.get("CI"):
+            pytest.fail("CI must test the numba camera kernels: install neatsoccer[fast]")
+        pytest.skip("numba is not installed (pip install 'neatsoccer[fast]')")
+    return "numba"
+
+
+@pytest.fixture(params=["numpy", "numba"])
+def kernels(request):
+    """Each camera kernel in turn (see neatsoccer.vision.kernels)."""
+    if request.param == "numba":
+        return request.getfixturevalue("numba_kernels")
+    return request.param
 
 
 @pytest.fixture(scope="session")

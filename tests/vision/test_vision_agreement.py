@@ -9,16 +9,13 @@ regression shows which promise broke).
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
-from vision_scenes import ball, robot, view
+from vision_scenes import crowded_goal_scene, random_actions, random_scene, random_spec
 
 from neatsoccer.fitness.trace import BLOB_FIELDS
 from neatsoccer.vision import NOISE_OFF, Camera, CameraSpec
 from neatsoccer.vision.colours import BACKDROP, BGR_TABLE, FLOOR, bgr
-from neatsoccer.world.state import Action
 from neatsoccer.world.world import World
 
 SEEN, X, AREA = (BLOB_FIELDS.index(k) for k in ("seen", "x", "area"))
@@ -37,11 +34,6 @@ def assert_modes_agree(spec: CameraSpec, scene, robot_name: str) -> np.ndarray:
     return image_rows
 
 
-def random_actions(world: World, rng: np.random.Generator) -> dict[str, Action]:
-    return {name: Action(float(rng.uniform(-1, 1)), float(rng.uniform(-1, 1)),
-                         bool(rng.random() < 0.2)) for name in world.robots}
-
-
 def test_modes_agree_on_200_phase2_scenes(phase2):
     spec = CameraSpec(mode="image", noise=NOISE_OFF)
     seen = np.zeros(len(spec.colours))
@@ -55,45 +47,6 @@ def test_modes_agree_on_200_phase2_scenes(phase2):
             seen += assert_modes_agree(spec, scene, name)[:, SEEN]
     # The scenes exercise every colour class, not just an empty field.
     assert np.all(seen >= 20), dict(zip(spec.colours, seen, strict=True))
-
-
-def random_spec(rng: np.random.Generator) -> CameraSpec:
-    mount = float(rng.uniform(0.05, 0.45))
-    return CameraSpec(
-        mode="image", noise=NOISE_OFF, fov_deg=float(rng.uniform(30, 120)),
-        width_px=int(rng.integers(9, 130)), height_px=int(rng.integers(7, 100)),
-        range_m=float(rng.uniform(1.0, 9.0)), mount_height_m=mount,
-        robot_height_m=float(rng.uniform(0.1, 0.6)), min_blob_px=int(rng.integers(1, 4)))
-
-
-def random_scene(geometry, rng: np.random.Generator):
-    """The ball and three robots anywhere on the field (some crowding the camera), not
-    overlapping one another."""
-    placed: list[tuple[float, float, float]] = []
-
-    def spot(radius: float, near=None) -> tuple[float, float]:
-        for attempt in range(1000):
-            if near is not None and attempt < 200:
-                angle, distance = rng.uniform(-1, 1), rng.uniform(0.45, 1.5)
-                x = near[0] + distance * math.cos(near[2] + angle)
-                y = near[1] + distance * math.sin(near[2] + angle)
-            else:
-                x, y = rng.uniform(-2.7, 2.7), rng.uniform(-2.5, 2.5)
-            if abs(x) < 2.75 - radius and abs(y) < 2.75 - radius and all(
-                    math.hypot(x - px, y - py) > radius + pr + 0.01 for px, py, pr in placed):
-                placed.append((x, y, radius))
-                return x, y
-        raise AssertionError("could not place an object")
-
-    reach = math.hypot(0.22, 0.19)
-    px, py = spot(reach)
-    heading = float(rng.uniform(-math.pi, math.pi))
-    robots = [robot("player", "green", px, py, heading)]
-    for name, colour in (("defender", "grey"), ("goalie", "yellow")):
-        x, y = spot(reach, near=(px, py, heading) if rng.random() < 0.5 else None)
-        robots.append(robot(name, colour, x, y, float(rng.uniform(-math.pi, math.pi))))
-    bx, by = spot(0.1, near=(px, py, heading) if rng.random() < 0.5 else None)
-    return view(geometry, robots, ball(bx, by))
 
 
 @pytest.mark.parametrize("batch", range(4))
@@ -123,24 +76,6 @@ def test_the_painter_matches_a_depth_buffer_pixel_for_pixel(geometry):
         camera = Camera(random_spec(rng), "player")
         scene = random_scene(geometry, rng)
         assert np.array_equal(camera.image(scene), reference_image(camera, scene))
-
-
-def crowded_goal_scene(geometry, rng: np.random.Generator):
-    """The player faces the left goal with robots part way to it, under a low camera and
-    tall robots: the goal (and a robot behind a robot) split into pieces, the case where
-    "largest blob" matters."""
-    px, py = float(rng.uniform(-0.5, 2.5)), float(rng.uniform(-1.0, 1.0))
-    to_goal = math.atan2(-py, -3.0 - px)
-    robots = [robot("player", "green", px, py, to_goal + float(rng.uniform(-0.15, 0.15)))]
-    for name, colour, share in (("defender", "grey", (0.35, 0.55)),
-                                ("goalie", "yellow", (0.65, 0.85))):
-        along = float(rng.uniform(*share))
-        x, y = px + along * (-3.0 - px), py + along * -py
-        offset = float(rng.uniform(-0.5, 0.5))
-        robots.append(robot(name, colour, x - offset * math.sin(to_goal),
-                            y + offset * math.cos(to_goal), float(rng.uniform(-math.pi,
-                                                                               math.pi))))
-    return view(geometry, robots, ball(px - 0.5, py + float(rng.choice((-0.45, 0.45)))))
 
 
 def test_modes_agree_where_colours_split(geometry):

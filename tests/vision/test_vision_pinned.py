@@ -5,7 +5,7 @@ The scenes are hand-built (no physics), and the rows were recorded from the impl
 before the layer-major rewrite: four frames of the player near the left goal (ball, goal,
 goalie in view) and the defender behind it, with the experiments' default noise and a 2-tick
 afterimage, and noise-free. Bit for bit: ``np.array_equal``, and the generator left in the
-same state.
+same state. Both camera kernels (numpy and numba) must give them.
 """
 
 from __future__ import annotations
@@ -222,9 +222,9 @@ CLEAN_ROWS = [
 
 
 @pytest.mark.parametrize("noisy", [True, False])
-def test_the_rig_gives_the_pinned_rows(geometry, noisy):
+def test_the_rig_gives_the_pinned_rows(geometry, noisy, kernels):
     spec = CameraSpec(decay_ticks=2) if noisy else CameraSpec(noise=NOISE_OFF)
-    rig = CameraRig(spec, ROBOTS)
+    rig = CameraRig(spec, ROBOTS, kernels)
     rng = np.random.default_rng(2024)
     got = []
     for frame in frames(geometry):
@@ -235,9 +235,9 @@ def test_the_rig_gives_the_pinned_rows(geometry, noisy):
         assert rng.bit_generator.state["state"] == NOISY_STATE
 
 
-def test_single_cameras_give_the_pinned_rows(geometry):
+def test_single_cameras_give_the_pinned_rows(geometry, kernels):
     spec = CameraSpec(decay_ticks=2)
-    cameras = [Camera(spec, name) for name in ROBOTS]
+    cameras = [Camera(spec, name, kernels) for name in ROBOTS]
     rng = np.random.default_rng(2024)
     got = [[camera.observe(frame, rng).as_array() for camera in cameras]
            for frame in frames(geometry)]

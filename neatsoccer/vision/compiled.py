@@ -1,0 +1,350 @@
+"""The analytic camera's frame as one numba-compiled kernel, bit for bit the numpy path's.
+
+Selected by :mod:`neatsoccer.vision.kernels`; this module imports numba. One call per frame
+does, for all of a rig's cameras at once, what :meth:`ColumnCaster.cast_layer_major
+<neatsoccer.vision.raycast.ColumnCaster.cast_layer_major>`,
+:meth:`AnalyticBlobs.found_of <neatsoccer.vision.analytic.AnalyticBlobs.found_of>` and
+:func:`~neatsoccer.vision.noise.noisy_rows_from_boxes` do in numpy: slab tests, the ball's
+drum, projection to rows, occlusion, column chains, and blob rows with their noise. What keeps
+the bits the same:
+
+- Every floating-point operation is the numpy path's, in its order, with the same rounding:
+  no fastmath (numba contracts nothing into fused multiply-adds without it), Python's
+  ``min``/``max`` tie rules where the numpy path uses them, and numpy's NaN-propagating
+  ``minimum``/``maximum`` in the slab test.
+- What the kernel cannot reproduce stays in numpy and comes in as input: the headings' sines
+  and cosines and the two matrix products of :meth:`ColumnCaster.project
+  <neatsoccer.vision.raycast.ColumnCaster.project>` (BLAS picks their bits by CPU), and every
+  noise draw, made with the same generator calls in the same order before the kernel runs
+  (a frame's draws never depend on the scene).
+- The rest is integers: rows, runs and boxes.
+
+Two shortcuts of the numpy path are not taken, because they change no result: the kernel works
+out the ball's drum in every column (the numpy path skips columns that miss it by a margin far
+above rounding), and lets every layer occlude (a layer nothing sees is at infinite depth, so
+it covers nothing that shows). ``cache=True`` compiles once per installation: later processes,
+evolution's workers among them, load the machine code from ``__pycache__``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from neatsoccer.vision.analytic import AnalyticBlobs
+from neatsoccer.vision.raycast import (
+    BALL_LAYER,
+    FIRST_ROBOT_LAYER,
+    NEAR_M,
+    WALL_LAYER,
+    ColumnCaster,
+    _Workspace,
+)
+from neatsoccer.vision.spec import CameraSpec
+from neatsoccer.world.state import WorldView
+
+
+class CompiledAnalytic:
+    """The analytic camera's frame on the compiled kernel, for one camera's caster and blob
+    finder, serving any set of cameras of its spec (as the numpy path's do)."""
+
+    def __init__(self, spec: CameraSpec, caster: ColumnCaster, analytic: AnalyticBlobs) -> None:
+        self.spec = spec
+        self._caster = caster
+        self._analytic = analytic
+        self._colours = len(spec.colours)
+        self._class_colour = analytic.colour_of_class.astype(np.int64)
+        self._prepared: dict[tuple[str, ...], tuple[_Workspace, np.ndarray, np.ndarray,
+                                                    np.ndarray]] = {}
+
+    def layers(self, view: WorldView, robots: tuple[str, ...]
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The compiled cast alone: (L, N, W) depths, first rows and one-past-last rows, and
+        (N, W) wall colours; bit for bit the numpy path's :class:`~neatsoccer.vision.raycast.Cast`
+        ``depth``, ``start``, ``end`` and ``wall_colour``."""
+        return cast_layers(*self._cast_arguments(view, robots))
+
+    def rows(self, view: WorldView, robots: tuple[str, ...],
+             rng: np.random.Generator | None) -> np.ndarray:
+        """(N, C, 6) blob rows of the cameras on ``robots`` in ``view``, with blob noise when
+        ``rng`` is given: what ``noisy_rows_from_boxes`` gives from the numpy path's boxes,
+        with the same draws."""
+        spec = self.spec
+        arguments = self._cast_arguments(view, robots)
+        _, class_layer, edges, chance = self._prepared[robots]
+        jitter = float(spec.noise.blob_jitter_px) if rng is not None else 0.0
+        drop = float(spec.noise.drop_probability) if rng is not None else 0.0
+        if jitter > 0 or drop > 0:
+            for camera in range(len(robots)):  # as noisy_rows_from_boxes draws them
+                if jitter > 0:
+                    rng.standard_normal(out=edges[camera])
+                if drop > 0:
+                    rng.random(out=chance[camera])
+        return frame_rows(*arguments, class_layer, self._class_colour, edges, chance, jitter,
+                          drop, spec.min_blob_px)
+
+    def _cast_arguments(self, view: WorldView, robots: tuple[str, ...]) -> tuple:
+        """:func:`cast_layers`' arguments for ``view``; prepares what a new workspace (a new
+        world or set of cameras) needs."""
+        caster, spec = self._caster, self.spec
+        work, _, _, positions, local = caster.project(view, robots)
+        prepared = self._prepared.get(robots)
+        if prepared is None or prepared[0] is not work:
+            self._prepared[robots] = (
+                work, self._analytic.sources(work.layer_colours).astype(np.int64),
+                np.zeros((len(robots), self._colours, 4)),
+                np.zeros((len(robots), self._colours)))
+        ball = view.ball
+        return (local, work.offset, work.inverse_3d, work.half_bounds,
+                caster.depth_limit_above, work.wall_colours, work.n_walls, work.trig,
+                positions, float(ball.x), float(ball.y), float(ball.radius),
+                2 * ball.radius <= spec.mount_height_m, caster.robots_look_down, caster.u,
+                caster.norm_sq, caster.inv_norm_sq, work.top_scales, work.bottom_scale,
+                caster.centre_row - 0.5, spec.height_px, NEAR_M)
+
+
+@numba.njit(cache=True)
+def _slab(low_along: float, high_along: float, low_across: float, high_across: float,
+          step_along: np.ndarray, step_across: np.ndarray, limit: np.ndarray, near_m: float,
+          depth: np.ndarray, leave: np.ndarray) -> None:
+    """One box's slab test along one camera's W rays (inverse directions ``step_along``,
+    ``step_across``): the depth where each ray enters it (+inf on a miss) into ``depth``, and
+    where it leaves into ``leave``.
+
+    numpy's ``minimum`` and ``maximum`` propagate NaN, and NaN (0 times inf: a ray along a
+    face that the camera lies on) fails the hit test; so here a NaN crossing is a miss, and
+    the rest picks the same values by plain comparisons, which the compiler vectorizes."""
+    for c in range(depth.shape[0]):
+        low, high = low_along * step_along[c], high_along * step_along[c]
+        nan = (low != low) | (high != high)
+        first, last = (low, high) if low < high else (high, low)
+        low, high = low_across * step_across[c], high_across * step_across[c]
+        nan |= (low != low) | (high != high)
+        if low > high:
+            low, high = high, low
+        enter = first if first > low else low
+        out = last if last < high else high
+        if enter < near_m:
+            enter = near_m
+        reach = out if out < limit[c] else limit[c]
+        depth[c] = enter if enter < reach and not nan else math.inf
+        leave[c] = out
+
+
+@numba.njit(cache=True)
+def _clamp(value: float, low: float, high: float) -> float:
+    """Python's ``min(max(value, low), high)``, ties included: ``max`` keeps its first
+    argument unless the second is greater, ``min`` unless the second is less."""
+    if low > value:
+        value = low
+    if high < value:
+        value = high
+    return value
+
+
+@numba.njit(cache=True)
+def _row(scaled: float, height: int) -> int:
+    """The first image row whose centre is at or below ``scaled``, kept inside the image."""
+    whole = np.ceil(scaled)
+    if whole < 0:
+        return 0
+    if whole > height:
+        return height
+    return int(whole)
+
+
+@numba.njit(cache=True)
+def frame_rows(local, offset, directions, half_bounds, limit, wall_colours, n_walls, trig,
+               positions, ball_x, ball_y, ball_radius, ball_looks_down, robots_look_down,
+               u, norm_sq, inv_norm_sq, top_scales, bottom_scale, centre, height, near_m,
+               class_layer, class_colour, edges, chance, jitter, drop, min_blob_px):
+    """(N, C, 6) blob rows of N cameras: :func:`cast_layers` then :func:`blob_rows`, in one
+    call from Python."""
+    near, start, end, wall_colour = cast_layers(
+        local, offset, directions, half_bounds, limit, wall_colours, n_walls, trig, positions,
+        ball_x, ball_y, ball_radius, ball_looks_down, robots_look_down, u, norm_sq,
+        inv_norm_sq, top_scales, bottom_scale, centre, height, near_m)
+    return blob_rows(near, start, end, wall_colour, height, class_layer, class_colour, edges,
+                     chance, jitter, drop, min_blob_px)
+
+
+@numba.njit(cache=True, error_model="numpy")  # x / 0 is +-inf or NaN, as in numpy
+def cast_layers(local, offset, directions, half_bounds, limit, wall_colours, n_walls, trig,
+                positions, ball_x, ball_y, ball_radius, ball_looks_down, robots_look_down,
+                u, norm_sq, inv_norm_sq, top_scales, bottom_scale, centre, height, near_m):
+    """The layers of N cameras, as :meth:`ColumnCaster.cast_layer_major
+    <neatsoccer.vision.raycast.ColumnCaster.cast_layer_major>` gives them: (L, N, W) depths,
+    first rows and one-past-last rows, and (N, W) the wall layer's colours. Arguments are the
+    caster's (see :mod:`~neatsoccer.vision.raycast`): ``local`` (2B, N) and ``directions``
+    (2B, N, W) are :meth:`ColumnCaster.project
+    <neatsoccer.vision.raycast.ColumnCaster.project>`'s raw matrix products."""
+    boxes = local.shape[0] // 2
+    cameras = local.shape[1]
+    width = directions.shape[2]
+    layers = top_scales.shape[0]
+    inf = math.inf
+
+    # The slab test, box by box: the same steps as the numpy path's array passes.
+    inverse = np.empty_like(directions)
+    flat_directions, flat_inverse = directions.reshape(-1), inverse.reshape(-1)
+    for i in range(flat_inverse.shape[0]):
+        flat_inverse[i] = 1.0 / flat_directions[i]
+    near = np.empty((layers, cameras, width))    # depth of each layer's nearest face
+    top = np.empty((layers, cameras, width))     # depth of each layer's top edge
+    wall_colour = np.empty((cameras, width), dtype=np.int64)
+    box_near, box_leave = np.empty(width), np.empty(width)
+    for n in range(cameras):
+        wall_near, wall_top = near[WALL_LAYER, n], top[WALL_LAYER, n]
+        wall_near[:] = inf
+        wall_colour[n, :] = wall_colours[0]
+        for k in range(boxes):
+            along, across = k, boxes + k
+            place = local[along, n] - offset[along]
+            low_along = half_bounds[0, along, n] - place
+            high_along = half_bounds[1, along, n] - place
+            place = local[across, n] - offset[across]
+            _slab(low_along, high_along, half_bounds[0, across, n] - place,
+                  half_bounds[1, across, n] - place, inverse[along, n], inverse[across, n],
+                  limit, near_m, box_near, box_leave)
+            if k < n_walls:  # the nearest wall, the first of equals
+                for c in range(width):
+                    if box_near[c] < wall_near[c]:
+                        wall_near[c] = box_near[c]
+                        wall_colour[n, c] = wall_colours[k]
+                continue
+            layer = FIRST_ROBOT_LAYER + k - n_walls
+            robot_near, robot_top = near[layer, n], top[layer, n]
+            for c in range(width):
+                robot_near[c] = box_near[c]
+                if not robots_look_down:
+                    robot_top[c] = box_near[c]
+                else:
+                    robot_top[c] = box_leave[c] if box_near[c] < inf else inf
+        wall_top[:] = wall_near
+
+        # The ball, an upright drum: |camera + t * ray - centre| = radius.
+        cos, sin = trig[0, n], trig[1, n]
+        qx, qy = ball_x - positions[0, n], ball_y - positions[1, n]
+        ahead, right = qx * cos + qy * sin, qx * sin - qy * cos
+        offset_sq = qx * qx + qy * qy - ball_radius * ball_radius
+        for c in range(width):
+            b = u[c] * right + ahead
+            disc = b * b - norm_sq[c] * offset_sq
+            depth = far = inf
+            if disc > 0 and b > 0:
+                root = math.sqrt(disc)
+                hit = (b - root) * inv_norm_sq[c]
+                if hit < near_m:
+                    hit = near_m
+                if hit < limit[c]:
+                    depth = far = hit
+                    if ball_looks_down:
+                        far = (b + root) * inv_norm_sq[c]
+            near[BALL_LAYER, n, c] = depth
+            top[BALL_LAYER, n, c] = far
+
+    # Rows covered: those whose centre lies between the projected top and bottom.
+    start = np.empty((layers, cameras, width), dtype=np.int64)
+    end = np.empty((layers, cameras, width), dtype=np.int64)
+    for layer in range(layers):
+        for n in range(cameras):
+            for c in range(width):
+                start[layer, n, c] = _row(top_scales[layer] / top[layer, n, c] + centre,
+                                          height)
+                end[layer, n, c] = _row(bottom_scale / near[layer, n, c] + centre, height)
+    return near, start, end, wall_colour
+
+
+@numba.njit(cache=True)
+def blob_rows(near, start, end, wall_colour, height, class_layer, class_colour, edges, chance,
+              jitter, drop, min_blob_px):
+    """(N, C, 6) blob rows from :func:`cast_layers`' layers, as the numpy path's
+    :meth:`AnalyticBlobs.found_of <neatsoccer.vision.analytic.AnalyticBlobs.found_of>` then
+    :func:`~neatsoccer.vision.noise.noisy_rows_from_boxes` give them. ``class_layer`` (C,) is
+    the layer that can show each class, ``class_colour`` (C,) its colour index; ``edges``
+    (N, C, 4) and ``chance`` (N, C) are the noise draws, read when ``jitter`` or ``drop`` is
+    positive."""
+    layers, cameras, width = near.shape
+    classes = class_layer.shape[0]
+
+    # What occlusion leaves of each layer: down to the highest top of the layers in front of
+    # it, (depth, layer) before its own.
+    bottom = end.copy()
+    cover = np.empty(width, dtype=np.int64)
+    for n in range(cameras):
+        for layer in range(layers):
+            own, cover[:] = near[layer, n], height
+            for other in range(layers):
+                if other == layer:
+                    continue
+                other_near, other_start = near[other, n], start[other, n]
+                for c in range(width):
+                    in_front = other_near[c] < own[c] or (other < layer
+                                                         and other_near[c] == own[c])
+                    if in_front and other_start[c] < cover[c]:
+                        cover[c] = other_start[c]
+            layer_start, layer_bottom = start[layer, n], bottom[layer, n]
+            for c in range(width):
+                layer_bottom[c] = max(min(layer_bottom[c], cover[c]), layer_start[c])
+
+    # Each class's largest column chain, then its blob row.
+    rows = np.zeros((cameras, classes, 6))
+    pixels = width * height
+    for n in range(cameras):
+        for cls in range(classes):
+            layer = class_layer[cls]
+            best_count = best_high = best_low = best_head = best_tail = 0
+            count = high = low = head = 0
+            run_top = run_bottom = above = below = 0  # this column's run and the previous one's
+            for c in range(width + 1):
+                run = 0
+                if c < width:
+                    run_top, run_bottom = start[layer, n, c], bottom[layer, n, c]
+                    run = run_bottom - run_top
+                    if layer == WALL_LAYER and wall_colour[n, c] != class_colour[cls]:
+                        run = 0
+                if (run > 0 and count > 0 and run_top <= below and above <= run_bottom):
+                    count += run
+                    high, low = min(high, run_top), max(low, run_bottom)
+                else:
+                    # Largest count; on a tie, the box that starts higher, then further left.
+                    if count > best_count or (count == best_count and count > 0 and (
+                            high < best_high or (high == best_high and head < best_head))):
+                        best_count, best_high, best_low = count, high, low
+                        best_head, best_tail = head, c - 1
+                    count = 0
+                    if run > 0:
+                        count, high, low, head = run, run_top, run_bottom, c
+                if run > 0:
+                    above, below = run_top, run_bottom
+            if best_count < min_blob_px or (drop > 0 and chance[n, cls] < drop):
+                continue
+            left, w, h = best_head, best_tail - best_head + 1, best_low - best_high
+            x, y = (2 * left + w) / width - 1.0, (2 * best_high + h) / height - 1.0
+            blob_width, blob_height, area = w / width, h / height, best_count / pixels
+            row = rows[n, cls]
+            row[0] = 1.0
+            if not jitter > 0:
+                row[1], row[2], row[3], row[4], row[5] = x, y, blob_width, blob_height, area
+                continue
+            # noise._jittered, as noisy_rows_from_boxes inlines it.
+            e_left, e_right, e_top, e_bottom = (edges[n, cls, 0], edges[n, cls, 1],
+                                                edges[n, cls, 2], edges[n, cls, 3])
+            half = width / 2
+            first = _clamp((x + 1 - blob_width) * half + e_left * jitter, 0.0, width - 1.0)
+            stop = _clamp((x + 1 + blob_width) * half + e_right * jitter, first + 1.0,
+                          float(width))
+            new_width = (stop - first) / width
+            area *= new_width / blob_width
+            x = (first + stop) / width - 1
+            half = height / 2
+            first = _clamp((y + 1 - blob_height) * half + e_top * jitter, 0.0, height - 1.0)
+            stop = _clamp((y + 1 + blob_height) * half + e_bottom * jitter, first + 1.0,
+                          float(height))
+            new_height = (stop - first) / height
+            area *= new_height / blob_height
+            row[1], row[2], row[3], row[4] = x, (first + stop) / height - 1, new_width, new_height
+            row[5] = area
+    return rows

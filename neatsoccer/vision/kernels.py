@@ -1,0 +1,59 @@
+"""Which arithmetic the analytic camera runs on: numpy, or numba-compiled kernels.
+
+- ``numpy``: the reference implementation (:mod:`~neatsoccer.vision.raycast` and
+  :mod:`~neatsoccer.vision.analytic`). At a camera's size its cost is mostly per numpy call.
+- ``numba``: the same frame, from the rays' matrix products to the blob rows, in one compiled
+  kernel (:mod:`~neatsoccer.vision.compiled`), several times faster. Same operations in the same
+  order, so the same bits: identical blob rows, and identical draws from the noise generator.
+
+The default is ``numba`` when numba imports (``pip install 'neatsoccer[fast]'``), else
+``numpy``. The environment variable ``NEATSOCCER_NUMBA`` overrides the default: ``0`` forces
+numpy, ``1`` demands numba (an error if it does not import). A camera built with an explicit
+``kernels=`` argument ignores both.
+"""
+
+from __future__ import annotations
+
+import functools
+import os
+from typing import Literal, get_args
+
+Kernels = Literal["numpy", "numba"]
+
+KERNELS: tuple[str, ...] = get_args(Kernels)
+
+ENVIRONMENT_VARIABLE = "NEATSOCCER_NUMBA"
+
+
+@functools.cache
+def numba_imports() -> bool:
+    """Whether numba is installed and imports (checked once a process)."""
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def default_kernels() -> Kernels:
+    """The kernels a camera uses unless told otherwise (see the module docstring)."""
+    setting = os.environ.get(ENVIRONMENT_VARIABLE)
+    if setting is None:
+        return "numba" if numba_imports() else "numpy"
+    if setting == "0":
+        return "numpy"
+    if setting == "1":
+        return check_kernels("numba")
+    raise ValueError(f"{ENVIRONMENT_VARIABLE}={setting!r}: must be 0 (numpy kernels) or 1 "
+                     "(numba kernels), or unset (numba if it imports)")
+
+
+def check_kernels(kernels: str) -> Kernels:
+    """``kernels`` itself, once it is known to be valid and usable here."""
+    if kernels not in KERNELS:
+        raise ValueError(f"camera kernels = {kernels!r}: must be one of {', '.join(KERNELS)}")
+    if kernels == "numba" and not numba_imports():
+        raise ImportError("camera kernels = 'numba', but numba does not import; install it "
+                          "with pip install 'neatsoccer[fast]', or set "
+                          f"{ENVIRONMENT_VARIABLE}=0")
+    return kernels  # type: ignore[return-value]
