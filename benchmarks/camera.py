@@ -11,6 +11,10 @@ the physics measured in the same run: ``pymunk_step_us`` (one ``Space.step`` of 
 world) and ``world_tick_us`` (one ``World.step`` control tick: 5 physics steps plus the world's
 own bookkeeping). ``ratios`` divide each camera figure by both.
 
+The analytic figures come once per camera kernel (``numpy``, and ``numba`` when it imports; see
+``neatsoccer.vision.kernels``), timed alternately in the same run, and ``numba_speedup``
+divides each numpy figure by its numba twin.
+
 Frames are the three robots' views of 180 phase-2 scenes: 12 trials (start poses drawn from the
 world file) of 15 ticks of random play, in trial order as a trial runner would see them. Each
 figure is the best of several repeats, so it measures the code, not the neighbours.
@@ -38,6 +42,7 @@ from neatsoccer.vision import (  # noqa: E402
     CameraRig,
     CameraSpec,
 )
+from neatsoccer.vision.kernels import numba_imports  # noqa: E402
 from neatsoccer.world.loading import load_world  # noqa: E402
 from neatsoccer.world.state import Action  # noqa: E402
 from neatsoccer.world.world import World  # noqa: E402
@@ -48,12 +53,30 @@ WORLD = "phase2_v1"
 
 def best_us(run: Callable[[], int], repeats: int) -> float:
     """Best over ``repeats`` of microseconds per item; ``run`` returns how many items it did."""
-    best = float("inf")
+    return best_of({"run": run}, repeats)["run"]
+
+
+def best_of(runs: dict[str, Callable[[], int]], repeats: int) -> dict[str, float]:
+    """:func:`best_us` of each run, the runs taking turns in every repeat, so that a busy
+    spell on the machine slows them alike."""
+    best = dict.fromkeys(runs, float("inf"))
     for _ in range(repeats):
-        start = time.perf_counter()
-        items = run()
-        best = min(best, (time.perf_counter() - start) / items * 1e6)
+        for name, run in runs.items():
+            start = time.perf_counter()
+            items = run()
+            best[name] = min(best[name], (time.perf_counter() - start) / items * 1e6)
     return best
+
+
+KERNELS = ("numpy", "numba") if numba_imports() else ("numpy",)
+"""The analytic camera's kernels measured here."""
+
+
+def speedups(figures: dict[str, float]) -> dict[str, float]:
+    """Each ``..._numpy_us`` figure divided by its ``..._numba_us`` twin."""
+    return {key.removesuffix("_numpy_us"): round(value / figures[numba], 2)
+            for key, value in figures.items() if key.endswith("_numpy_us")
+            and (numba := key.removesuffix("_numpy_us") + "_numba_us") in figures}
 
 
 def random_play(world: World, rng: np.random.Generator) -> dict[str, Action]:
@@ -108,14 +131,12 @@ def physics(repeats: int, ticks: int) -> dict[str, float]:
 
 
 def camera_figures(width: int, height: int, views: list, repeats: int) -> dict[str, float]:
-    def camera(mode: str, noise=NOISE_OFF) -> dict[str, Camera]:
+    def camera(mode: str, noise=NOISE_OFF, kernels: str = "numpy") -> dict[str, Camera]:
         spec = CameraSpec(mode=mode, width_px=width, height_px=height, noise=noise)
-        return {name: Camera(spec, name) for name in views[0].robots}
+        return {name: Camera(spec, name, kernels) for name in views[0].robots}
 
     frames = [(name, view) for view in views for name in view.robots]
-    analytic, image = camera("analytic"), camera("image")
-    analytic_noisy, image_noisy = camera("analytic", DEFAULT_NOISE), camera("image",
-                                                                            DEFAULT_NOISE)
+    image, image_noisy = camera("image"), camera("image", DEFAULT_NOISE)
     images = [image[name].image(view) for name, view in frames]
 
     def each(cameras: dict[str, Camera], call: str, rng=None) -> Callable[[], int]:
@@ -132,9 +153,9 @@ def camera_figures(width: int, height: int, views: list, repeats: int) -> dict[s
             extract(picture)
         return len(images)
 
-    def rig(mode: str, noise=NOISE_OFF) -> Callable[[], int]:
+    def rig(mode: str, noise=NOISE_OFF, kernels: str = "numpy") -> Callable[[], int]:
         spec = CameraSpec(mode=mode, width_px=width, height_px=height, noise=noise)
-        cameras = CameraRig(spec, tuple(views[0].robots))
+        cameras = CameraRig(spec, tuple(views[0].robots), kernels)
         generator = None if noise is NOISE_OFF else np.random.default_rng(2)
 
         def run() -> int:
@@ -144,13 +165,18 @@ def camera_figures(width: int, height: int, views: list, repeats: int) -> dict[s
         return run
 
     rng = np.random.default_rng(1)
+    analytic = {}
+    for kernels in KERNELS:
+        analytic |= {
+            f"analytic_rig_{kernels}_us": rig("analytic", kernels=kernels),
+            f"analytic_rig_noisy_{kernels}_us": rig("analytic", DEFAULT_NOISE, kernels),
+            f"analytic_{kernels}_us": each(camera("analytic", kernels=kernels), "observe"),
+            f"analytic_noisy_{kernels}_us": each(camera("analytic", DEFAULT_NOISE, kernels),
+                                                 "observe", rng)}
     return {
-        "analytic_rig_us": best_us(rig("analytic"), repeats),
-        "analytic_rig_noisy_us": best_us(rig("analytic", DEFAULT_NOISE), repeats),
+        **best_of(analytic, repeats),
         "image_rig_us": best_us(rig("image"), repeats),
-        "analytic_us": best_us(each(analytic, "observe"), repeats),
-        "analytic_noisy_us": best_us(each(analytic_noisy, "observe", rng), repeats),
-        "layers_us": best_us(each(analytic, "layers"), repeats),
+        "layers_us": best_us(each(camera("analytic"), "layers"), repeats),
         "image_render_us": best_us(each(image, "image"), repeats),
         "extraction_us": best_us(extraction, repeats),
         "image_us": best_us(each(image, "observe"), repeats),
@@ -162,10 +188,10 @@ def rig_calls(views: list, repeats: int) -> dict[str, float]:
     """Microseconds per ``CameraRig.observe`` call of the evolution loop's rig: the player's
     and the defender's cameras at the default resolution."""
     robots = ("player", "defender")
-    figures = {}
-    for mode in ("analytic", "image"):
+    runs = {}
+    for mode, kernels in [*(("analytic", k) for k in KERNELS), ("image", "numpy")]:
         for label, noise in (("", NOISE_OFF), ("_noisy", DEFAULT_NOISE)):
-            rig = CameraRig(CameraSpec(mode=mode, noise=noise), robots)
+            rig = CameraRig(CameraSpec(mode=mode, noise=noise), robots, kernels)
             generator = None if noise is NOISE_OFF else np.random.default_rng(2)
 
             def run(rig=rig, generator=generator) -> int:
@@ -173,8 +199,17 @@ def rig_calls(views: list, repeats: int) -> dict[str, float]:
                     rig.observe(view, generator)
                 return len(views)
 
-            figures[f"{mode}{label}_us"] = round(best_us(run, repeats), 1)
-    return figures
+            kernel = f"_{kernels}" if mode == "analytic" else ""
+            runs[f"{mode}{label}{kernel}_us"] = run
+    return {key: round(value, 1) for key, value in best_of(runs, repeats).items()}
+
+
+def numba_version() -> str | None:
+    if not numba_imports():
+        return None
+    import numba
+
+    return numba.__version__
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -187,21 +222,24 @@ def main(argv: list[str] | None = None) -> int:
     result: dict = {
         "benchmark": "camera", "world": WORLD, "frames": 3 * len(views), "repeats": repeats,
         "python": platform.python_version(), "numpy": np.__version__,
-        "opencv": cv2.__version__, "machine": platform.machine(),
+        "opencv": cv2.__version__, "numba": numba_version(), "machine": platform.machine(),
     }
     result.update(physics(repeats, 100 if args.quick else 400))
     result["rig_call_us"] = rig_calls(views, repeats)
+    result["rig_call_numba_speedup"] = speedups(result["rig_call_us"])
     result["rig_call_ratios_to_world_tick"] = {
         k.removesuffix("_us"): round(v / result["world_tick_us"], 2)
         for k, v in result["rig_call_us"].items()}
     result["resolutions"] = {}
     for width, height in RESOLUTIONS:
         figures = camera_figures(width, height, views, repeats)
+        speedup = speedups(figures)
         figures["ratios_to_pymunk_step"] = {k.removesuffix("_us"): round(
             v / result["pymunk_step_us"], 2) for k, v in figures.items()}
         figures["ratios_to_world_tick"] = {k.removesuffix("_us"): round(
             v / result["world_tick_us"], 2) for k, v in figures.items()
             if not isinstance(v, dict)}
+        figures["numba_speedup"] = speedup
         result["resolutions"][f"{width}x{height}"] = {
             k: round(v, 1) if isinstance(v, float) else v for k, v in figures.items()}
     result["pymunk_step_us"] = round(result["pymunk_step_us"], 2)
