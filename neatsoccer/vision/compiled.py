@@ -89,7 +89,7 @@ class CompiledAnalytic:
         """:func:`cast_layers`' arguments for ``view``; prepares what a new workspace (a new
         world or set of cameras) needs."""
         caster, spec = self._caster, self.spec
-        work, _, _, positions, local = caster.project(view, robots)
+        work, _, _, positions, local = caster.project(view, robots, fill_rays)
         prepared = self._prepared.get(robots)
         if prepared is None or prepared[0] is not work:
             self._prepared[robots] = (
@@ -153,6 +153,18 @@ def _row(scaled: float, height: int) -> int:
     if whole > height:
         return height
     return int(whole)
+
+
+@numba.njit(cache=True)
+def fill_rays(u: np.ndarray, trig: np.ndarray, rays: np.ndarray) -> None:
+    """(2, N, W) each camera's ray directions from (W,) column tangents ``u`` and (2, N)
+    headings' cosines and sines: ``(cos + u sin, sin - u cos)``, multiplied then added as
+    :meth:`ColumnCaster.project <neatsoccer.vision.raycast.ColumnCaster.project>` does."""
+    for n in range(trig.shape[1]):
+        cos, sin = trig[0, n], trig[1, n]
+        for c in range(u.shape[0]):
+            rays[0, n, c] = u[c] * sin + cos
+            rays[1, n, c] = -u[c] * cos + sin
 
 
 @numba.njit(cache=True)

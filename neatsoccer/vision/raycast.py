@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import bisect
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import NamedTuple
 
 import numpy as np
@@ -338,11 +338,15 @@ class ColumnCaster:
         return Layers(camera_major(cast.depth), camera_major(cast.start),
                       camera_major(cast.end), camera_major(colour))
 
-    def project(self, view: WorldView, robots: Sequence[str]) -> Projection:
+    def project(self, view: WorldView, robots: Sequence[str],
+                fill_rays: Callable[[np.ndarray, np.ndarray, np.ndarray], None] | None = None
+                ) -> Projection:
         """The first step of a cast, which both the numpy and the compiled paths take: every
-        camera's position and rays in every box's frame. Its two matrix products stay in numpy
-        whichever path follows, because BLAS decides their bits (fused multiply-adds or not,
-        by CPU), and the paths must agree on them."""
+        camera's position and rays in every box's frame. Its two matrix products and the
+        headings' sines and cosines stay in numpy whichever path follows, because BLAS and
+        numpy's vectorized trigonometry decide their bits (by CPU), and the paths must agree
+        on them. ``fill_rays(u, trig, rays)``, if given, writes the (2, N, W) ray directions
+        in place of numpy's two array passes, with the same arithmetic."""
         cameras = tuple(robots)
         work = self._workspaces.get(cameras)
         if work is None or not work.fits(view):
@@ -368,8 +372,11 @@ class ColumnCaster:
         heading = np.array(headings)
         np.cos(heading, out=trig[0])
         np.sin(heading, out=trig[1])
-        rays = np.multiply(self._u_signed, work.trig_swapped, out=work.rays)
-        rays += work.trig_column
+        if fill_rays is None:
+            rays = np.multiply(self._u_signed, work.trig_swapped, out=work.rays)
+            rays += work.trig_column
+        else:
+            fill_rays(self.u, trig, work.rays)
         positions = np.array((xs, ys))
         local = work.frame @ positions
         np.matmul(work.frame, work.rays_flat, out=work.inverse)
