@@ -182,7 +182,7 @@ def frame_rows(local, offset, directions, half_bounds, limit, wall_colours, n_wa
                      chance, jitter, drop, min_blob_px)
 
 
-@numba.njit(cache=True, error_model="numpy")  # x / 0 is +-inf or NaN, as in numpy
+@numba.njit(cache=True)
 def cast_layers(local, offset, directions, half_bounds, limit, wall_colours, n_walls, trig,
                 positions, ball_x, ball_y, ball_radius, ball_looks_down, robots_look_down,
                 u, norm_sq, inv_norm_sq, top_scales, bottom_scale, centre, height, near_m):
@@ -192,24 +192,49 @@ def cast_layers(local, offset, directions, half_bounds, limit, wall_colours, n_w
     caster's (see :mod:`~neatsoccer.vision.raycast`): ``local`` (2B, N) and ``directions``
     (2B, N, W) are :meth:`ColumnCaster.project
     <neatsoccer.vision.raycast.ColumnCaster.project>`'s raw matrix products."""
-    boxes = local.shape[0] // 2
-    cameras = local.shape[1]
-    width = directions.shape[2]
-    layers = top_scales.shape[0]
-    inf = math.inf
+    cameras, width, layers = local.shape[1], directions.shape[2], top_scales.shape[0]
+    near = np.empty((layers, cameras, width))    # depth of each layer's nearest face
+    top = np.empty((layers, cameras, width))     # depth of each layer's top edge
+    wall_colour = np.empty((cameras, width), dtype=np.int64)
+    _boxes(local, offset, _reciprocals(directions), half_bounds, limit, wall_colours, n_walls,
+           robots_look_down, near_m, near, top, wall_colour)
+    for n in range(cameras):
+        _ball(trig[0, n], trig[1, n], ball_x - positions[0, n], ball_y - positions[1, n],
+              ball_radius, ball_looks_down, u, norm_sq, inv_norm_sq, limit, near_m,
+              near[BALL_LAYER, n], top[BALL_LAYER, n])
+    # Rows covered: those whose centre lies between the projected top and bottom.
+    start = np.empty((layers, cameras, width), dtype=np.int64)
+    end = np.empty((layers, cameras, width), dtype=np.int64)
+    for layer in range(layers):
+        for n in range(cameras):
+            for c in range(width):
+                start[layer, n, c] = _row(top_scales[layer] / top[layer, n, c] + centre,
+                                          height)
+                end[layer, n, c] = _row(bottom_scale / near[layer, n, c] + centre, height)
+    return near, start, end, wall_colour
 
-    # The slab test, box by box: the same steps as the numpy path's array passes.
+
+@numba.njit(cache=True, error_model="numpy")  # x / 0 is +-inf or NaN, as in numpy
+def _reciprocals(directions: np.ndarray) -> np.ndarray:
+    """``np.reciprocal`` of a C-contiguous array, as a new array."""
     inverse = np.empty_like(directions)
     flat_directions, flat_inverse = directions.reshape(-1), inverse.reshape(-1)
     for i in range(flat_inverse.shape[0]):
         flat_inverse[i] = 1.0 / flat_directions[i]
-    near = np.empty((layers, cameras, width))    # depth of each layer's nearest face
-    top = np.empty((layers, cameras, width))     # depth of each layer's top edge
-    wall_colour = np.empty((cameras, width), dtype=np.int64)
+    return inverse
+
+
+@numba.njit(cache=True)
+def _boxes(local, offset, inverse, half_bounds, limit, wall_colours, n_walls, robots_look_down,
+           near_m, near, top, wall_colour) -> None:
+    """The wall layer and the robots' layers of ``near``, ``top`` and ``wall_colour`` (see
+    :func:`cast_layers`), by the slab test of every box: ``inverse`` (2B, N, W) holds the
+    reciprocals of the rays' directions along the box axes."""
+    boxes, cameras, width = local.shape[0] // 2, local.shape[1], inverse.shape[2]
     box_near, box_leave = np.empty(width), np.empty(width)
     for n in range(cameras):
         wall_near, wall_top = near[WALL_LAYER, n], top[WALL_LAYER, n]
-        wall_near[:] = inf
+        wall_near[:] = math.inf
         wall_colour[n, :] = wall_colours[0]
         for k in range(boxes):
             along, across = k, boxes + k
@@ -233,40 +258,35 @@ def cast_layers(local, offset, directions, half_bounds, limit, wall_colours, n_w
                 if not robots_look_down:
                     robot_top[c] = box_near[c]
                 else:
-                    robot_top[c] = box_leave[c] if box_near[c] < inf else inf
-        wall_top[:] = wall_near
+                    robot_top[c] = box_leave[c] if box_near[c] < math.inf else math.inf
+        for c in range(width):  # (a loop: an array assignment compiles its error path)
+            wall_top[c] = wall_near[c]
 
-        # The ball, an upright drum: |camera + t * ray - centre| = radius.
-        cos, sin = trig[0, n], trig[1, n]
-        qx, qy = ball_x - positions[0, n], ball_y - positions[1, n]
-        ahead, right = qx * cos + qy * sin, qx * sin - qy * cos
-        offset_sq = qx * qx + qy * qy - ball_radius * ball_radius
-        for c in range(width):
-            b = u[c] * right + ahead
-            disc = b * b - norm_sq[c] * offset_sq
-            depth = far = inf
-            if disc > 0 and b > 0:
-                root = math.sqrt(disc)
-                hit = (b - root) * inv_norm_sq[c]
-                if hit < near_m:
-                    hit = near_m
-                if hit < limit[c]:
-                    depth = far = hit
-                    if ball_looks_down:
-                        far = (b + root) * inv_norm_sq[c]
-            near[BALL_LAYER, n, c] = depth
-            top[BALL_LAYER, n, c] = far
 
-    # Rows covered: those whose centre lies between the projected top and bottom.
-    start = np.empty((layers, cameras, width), dtype=np.int64)
-    end = np.empty((layers, cameras, width), dtype=np.int64)
-    for layer in range(layers):
-        for n in range(cameras):
-            for c in range(width):
-                start[layer, n, c] = _row(top_scales[layer] / top[layer, n, c] + centre,
-                                          height)
-                end[layer, n, c] = _row(bottom_scale / near[layer, n, c] + centre, height)
-    return near, start, end, wall_colour
+@numba.njit(cache=True)
+def _ball(cos, sin, qx, qy, radius, looks_down, u, norm_sq, inv_norm_sq, limit, near_m,
+          near, top) -> None:
+    """One camera's ball layer into ``near`` and ``top`` (W,): an upright drum, solving
+    ``|camera + t * ray - centre| = radius``, as the numpy path's ``ColumnCaster._ball``
+    does (the camera's heading has cosine ``cos`` and sine ``sin``; the ball's centre is
+    ``qx``, ``qy`` metres from it)."""
+    ahead, right = qx * cos + qy * sin, qx * sin - qy * cos
+    offset_sq = qx * qx + qy * qy - radius * radius
+    for c in range(near.shape[0]):
+        b = u[c] * right + ahead
+        disc = b * b - norm_sq[c] * offset_sq
+        depth = far = math.inf
+        if disc > 0 and b > 0:
+            root = math.sqrt(disc)
+            hit = (b - root) * inv_norm_sq[c]
+            if hit < near_m:
+                hit = near_m
+            if hit < limit[c]:
+                depth = far = hit
+                if looks_down:
+                    far = (b + root) * inv_norm_sq[c]
+        near[c] = depth
+        top[c] = far
 
 
 @numba.njit(cache=True)
