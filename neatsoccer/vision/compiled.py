@@ -145,6 +145,19 @@ def _clamp(value: float, low: float, high: float) -> float:
 
 
 @numba.njit(cache=True)
+def _jittered(centre: float, size: float, low_shift: float, high_shift: float, jitter: float,
+              pixels: int) -> tuple[float, float]:
+    """One axis of ``noise._jittered``: a box's centre and size (image fractions, as in a blob
+    row) after its low and high edges move by ``low_shift`` and ``high_shift`` times
+    ``jitter`` pixels, kept inside the image's ``pixels`` and at least a pixel across."""
+    half = pixels / 2
+    first = _clamp((centre + 1 - size) * half + low_shift * jitter, 0.0, pixels - 1.0)
+    stop = _clamp((centre + 1 + size) * half + high_shift * jitter, first + 1.0,
+                  float(pixels))
+    return (first + stop) / pixels - 1, (stop - first) / pixels
+
+
+@numba.njit(cache=True)
 def _row(scaled: float, height: int) -> int:
     """The first image row whose centre is at or below ``scaled``, kept inside the image."""
     whole = np.ceil(scaled)
@@ -362,21 +375,11 @@ def blob_rows(near, start, end, wall_colour, height, class_layer, class_colour, 
                 row[1], row[2], row[3], row[4], row[5] = x, y, blob_width, blob_height, area
                 continue
             # noise._jittered, as noisy_rows_from_boxes inlines it.
-            e_left, e_right, e_top, e_bottom = (edges[n, cls, 0], edges[n, cls, 1],
-                                                edges[n, cls, 2], edges[n, cls, 3])
-            half = width / 2
-            first = _clamp((x + 1 - blob_width) * half + e_left * jitter, 0.0, width - 1.0)
-            stop = _clamp((x + 1 + blob_width) * half + e_right * jitter, first + 1.0,
-                          float(width))
-            new_width = (stop - first) / width
+            x, new_width = _jittered(x, blob_width, edges[n, cls, 0], edges[n, cls, 1], jitter,
+                                     width)
             area *= new_width / blob_width
-            x = (first + stop) / width - 1
-            half = height / 2
-            first = _clamp((y + 1 - blob_height) * half + e_top * jitter, 0.0, height - 1.0)
-            stop = _clamp((y + 1 + blob_height) * half + e_bottom * jitter, first + 1.0,
-                          float(height))
-            new_height = (stop - first) / height
+            y, new_height = _jittered(y, blob_height, edges[n, cls, 2], edges[n, cls, 3],
+                                      jitter, height)
             area *= new_height / blob_height
-            row[1], row[2], row[3], row[4] = x, (first + stop) / height - 1, new_width, new_height
-            row[5] = area
+            row[1], row[2], row[3], row[4], row[5] = x, y, new_width, new_height, area
     return rows
