@@ -91,8 +91,9 @@ class Camera:
         self._afterimage = Afterimage(spec.decay_ticks, decaying)
         self._checked_geometry: object = None
         self.kernels = default_kernels() if kernels is None else check_kernels(kernels)
+        """``numpy`` or ``numba``: what the analytic mode computes with."""
         self._compiled = None
-        if self.kernels == "numba":
+        if self.kernels == "numba" and spec.mode == "analytic":
             from neatsoccer.vision.compiled import CompiledAnalytic
 
             self._compiled = CompiledAnalytic(spec, self._caster, self._analytic)
@@ -215,6 +216,7 @@ class CameraRig:
         self.colours = spec.colours
         self.cameras = {name: Camera(spec, name, kernels) for name in self.robots}
         self.kernels = self.cameras[self.robots[0]].kernels
+        """``numpy`` or ``numba``: what the analytic mode computes with."""
         self._cameras = tuple(self.cameras.values())
 
     def observe(self, view: WorldView, rng: np.random.Generator | None = None

@@ -1,29 +1,35 @@
-"""The analytic camera's frame as one numba-compiled kernel, bit for bit the numpy path's.
+"""The analytic camera's frame in numba-compiled kernels, bit for bit the numpy path's.
 
-Selected by :mod:`neatsoccer.vision.kernels`; this module imports numba. One call per frame
-does, for all of a rig's cameras at once, what :meth:`ColumnCaster.cast_layer_major
+Selected by :mod:`neatsoccer.vision.kernels`; this module imports numba. Two compiled calls a
+frame do, for all of a rig's cameras at once, what :meth:`ColumnCaster.cast_layer_major
 <neatsoccer.vision.raycast.ColumnCaster.cast_layer_major>`,
 :meth:`AnalyticBlobs.found_of <neatsoccer.vision.analytic.AnalyticBlobs.found_of>` and
-:func:`~neatsoccer.vision.noise.noisy_rows_from_boxes` do in numpy: slab tests, the ball's
-drum, projection to rows, occlusion, column chains, and blob rows with their noise. What keeps
-the bits the same:
+:func:`~neatsoccer.vision.noise.noisy_rows_from_boxes` do in numpy: :func:`fill_rays` writes
+the rays, and after numpy's matrix products :func:`frame_rows` does the slab tests, the ball's
+drum, projection to rows (:func:`cast_layers`), then occlusion, column chains and blob rows
+with their noise (:func:`blob_rows`). What keeps the bits the same:
 
 - Every floating-point operation is the numpy path's, in its order, with the same rounding:
   no fastmath (numba contracts nothing into fused multiply-adds without it), Python's
   ``min``/``max`` tie rules where the numpy path uses them, and numpy's NaN-propagating
   ``minimum``/``maximum`` in the slab test.
-- What the kernel cannot reproduce stays in numpy and comes in as input: the headings' sines
+- What the kernels cannot reproduce stays in numpy and comes in as input: the headings' sines
   and cosines and the two matrix products of :meth:`ColumnCaster.project
-  <neatsoccer.vision.raycast.ColumnCaster.project>` (BLAS picks their bits by CPU), and every
-  noise draw, made with the same generator calls in the same order before the kernel runs
-  (a frame's draws never depend on the scene).
+  <neatsoccer.vision.raycast.ColumnCaster.project>` (numpy's vectorized trigonometry and BLAS
+  pick their bits by CPU), and every noise draw, made with the same generator calls in the
+  same order before the kernel runs (a frame's draws never depend on the scene).
 - The rest is integers: rows, runs and boxes.
 
 Two shortcuts of the numpy path are not taken, because they change no result: the kernel works
 out the ball's drum in every column (the numpy path skips columns that miss it by a margin far
 above rounding), and lets every layer occlude (a layer nothing sees is at infinite depth, so
-it covers nothing that shows). ``cache=True`` compiles once per installation: later processes,
-evolution's workers among them, load the machine code from ``__pycache__``.
+it covers nothing that shows).
+
+``cache=True``: the first call in a checkout compiles (about 4 seconds); later processes,
+evolution's workers among them, load the machine code from ``__pycache__``. numba's cache
+checks this file only, so the constants it takes from :mod:`~neatsoccer.vision.raycast` are
+the layer numbers alone, which fix the :class:`~neatsoccer.vision.raycast.Cast` layout; the
+rest comes in as arguments.
 """
 
 from __future__ import annotations
@@ -47,7 +53,7 @@ from neatsoccer.world.state import WorldView
 
 
 class CompiledAnalytic:
-    """The analytic camera's frame on the compiled kernel, for one camera's caster and blob
+    """The analytic camera's frame on the compiled kernels, for one camera's caster and blob
     finder, serving any set of cameras of its spec (as the numpy path's do)."""
 
     def __init__(self, spec: CameraSpec, caster: ColumnCaster, analytic: AnalyticBlobs) -> None:
@@ -115,7 +121,9 @@ def _slab(low_along: float, high_along: float, low_across: float, high_across: f
 
     numpy's ``minimum`` and ``maximum`` propagate NaN, and NaN (0 times inf: a ray along a
     face that the camera lies on) fails the hit test; so here a NaN crossing is a miss, and
-    the rest picks the same values by plain comparisons, which the compiler vectorizes."""
+    the rest picks the same values by plain comparisons, which the compiler vectorizes (on a
+    tie of 0 and -0 either may come out: such a value only meets comparisons and the clamp to
+    the near plane)."""
     for c in range(depth.shape[0]):
         low, high = low_along * step_along[c], high_along * step_along[c]
         nan = (low != low) | (high != high)

@@ -127,7 +127,8 @@ def test_the_compiled_cast_is_the_numpy_cast_to_the_bit(phase2, geometry, numba_
     for _ in range(100):
         cases.append((CameraSpec(), world.view()))
         world.step(random_actions(world, rng))
-    cases += [(random_spec(rng), random_scene(geometry, rng)) for _ in range(200)]
+    cases += [(dataclasses.replace(random_spec(rng), mode="analytic"),
+               random_scene(geometry, rng)) for _ in range(200)]
     cases += [(CameraSpec(mount_height_m=0.1, robot_height_m=0.5),
                crowded_goal_scene(geometry, rng)) for _ in range(50)]
     for spec, scene in cases:
