@@ -5,7 +5,9 @@ per role, 3 trials of 250 control ticks per genome. Each configuration runs ``--
 generations in a fresh run directory; the JSON gives the mean seconds per generation, the split
 into simulation, camera, controllers (networks and the scripted goalie), fitness and NEAT's
 reproduction (summed over workers), ticks per second per core, and the pymunk-only floor for the
-same ticks measured in the same run as the yardstick. Run:
+same ticks measured in the same run as the yardstick. The analytic mode runs once per camera
+kernel (``numpy``, and ``numba`` when it imports; see :mod:`neatsoccer.vision.kernels`), so the
+compiled camera's gain is a ratio within one run. Run:
 ``python benchmarks/generation.py [--generations 2] [--modes analytic image]``.
 """
 
@@ -22,6 +24,7 @@ import numpy as np
 
 from neatsoccer.evolution.experiment import load_experiment, with_overrides
 from neatsoccer.evolution.loop import Coevolution
+from neatsoccer.vision.kernels import ENVIRONMENT_VARIABLE, numba_imports
 from neatsoccer.world.loading import load_world
 from neatsoccer.world.world import World
 
@@ -64,6 +67,7 @@ def measure(experiment, backend: str, workers: int, generations: int) -> dict:
     per_generation = sum(wall) / len(wall)
     return {
         "backend": backend, "workers": cores, "camera": experiment.config.camera.mode,
+        "kernels": "numba" if os.environ.get(ENVIRONMENT_VARIABLE) == "1" else "numpy",
         "seconds_per_generation": round(per_generation, 3),
         "core_seconds_per_generation": round(per_generation * cores, 3),
         "ticks_per_generation": round(sum(ticks) / len(ticks)),
@@ -79,11 +83,18 @@ def main() -> None:
     parser.add_argument("--modes", nargs="+", default=["analytic", "image"])
     parser.add_argument("--workers", nargs="+", type=int, default=[os.cpu_count() or 1])
     parser.add_argument("--backends", nargs="+", default=["serial", "process"])
+    parser.add_argument("--kernels", nargs="+", choices=["numpy", "numba"],
+                        default=["numpy", "numba"] if numba_imports() else ["numpy"],
+                        help="camera kernels for the analytic mode (the image mode: numpy)")
     args = parser.parse_args()
     base = load_experiment(args.experiment)
     floor = pymunk_floor_us(base.world.id)
     results = []
-    for mode in args.modes:
+    settings = [(mode, kernels) for mode in args.modes
+                for kernels in (args.kernels if mode == "analytic" else ["numpy"])]
+    for mode, kernels in settings:
+        # Worker processes inherit the environment, so this picks every camera's kernels.
+        os.environ[ENVIRONMENT_VARIABLE] = "1" if kernels == "numba" else "0"
         experiment = with_overrides(base, camera_mode=mode)
         experiment = dataclasses.replace(experiment, config=dataclasses.replace(
             experiment.config, checkpoint=dataclasses.replace(experiment.config.checkpoint,
