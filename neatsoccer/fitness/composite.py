@@ -24,7 +24,7 @@ term                          condition at tick ``t``                           
 ``goals_scored``              per goal in the target goal (not per tick)             0    0
 ``goals_conceded``            minus one per goal in the robot's own goal             0    0
 ``ball_farther_from_goal``    minus one when ball-to-target-goal distance rose by    0    0
-                              > min_progress
+                              > min_progress, before the trial's first goal
 ============================  ====================================================  ==== ====
 
 The last three terms are not in Fig. 3 and are off by default. The goal terms reward the goal
@@ -32,7 +32,8 @@ itself (the study scored only behaviour on the way to one). ``ball_farther_from_
 loophole of Fig. 3: ``ball_closer_to_goal`` pays for every tick the ball moves toward the goal
 and charges nothing for ticks it moves away, so a robot that rocks the ball to and fro in front
 of the goal earns it without ever scoring. With equal weights the two together pay for the net
-progress only.
+progress only. It stops at the trial's first goal: after that the ball only rolls about in the
+net (whose back is farther from the mouth than the line is).
 
 The *target goal* is the goal the robot attacks (``trace.attacks``): blue for the player,
 purple for the defender. Camera terms read the robot's own blobs (``trace.blobs[robot]``); a
@@ -183,6 +184,7 @@ def _common_counts(trace: Trace, robot: str, params: Mapping[str, float],
     min_progress = params["min_progress"]
     beam = trace.breakbeam[:ticks, trace.index(robot)].astype(bool)
     ball_goal = ball_goal_distance(trace, _target_side(trace, robot, module))
+    retreats = increased(ball_goal, min_progress)[:_in_play(trace)]
     return {
         "ball_middle": float(np.sum(scale * middle)),
         "ball_left": float(np.sum(scale * left)),
@@ -190,10 +192,17 @@ def _common_counts(trace: Trace, robot: str, params: Mapping[str, float],
         "ball_in_gripper": float(beam.sum()),
         "closer_to_ball": float(decreased(distance, min_progress).sum()),
         "ball_closer_to_goal": float(decreased(ball_goal, min_progress).sum()),
-        "ball_farther_from_goal": -float(increased(ball_goal, min_progress).sum()),
+        "ball_farther_from_goal": -float(retreats.sum()),
         "goals_scored": float(trace.goals_for(robot)),
         "goals_conceded": -float(trace.goals_against(robot)),
     }
+
+
+def _in_play(trace: Trace) -> int:
+    """Ticks before the trial's first goal (in either goal): after it the ball only rolls
+    about in the net, which is no retreat from the goal."""
+    ticks = [e.tick for e in trace.events if e.kind == "goal"]
+    return min(ticks) if ticks else trace.ticks
 
 
 def _target_side(trace: Trace, robot: str, module: str) -> str:

@@ -149,6 +149,15 @@ def test_ball_farther_from_goal_is_off_by_default_and_charges_each_backward_tick
         == -6 * T
 
 
+def test_ball_farther_from_goal_stops_at_the_first_goal():
+    """After a goal the ball rolls about in the net: that is no retreat."""
+    away = TraceBuilder(ticks=T).ball_path((-1.0, 0), (0, 0)).goal("left", tick=4)
+    weights = {"ball_farther_from_goal": 6}
+    assert player_terms(away, weights)["ball_farther_from_goal"] == -6 * 4
+    conceded = TraceBuilder(ticks=T).ball_path((-1.0, 0), (0, 0)).goal("right", tick=7)
+    assert player_terms(conceded, weights)["ball_farther_from_goal"] == -6 * 7
+
+
 def test_with_equal_weights_rocking_the_ball_earns_nothing():
     """The Fig. 3 loophole: to and fro pays ball_closer_to_goal on every forward tick."""
     rocking = TraceBuilder(ticks=2 * T)
