@@ -116,10 +116,19 @@ def main() -> None:
     parser.add_argument("--runs", type=Path, nargs="+",
                         help="judge these finished run directories instead of evolving")
     parser.add_argument("--out", default="benchmarks/results")
+    parser.add_argument("--replot", action="store_true",
+                        help="only redraw the plot from --out's learning_curve.json")
     args = parser.parse_args()
     if args.every < 1:
         parser.error(f"--every {args.every}: must be >= 1")
     out = Path(args.out)
+    if args.replot:
+        report = json.loads((out / "learning_curve.json").read_text())
+        labels = [c.label for c in CONDITIONS]
+        plot(report["per_seed"], report["median_iqr"], labels, out / "learning_curve.png",
+             report["trials"])
+        print(json.dumps({"written": [str(out / "learning_curve.png")]}))
+        return
     out.mkdir(parents=True, exist_ok=True)
     base = load_experiment(args.runs[0] / "experiment.json" if args.runs else args.experiment)
     per_seed = {}
@@ -186,10 +195,13 @@ def plot(per_seed, summary, labels, path: Path, trials: int) -> None:
                           [e[label]["q3"] for e in summary], color="grey", alpha=0.3,
                           label="IQR")
         for seed, rows in per_seed.items():
-            xs = [r["generation"] + 0.08 * spacing * (seed - 1) for r in rows]
+            xs = [r["generation"] + 0.08 * spacing * (int(seed) - 1) for r in rows]
             cells = [r["conditions"][label] for r in rows]
-            low = [c["rate"] - wilson_interval(c["goals"], c["trials"])[0] for c in cells]
-            high = [wilson_interval(c["goals"], c["trials"])[1] - c["rate"] for c in cells]
+            # max(0, ...): at a rate of 0 or 1 the interval's end is the rate, give or take an ulp
+            low = [max(0.0, c["rate"] - wilson_interval(c["goals"], c["trials"])[0])
+                   for c in cells]
+            high = [max(0.0, wilson_interval(c["goals"], c["trials"])[1] - c["rate"])
+                    for c in cells]
             axis.errorbar(xs, [c["rate"] for c in cells], yerr=[low, high], fmt=".",
                           alpha=0.5, label=f"seed {seed}")
         axis.set_title(label)
