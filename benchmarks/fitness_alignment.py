@@ -11,8 +11,8 @@ goals scored. A fitness that gives a controller which scores less a higher mean 
 for something other than goals: that is how Fig. 3's ball-progress loophole shows up
 (``README.md``, Fitness modules).
 
-The scenario seeds are (``--seed``, mode index, trial): neither training seeds nor the held-out
-ones of ``neatsoccer evaluate``.
+The scenario seeds are (ALIGNMENT, ``--seed``, mode index, trial), with a first word of their
+own: neither training seeds nor the held-out ones of ``neatsoccer evaluate``.
 """
 
 from __future__ import annotations
@@ -23,10 +23,14 @@ import math
 
 from neatsoccer.control.goalie import GOALIE_MODES
 from neatsoccer.control.resolve import resolve_controller
+from neatsoccer.evaluation.benchmark import HELD_OUT
 from neatsoccer.evolution.experiment import load_experiment
 from neatsoccer.fitness.goals import goal_record
 from neatsoccer.sim.trial import TrialOptions, run_trial
 from neatsoccer.vision.camera import CameraRig
+
+ALIGNMENT = HELD_OUT + 1
+"""First entropy word of this benchmark's scenario seeds (training seeds are below 2**32)."""
 
 
 def alignment(experiment_path: str, controller: str, modes: list[str], trials: int,
@@ -35,16 +39,20 @@ def alignment(experiment_path: str, controller: str, modes: list[str], trials: i
     spec, config = experiment.world, experiment.config
     fitness = experiment.fitness["player"]
     player = next(r.name for r in spec.robots if r.role == "player")
-    goalie = next(r.name for r in spec.robots if r.role == "goalie")
+    goalies = [r.name for r in spec.robots if r.role == "goalie"]
+    if not goalies:
+        raise SystemExit(f"{experiment_path}: world {spec.id} has no goalie to play against")
+    goalie = goalies[0]
     rig = CameraRig(config.camera, [player])
-    options = TrialOptions(ticks=config.ticks, stop_on_goal=config.stop_on_goal)
+    options = TrialOptions(ticks=config.ticks, stop_on_goal=config.stop_on_goal,
+                           act_every={player: config.roles["player"].act_every})
     out = {}
     for index, mode in enumerate(modes):
         controllers = {player: resolve_controller(controller, spec, player, "CONTROLLER"),
                        goalie: resolve_controller(f"goalie:{mode}", spec, goalie, "--goalie")}
         primaries, terms, goals = [], {}, 0
         for trial in range(trials):
-            trace = run_trial(spec, (seed, index, trial), controllers, rig, options)
+            trace = run_trial(spec, (ALIGNMENT, seed, index, trial), controllers, rig, options)
             result = fitness.evaluate(trace, player)
             primaries.append(result.primary)
             for name, value in result.terms.items():

@@ -8,7 +8,8 @@ reproduction (summed over workers), ticks per second per core, and the pymunk-on
 same ticks measured in the same run as the yardstick. The analytic mode runs once per camera
 kernel (``numpy``, and ``numba`` when it imports; see :mod:`neatsoccer.vision.kernels`), so the
 compiled camera's gain is a ratio within one run. Run:
-``python benchmarks/generation.py [--generations 2] [--modes analytic image]``.
+``python benchmarks/generation.py [--generations 3] [--modes analytic image]``; the first
+generation is a warm-up (pool start, numba cache) and left out when there are more.
 """
 
 from __future__ import annotations
@@ -57,6 +58,9 @@ def measure(experiment, backend: str, workers: int, generations: int) -> dict:
         run = Coevolution.start(experiment, Path(folder) / "run")
         run.run()
         lines = run.state.stats
+    # The first generation also pays for starting the worker pool and loading (or compiling)
+    # the numba kernels; with more than one generation it is left out of the figures.
+    lines = lines[1:] if len(lines) > 1 else lines
     wall = [line["wall_time_s"] for line in lines]
     ticks = [line["ticks"] for line in lines]
     split: dict[str, float] = {}
@@ -79,7 +83,7 @@ def measure(experiment, backend: str, workers: int, generations: int) -> dict:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--experiment", default=str(ROOT / "configs" / "phase2.toml"))
-    parser.add_argument("--generations", type=int, default=2)
+    parser.add_argument("--generations", type=int, default=3)
     parser.add_argument("--modes", nargs="+", default=["analytic", "image"])
     parser.add_argument("--workers", nargs="+", type=int, default=[os.cpu_count() or 1])
     parser.add_argument("--backends", nargs="+", default=["serial", "process"])
@@ -87,6 +91,8 @@ def main() -> None:
                         default=["numpy", "numba"] if numba_imports() else ["numpy"],
                         help="camera kernels for the analytic mode (the image mode: numpy)")
     args = parser.parse_args()
+    if "numba" in args.kernels and not numba_imports():
+        parser.error("--kernels numba: numba does not import (pip install 'neatsoccer[fast]')")
     base = load_experiment(args.experiment)
     floor = pymunk_floor_us(base.world.id)
     results = []

@@ -56,7 +56,8 @@ class ChampionJudge:
         self.wall += line["wall_time_s"]
         self.evaluations += line["evaluations"]
         generation = line["generation"]
-        if generation % self.every and generation != self.generations - 1:
+        last = generation == self.generations - 1 or line.get("stopped_early")
+        if generation % self.every and not last:
             return
         champion = run.run_dir / "champions" / f"player-gen{line['generation']:04d}.json"
         results = evaluate(str(champion), CONDITIONS, self.trials, self.seed,
@@ -137,6 +138,8 @@ def main() -> None:
         judge = ChampionJudge(args.trials, args.defender, args.workers,
                               seed=10_000 + run.config.seed, every=args.every)
         run.replay_to(judge)
+        if run.config.seed in per_seed:
+            parser.error(f"--runs {run_dir}: a second run with seed {run.config.seed}")
         per_seed[run.config.seed] = judge.rows
     for seed in range(1, args.seeds + 1) if not args.runs else ():
         experiment = with_overrides(base, seed=seed, generations=args.generations,
@@ -147,12 +150,15 @@ def main() -> None:
             Coevolution.start(experiment, Path(folder) / "run", [judge]).run()
         per_seed[seed] = judge.rows
     labels = [c.label for c in CONDITIONS]
-    judged = min((rows for rows in per_seed.values()), key=len)
+    # The generations every seed judged (runs of different lengths judge different last ones).
+    by_generation = {s: {row["generation"]: row for row in rows} for s, rows in per_seed.items()}
+    common = sorted(set.intersection(*(set(rows) for rows in by_generation.values())))
     summary = []
-    for g, row in enumerate(judged):
-        entry = {"generation": row["generation"]}
+    for generation in common:
+        entry = {"generation": generation}
         for label in labels:
-            rates = [per_seed[s][g]["conditions"][label]["rate"] for s in per_seed]
+            rates = [by_generation[s][generation]["conditions"][label]["rate"]
+                     for s in per_seed]
             entry[label] = dict(zip(("q1", "median", "q3"), quartiles(rates), strict=True))
         summary.append(entry)
     reached = {label: {str(level): {str(s): first_reaching(rows, label, level)
@@ -194,8 +200,8 @@ def plot(per_seed, summary, labels, path: Path, trials: int) -> None:
         axis.fill_between(gens, [e[label]["q1"] for e in summary],
                           [e[label]["q3"] for e in summary], color="grey", alpha=0.3,
                           label="IQR")
-        for seed, rows in per_seed.items():
-            xs = [r["generation"] + 0.08 * spacing * (int(seed) - 1) for r in rows]
+        for position, (seed, rows) in enumerate(per_seed.items()):
+            xs = [r["generation"] + 0.08 * spacing * position for r in rows]
             cells = [r["conditions"][label] for r in rows]
             # max(0, ...): at a rate of 0 or 1 the interval's end is the rate, give or take an ulp
             low = [max(0.0, c["rate"] - wilson_interval(c["goals"], c["trials"])[0])

@@ -85,6 +85,7 @@ def _terminate_as_interrupt() -> Iterator[None]:
     """While a run runs, SIGTERM (``kill``, a batch system's time limit) raises
     :class:`Terminated`, so it ends like Ctrl-C instead of leaving worker processes behind."""
     def handler(signum: int, frame: Any) -> None:
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)  # a second one must not cut the cleanup
         raise Terminated()
 
     try:
@@ -95,7 +96,8 @@ def _terminate_as_interrupt() -> Iterator[None]:
     try:
         yield
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        if previous is not None:  # None: a handler not installed from Python
+            signal.signal(signal.SIGTERM, previous)
 
 
 def _cmd_evolve(args: argparse.Namespace) -> int:
@@ -440,8 +442,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"neatsoccer {args.command}: {exc}", file=sys.stderr)
         return EXIT_USAGE
     except Terminated:
-        print(f"neatsoccer {args.command}: terminated (SIGTERM); checkpointed at the last "
-              "finished generation", file=sys.stderr)
+        print(f"neatsoccer {args.command}: terminated (SIGTERM); every finished generation "
+              "is checkpointed, resume the run to go on", file=sys.stderr)
         return 128 + signal.SIGTERM
     except KeyboardInterrupt:
         print(f"neatsoccer {args.command}: interrupted", file=sys.stderr)

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import signal
+import threading
 from collections.abc import Sequence
 from typing import Any, Protocol
 
@@ -93,6 +95,13 @@ class ProcessBackend:
         self._pool.join()
 
 
+def _sigterm_handler() -> Any:
+    """The current SIGTERM handler, or None off the main thread (where it cannot be set)."""
+    if threading.current_thread() is not threading.main_thread():
+        return None
+    return signal.getsignal(signal.SIGTERM)
+
+
 class RayBackend:
     """Ray actors, each building its worker once. ``address`` empty starts a local cluster."""
 
@@ -116,7 +125,12 @@ class RayBackend:
                 kwargs["address"] = address
             else:
                 kwargs["num_cpus"] = self.workers
+            # ray.init installs its own SIGTERM handler (sys.exit); keep the caller's, so that
+            # `neatsoccer evolve` still checkpoints and stops cleanly on SIGTERM.
+            handler = _sigterm_handler()
             ray.init(**kwargs)
+            if handler is not None:
+                signal.signal(signal.SIGTERM, handler)
             self._started = True
         actor = ray.remote(num_cpus=1)(_RayWorker)
         self._actors = [actor.remote(context) for _ in range(self.workers)]

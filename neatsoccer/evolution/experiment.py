@@ -115,7 +115,7 @@ class CheckpointConfig:
 
 @dataclass(frozen=True)
 class EarlyStopConfig:
-    """Stop when the player champion's fitness has not improved on its best by at least
+    """Stop when the fittest player's fitness has not improved on its best by at least
     ``min_improvement`` (a fraction of that best) for ``patience`` generations."""
 
     enabled: bool = False
@@ -170,6 +170,10 @@ class ChampionConfig:
             raise FieldCheckError("candidates", self.candidates, "must be >= 1")
         if self.trials < 0:
             raise FieldCheckError("trials", self.trials, "must be >= 0")
+        if self.candidates > 1 and self.trials == 0:
+            raise FieldCheckError("candidates", self.candidates,
+                                  "needs trials > 0 (with no re-judging matches the champion "
+                                  "is simply the fittest genome)")
 
 
 @dataclass(frozen=True)
@@ -227,6 +231,10 @@ class ExperimentConfig:
             if mode not in GOALIE_MODES:
                 raise FieldCheckError("goalie_modes", mode,
                                       f"unknown goalie mode; valid: {', '.join(GOALIE_MODES)}")
+        if len(self.goalie_modes) > self.trials:
+            raise FieldCheckError("goalie_modes", list(self.goalie_modes),
+                                  f"more modes than trials ({self.trials}): some would never "
+                                  "be played")
         if self.goalie_modes and self.curriculum:
             raise FieldCheckError("goalie_modes", list(self.goalie_modes),
                                   "cannot be combined with a [[curriculum]]")

@@ -362,7 +362,9 @@ class Coevolution:
             neat_config=self.experiment.neat_configs[role].read_text(),
             fitness={"primary": stats["champion"]["fitness"],
                      "goals": stats["champion"]["goals"],
-                     "matches": stats["champion"]["matches"]},
+                     "matches": stats["champion"]["matches"],
+                     **({"rejudged": stats["champion"]["rejudged"]}
+                        if "rejudged" in stats["champion"] else {})},
             generation=entrant.generation, seed=self.config.seed,
             provenance={"experiment": self.config.name, "run_dir": str(self.run_dir)})
 

@@ -108,7 +108,7 @@ class RolePopulation:
                 self.genomes = self.reproduction.reproduce(self.config, self.species,
                                                            self.config.pop_size, generation)
             except RuntimeError as exc:
-                if "min_species_size" not in str(exc):
+                if "Cannot satisfy per-species minima" not in str(exc):
                     raise
                 # neat-python 2.0 refuses to reproduce when there are more species than
                 # pop_size can give min_species_size members each: a species-set setting.
@@ -117,7 +117,8 @@ class RolePopulation:
                                 threshold, f"too low: generation {generation} split the "
                                 f"{self.role}s into {len(self.species.species)} species, more "
                                 f"than pop_size {self.config.pop_size} can give "
-                                f"min_species_size members each; raise it") from None
+                                "max(min_species_size, elitism) members each; raise it, or "
+                                "raise pop_size, or lower min_species_size") from None
             if not self.species.species:
                 if not self.config.reset_on_extinction:
                     raise RuntimeError(f"{self.role}: every species went extinct and "

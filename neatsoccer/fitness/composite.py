@@ -32,8 +32,9 @@ itself (the study scored only behaviour on the way to one). ``ball_farther_from_
 loophole of Fig. 3: ``ball_closer_to_goal`` pays for every tick the ball moves toward the goal
 and charges nothing for ticks it moves away, so a robot that rocks the ball to and fro in front
 of the goal earns it without ever scoring. With equal weights the two together pay for the net
-progress only. It stops at the trial's first goal: after that the ball only rolls about in the
-net (whose back is farther from the mouth than the line is).
+progress only, up to the trial's first goal: the new term stops there (after it the ball rolls
+about in the net, whose back is farther from the mouth than the line is), while Fig. 3's term
+goes on counting as the figure has it.
 
 The *target goal* is the goal the robot attacks (``trace.attacks``): blue for the player,
 purple for the defender. Camera terms read the robot's own blobs (``trace.blobs[robot]``); a

@@ -34,6 +34,11 @@ CASES = [
     ("unknown goalie mode in the mix", "trials = 2",
      'trials = 2\ngoalie_modes = ["track", "asleep"]',
      "goalie_modes = 'asleep': unknown goalie mode"),
+    ("more goalie modes than trials", "trials = 2",
+     'trials = 2\ngoalie_modes = ["static", "track", "active"]',
+     "goalie_modes = ['static', 'track', 'active']: more modes than trials (2)"),
+    ("candidates without re-judging", 'kind = "serial"',
+     'kind = "serial"\n[champion]\ncandidates = 3', "champion.candidates = 3: needs trials > 0"),
     ("no champion candidates", 'kind = "serial"', 'kind = "serial"\n[champion]\ncandidates = 0',
      "champion.candidates = 0: must be >= 1"),
 ]

@@ -85,9 +85,9 @@ def test_sigkill_while_writing_a_checkpoint(experiment, tmp_path, straight, suff
 
 
 def test_sigkill_at_a_random_moment_repeatedly(tiny_experiment, tmp_path):
-    # Long enough (in generations) that every kill below lands while the run is under way:
-    # a tiny generation takes about 0.1 s, and each kill comes at most 0.3 s into a run.
-    experiment = tiny_experiment(generations=16)
+    # Long enough that every kill below lands mid-run: each waits for one more generation in
+    # the statistics, then up to 0.3 s more (a tiny generation takes about 0.1 s).
+    experiment = tiny_experiment(generations=24)
     assert main(["evolve", str(experiment), "--run-dir", str(tmp_path / "straight"),
                  "--quiet"]) == 0
     straight = stats_of(tmp_path / "straight"), champion_files(tmp_path / "straight")
@@ -96,11 +96,13 @@ def test_sigkill_at_a_random_moment_repeatedly(tiny_experiment, tmp_path):
     args = ("evolve", experiment, "--run-dir", run_dir, "--quiet", "--resume")
     kills = 0
     for delay in delays:
+        done = _lines(run_dir / "statistics.jsonl")
         process = cli(*args)
-        stats = run_dir / "statistics.jsonl"
+        # Kill only once the run is under way: a generation more than before this start.
         deadline = time.monotonic() + 120
-        while process.poll() is None and not stats.exists() and time.monotonic() < deadline:
-            time.sleep(0.02)  # kill only once the run is under way
+        while process.poll() is None and _lines(run_dir / "statistics.jsonl") <= done \
+                and time.monotonic() < deadline:
+            time.sleep(0.02)
         time.sleep(delay)
         if process.poll() is not None:
             assert process.returncode == 0, process.stderr.read()
@@ -143,6 +145,10 @@ def test_sigterm_checkpoints_stops_the_workers_and_resumes(experiment, tmp_path,
         time.sleep(0.05)
     assert not [pid for pid in workers if _alive(pid)], "worker processes outlived the run"
     resume_and_compare(run_dir, straight)
+
+
+def _lines(path):
+    return len(path.read_text().splitlines()) if path.exists() else 0
 
 
 def _children(pid):

@@ -113,11 +113,22 @@ goalie = "track"
 
 
 def test_goalie_modes_mix_within_a_generation(tiny_experiment, tmp_path):
-    exp = tiny_experiment(phase=1, generations=1)
-    exp.write_text(exp.read_text().replace(
-        "trials = 2", 'trials = 4\ngoalie_modes = ["static", "track", "active"]'))
-    assert evolve(exp, "--run-dir", tmp_path / "run") == 0
-    assert stats_of(tmp_path / "run")[0]["goalie"] == "static+track+active"
+    def run(name, modes):
+        exp = tiny_experiment(phase=1, generations=1)
+        if modes:
+            exp.write_text(exp.read_text().replace("trials = 2", f"trials = 4\ngoalie_modes = "
+                                                   f"{modes}"))
+        else:
+            exp.write_text(exp.read_text().replace("trials = 2", "trials = 4"))
+        assert evolve(exp, "--run-dir", tmp_path / name) == 0
+        line = stats_of(tmp_path / name)[0]
+        return line["goalie"], line["roles"]["player"]["fitness"]
+    # The world's goalie is active: a mix of one active mode is the same run, other modes not.
+    default = run("default", None)
+    assert run("active", '["active"]') == ("active", default[1])
+    mixed = run("mix", '["static", "track", "active"]')
+    assert mixed[0] == "static+track+active" and mixed[1] != default[1]
+    assert run("static", '["static"]')[1] != default[1]
 
 
 def test_goalie_modes_cycle_per_trial():
@@ -145,6 +156,7 @@ def test_rejudging_crowns_a_candidate_on_extra_matches(tiny_experiment, tmp_path
     record = load_genome_file(tmp_path / "run" / "champions" / "player.json")
     last = stats_of(tmp_path / "run")[-1]
     assert record.genes["key"] == last["roles"]["player"]["champion"]["key"]
+    assert record.fitness["rejudged"] == last["roles"]["player"]["champion"]["rejudged"]
     assert evolve(exp, "--run-dir", tmp_path / "p2", "--backend", "process",
                   "--workers", "2") == 0
     assert stats_of(tmp_path / "p2") == stats_of(tmp_path / "run")
