@@ -127,9 +127,13 @@ def test_ctrl_c_checkpoints_and_resumes(experiment, tmp_path, straight):
     resume_and_compare(run_dir, straight)
 
 
-def test_sigterm_checkpoints_stops_the_workers_and_resumes(experiment, tmp_path, straight):
+@pytest.mark.parametrize("backend", ["process", "ray"])
+def test_sigterm_checkpoints_stops_the_workers_and_resumes(experiment, tmp_path, straight,
+                                                           backend):
+    if backend == "ray" and not os.environ.get("CI"):  # CI installs ray and must test it
+        pytest.importorskip("ray")
     run_dir = tmp_path / "terminated"
-    process = cli("evolve", experiment, "--run-dir", run_dir, "--quiet", "--backend", "process",
+    process = cli("evolve", experiment, "--run-dir", run_dir, "--quiet", "--backend", backend,
                   "--workers", "2")
     stats = run_dir / "statistics.jsonl"
     while process.poll() is None and not stats.exists():
