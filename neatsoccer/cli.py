@@ -116,12 +116,7 @@ def _cmd_evolve(args: argparse.Namespace) -> int:
         run = Coevolution.resume(run_dir, reporter, backend, generations=args.generations)
     else:
         run = Coevolution.start(experiment, run_dir, reporter, backend)
-    with _terminate_as_interrupt():
-        run.run()
-    print(f"run directory: {run_dir}")
-    if args.export:
-        _export(run, args.export_dir)
-    return 0
+    return _run(run, args)
 
 
 def _cmd_resume(args: argparse.Namespace) -> int:
@@ -130,9 +125,14 @@ def _cmd_resume(args: argparse.Namespace) -> int:
 
     run = Coevolution.resume(args.run_dir, [ConsoleReporter(quiet=args.quiet)],
                              _backend_overrides(args), generations=args.generations)
+    return _run(run, args)
+
+
+def _run(run, args: argparse.Namespace) -> int:
+    """Evolve a started or resumed run to its end, then export its champions if asked."""
     with _terminate_as_interrupt():
         run.run()
-    print(f"run directory: {args.run_dir}")
+    print(f"run directory: {run.run_dir}")
     if args.export:
         _export(run, args.export_dir)
     return 0

@@ -95,10 +95,6 @@ class RolePopulation:
         deterministic)."""
         return sorted(self.genomes.values(), key=lambda g: (-g.fitness, g.key))
 
-    def best(self) -> Any:
-        """The fittest genome."""
-        return self.ranked()[0]
-
     def reproduce(self, seed: int) -> None:
         """neat's step from an evaluated generation to the next: reproduce, handle extinction,
         speciate."""

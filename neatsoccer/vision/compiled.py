@@ -155,7 +155,7 @@ def _clamp(value: float, low: float, high: float) -> float:
 @numba.njit(cache=True)
 def _jittered(centre: float, size: float, low_shift: float, high_shift: float, jitter: float,
               pixels: int) -> tuple[float, float]:
-    """One axis of ``noise._jittered``: a box's centre and size (image fractions, as in a blob
+    """``noise._moved_edges``, compiled: a box's centre and size (image fractions, as in a blob
     row) after its low and high edges move by ``low_shift`` and ``high_shift`` times
     ``jitter`` pixels, kept inside the image's ``pixels`` and at least a pixel across."""
     half = pixels / 2
@@ -382,7 +382,7 @@ def blob_rows(near, start, end, wall_colour, height, class_layer, class_colour, 
             if not jitter > 0:
                 row[1], row[2], row[3], row[4], row[5] = x, y, blob_width, blob_height, area
                 continue
-            # noise._jittered, as noisy_rows_from_boxes inlines it.
+            # noise._moved_edges, as noisy_rows_from_boxes calls it.
             x, new_width = _jittered(x, blob_width, edges[n, cls, 0], edges[n, cls, 1], jitter,
                                      width)
             area *= new_width / blob_width

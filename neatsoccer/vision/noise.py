@@ -78,23 +78,23 @@ def _jittered(row: list[float], left: float, right: float, top: float, bottom: f
     pixels (kept inside the image and at least a pixel across), its area scaled with the box.
     """
     _, x, y, width, height, area = row
-    half = width_px / 2
-    start = (x + 1 - width) * half + left
-    stop = (x + 1 + width) * half + right
-    start = min(max(start, 0.0), width_px - 1.0)
-    stop = min(max(stop, start + 1.0), float(width_px))
-    new_width = (stop - start) / width_px
+    new_x, new_width = _moved_edges(x, width, left, right, width_px)
     area *= new_width / width
-    x = (start + stop) / width_px - 1
-    half = height_px / 2
-    start = (y + 1 - height) * half + top
-    stop = (y + 1 + height) * half + bottom
-    start = min(max(start, 0.0), height_px - 1.0)
-    stop = min(max(stop, start + 1.0), float(height_px))
-    new_height = (stop - start) / height_px
+    new_y, new_height = _moved_edges(y, height, top, bottom, height_px)
     area *= new_height / height
-    y = (start + stop) / height_px - 1
-    return [row[SEEN], x, y, new_width, new_height, area]
+    return [row[SEEN], new_x, new_y, new_width, new_height, area]
+
+
+def _moved_edges(centre: float, extent: float, low: float, high: float,
+                 size_px: int) -> tuple[float, float]:
+    """One axis of :func:`_jittered`: a box's centre and extent (fractions of the image, as in
+    a blob row) after its low and high edges move by ``low`` and ``high`` pixels."""
+    half = size_px / 2
+    start = (centre + 1 - extent) * half + low
+    stop = (centre + 1 + extent) * half + high
+    start = min(max(start, 0.0), size_px - 1.0)
+    stop = min(max(stop, start + 1.0), float(size_px))
+    return (start + stop) / size_px - 1, (stop - start) / size_px
 
 
 def noisy_rows_from_boxes(boxes: np.ndarray, classes: np.ndarray, colours: int,
@@ -121,22 +121,10 @@ def noisy_rows_from_boxes(boxes: np.ndarray, classes: np.ndarray, colours: int,
             if edges is None:
                 frame[i] = (1.0, x, y, width, height, area)
                 continue
-            # _jittered, inline: this runs for every seen blob of every frame.
             e_left, e_right, e_top, e_bottom = edges[i]
-            half = width_px / 2
-            start = (x + 1 - width) * half + e_left * jitter
-            stop = (x + 1 + width) * half + e_right * jitter
-            start = min(max(start, 0.0), width_px - 1.0)
-            stop = min(max(stop, start + 1.0), float(width_px))
-            new_width = (stop - start) / width_px
+            x, new_width = _moved_edges(x, width, e_left * jitter, e_right * jitter, width_px)
             area *= new_width / width
-            x = (start + stop) / width_px - 1
-            half = height_px / 2
-            start = (y + 1 - height) * half + e_top * jitter
-            stop = (y + 1 + height) * half + e_bottom * jitter
-            start = min(max(start, 0.0), height_px - 1.0)
-            stop = min(max(stop, start + 1.0), float(height_px))
-            new_height = (stop - start) / height_px
+            y, new_height = _moved_edges(y, height, e_top * jitter, e_bottom * jitter, height_px)
             area *= new_height / height
-            frame[i] = (1.0, x, (start + stop) / height_px - 1, new_width, new_height, area)
+            frame[i] = (1.0, x, y, new_width, new_height, area)
     return rows
