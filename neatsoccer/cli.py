@@ -323,7 +323,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     evaluate = commands.add_parser("evaluate", help="score a player genome on held-out "
                                                     "scenarios (the benchmark)")
-    evaluate.add_argument("genome", help="the player: a genome file, chase, or module:Class")
+    evaluate.add_argument("genome", help="the player: a genome file, chase, striker, "
+                                         "or module:Class")
     evaluate.add_argument("--defender", help="the defender (default: chase, the scripted "
                                              "reference)")
     evaluate.add_argument("--world", action="append", help="a world to evaluate in (repeat); "
@@ -357,11 +358,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     replay = commands.add_parser("replay", help="replay trials of a genome as MP4/GIF, or print "
                                                 "their events")
-    replay.add_argument("genome", help="the player: a genome file, chase, or module:Class")
+    replay.add_argument("genome", help="the player: a genome file, chase, striker, "
+                                       "or module:Class")
     replay.add_argument("--world", help="world id or file (default: the genome's world)")
     for role in ("defender", "goalie"):
-        replay.add_argument(f"--{role}", help="a genome file, goalie[:mode], chase, stop or "
-                                              f"module:Class (default: "
+        replay.add_argument(f"--{role}", help="a genome file, goalie[:mode], chase, striker, "
+                                              f"stop or module:Class (default: "
                                               f"{DEFAULT_CONTROLLERS[role]})")
     replay.add_argument("--defender-every", type=_positive_int, default=4)
     replay.add_argument("--camera", choices=("analytic", "image"), default="analytic")
@@ -411,7 +413,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _controller_options(parser: argparse.ArgumentParser) -> None:
-    help_text = ("a genome file (.json), goalie[:static|track|active], chase, stop, or "
+    help_text = ("a genome file (.json), goalie[:static|track|active], chase, striker, stop, or "
                  "package.module:Class (default: {})")
     for role, default in DEFAULT_CONTROLLERS.items():
         parser.add_argument(f"--{role}", help=help_text.format(default))

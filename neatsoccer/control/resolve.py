@@ -2,7 +2,8 @@
 
 - ``goalie`` (the world file's goalie mode), ``goalie:static``, ``goalie:track``,
   ``goalie:active``: the study's scripted goalie.
-- ``stop``: stands still; ``chase``: the scripted ball chaser.
+- ``stop``: stands still; ``chase``: the scripted ball chaser; ``striker``: the scripted
+  striker that aims beside the goalie.
 - a path to a genome file (``.json``): the evolved network it holds.
 - ``package.module:Class``: a user's own controller class, built with no arguments; it must
   have ``reset(rng)`` and ``act(observation)``.
@@ -16,11 +17,11 @@ from pathlib import Path
 from neatsoccer.control.genome_file import load_genome_file
 from neatsoccer.control.goalie import GOALIE_MODES, Goalie
 from neatsoccer.control.protocol import Controller, Stop
-from neatsoccer.control.scripted import Chaser
+from neatsoccer.control.scripted import Chaser, Striker
 from neatsoccer.errors import NeatsoccerError, SpecError
 from neatsoccer.world.spec import WorldSpec
 
-BUILT_IN = ("goalie", *(f"goalie:{m}" for m in GOALIE_MODES), "stop", "chase")
+BUILT_IN = ("goalie", *(f"goalie:{m}" for m in GOALIE_MODES), "stop", "chase", "striker")
 
 
 def resolve_controller(name: str, spec: WorldSpec, robot: str,
@@ -39,6 +40,8 @@ def resolve_controller(name: str, spec: WorldSpec, robot: str,
         return Stop()
     if name == "chase":
         return Chaser()
+    if name == "striker":
+        return Striker()
     if name.endswith(".json") or Path(name).is_file():
         return load_genome_file(name).controller(spec, robot)
     if ":" in name:

@@ -8,7 +8,7 @@ import numpy as np
 
 from neatsoccer.control.protocol import Observation
 from neatsoccer.control.steering import push_ball
-from neatsoccer.world.state import Action
+from neatsoccer.world.state import Action, RobotState
 
 
 class Chaser:
@@ -34,3 +34,73 @@ class Chaser:
 
     def __repr__(self) -> str:
         return "chase"
+
+
+class Striker:
+    """Aims at the wider gap the goalie leaves in the mouth, gets behind the ball on that line
+    and pushes it there. It kicks once lined up, if the ball is within ``kick_range`` metres of
+    the target, or within ``clear_range`` metres with the goalie off the shot's line.
+
+    A stronger scripted baseline than :class:`Chaser` (which aims at the middle of the mouth,
+    where a goalie stands): an estimate of what a player that sees everything can score in a
+    world, against which evolved players are judged. ``margin``: metres kept between the ball
+    and a post or the goalie's side at the target. It reads the global view.
+    """
+
+    def __init__(self, margin: float = 0.05, kick_range: float = 1.2,
+                 clear_range: float = 2.5) -> None:
+        self.margin = margin
+        self.kick_range = kick_range
+        self.clear_range = clear_range
+
+    def reset(self, rng: np.random.Generator) -> None:
+        pass
+
+    @staticmethod
+    def keeper(observation: Observation) -> RobotState | None:
+        """The goalie defending the goal this robot attacks, if there is one."""
+        me = observation.me
+        return next((r for r in observation.view.robots.values()
+                     if r.role == "goalie" and r.defends == me.attacks), None)
+
+    def target_y(self, observation: Observation) -> float:
+        """Where on the goal line it aims: the middle of the wider gap beside the goalie
+        (the middle of the mouth if there is no goalie)."""
+        view = observation.view
+        goal = view.geometry.goal(observation.me.attacks)
+        edge = goal.mouth_half_width - view.ball.radius - self.margin
+        keeper = self.keeper(observation)
+        if keeper is None or edge <= 0:
+            return 0.0
+        half = max(keeper.length, keeper.width) / 2
+        above, below = keeper.y + half, keeper.y - half
+        target = (above + edge) / 2 if edge - above > below + edge else (below - edge) / 2
+        return max(-edge, min(edge, target))
+
+    def act(self, observation: Observation) -> Action:
+        me, ball = observation.me, observation.view.ball
+        gx, gy = observation.view.geometry.goal(me.attacks).line_x, self.target_y(observation)
+        ux, uy = gx - ball.x, gy - ball.y
+        distance = math.hypot(ux, uy) or 1.0
+        kick = me.kick_ready and (
+            distance < self.kick_range
+            or (distance < self.clear_range
+                and _line_clear(ball.x, ball.y, gx, gy, self.keeper(observation), ball.radius)))
+        return push_ball(me, ball.x, ball.y, ball.radius, (ux / distance, uy / distance),
+                         kick=kick)
+
+    def __repr__(self) -> str:
+        return "striker"
+
+
+def _line_clear(x0: float, y0: float, x1: float, y1: float, robot: RobotState | None,
+                radius: float) -> bool:
+    """Whether a disc of this radius rolling from (x0, y0) to (x1, y1) passes clear of the
+    robot (taken as a disc of half its larger side)."""
+    if robot is None:
+        return True
+    dx, dy = x1 - x0, y1 - y0
+    along = ((robot.x - x0) * dx + (robot.y - y0) * dy) / ((dx * dx + dy * dy) or 1.0)
+    along = max(0.0, min(1.0, along))
+    gap = math.hypot(robot.x - (x0 + along * dx), robot.y - (y0 + along * dy))
+    return gap > max(robot.length, robot.width) / 2 + radius

@@ -1,0 +1,58 @@
+"""The scripted striker: it aims beside the goalie, and scores."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from neatsoccer.control.resolve import resolve_controller
+from neatsoccer.control.scripted import Striker, _line_clear
+from neatsoccer.evaluation.benchmark import Condition, evaluate
+from neatsoccer.sim.trial import observation
+from neatsoccer.world.loading import load_world
+from neatsoccer.world.scenario import Scenario
+from neatsoccer.world.world import World
+
+
+def player_observation(goalie_y: float, world_id: str = "phase1_static_v1"):
+    scenario = Scenario(ball=(0.0, 0.0), robots={"player": (1.0, 0.0, 3.14159),
+                                                 "goalie": (-2.6, goalie_y, 1.57)})
+    world = World(load_world(world_id), scenario)
+    return observation(world.view(), "player"), world
+
+
+@pytest.mark.parametrize("goalie_y", [0.45, 0.2, -0.1, -0.5])
+def test_striker_aims_at_the_wider_gap_inside_the_mouth(goalie_y):
+    obs, world = player_observation(goalie_y)
+    target = Striker().target_y(obs)
+    goal = world.geometry.goal("left")
+    edge = goal.mouth_half_width - obs.view.ball.radius
+    assert -edge < target < edge
+    assert np.sign(target) == -np.sign(goalie_y)  # the side the goalie leaves open
+    keeper = obs.view.robot("goalie")
+    assert abs(target - keeper.y) > keeper.length / 2 + obs.view.ball.radius
+
+
+def test_striker_without_a_goalie_aims_at_the_middle():
+    spec = load_world("phase1_static_v1")
+    spec = dataclasses.replace(spec, robots=tuple(r for r in spec.robots if r.role != "goalie"))
+    world = World(spec, Scenario(ball=(0.0, 0.0), robots={"player": (1.0, 0.0, 3.14159)}))
+    assert Striker().target_y(observation(world.view(), "player")) == 0.0
+
+
+def test_line_clear_sees_a_robot_on_the_line():
+    obs, _ = player_observation(0.0)
+    keeper = obs.view.robot("goalie")
+    assert not _line_clear(0.0, 0.0, -3.0, 0.0, keeper, 0.1)
+    assert _line_clear(0.0, 0.0, -3.0, 1.5, keeper, 0.1)
+    assert _line_clear(0.0, 0.0, -3.0, 0.0, None, 0.1)
+
+
+def test_striker_is_a_built_in_name():
+    spec = load_world("phase2_v1")
+    assert isinstance(resolve_controller("striker", spec, "player"), Striker)
+
+
+def test_striker_scores_against_the_static_goalie():
+    static = [Condition("phase1_static_v1", "static", False)]
+    assert evaluate("striker", static, trials=16, seed=5)[0].scored >= 13
