@@ -1,5 +1,6 @@
 """World files: every shipped world loads; every kind of bad file is a clear error."""
 
+import dataclasses
 from pathlib import Path
 
 import pytest
@@ -22,6 +23,19 @@ def test_shipped_worlds_load_and_list():
     assert phase2.physics.substeps == 5
     for mode in ("static", "track", "active"):
         assert load_world(f"phase1_{mode}_v1").robot("goalie").goalie_mode == mode
+
+
+@pytest.mark.parametrize("base", ["phase1_static_v1", "phase1_track_v1", "phase1_active_v1",
+                                  "phase2_v1"])
+def test_wall_worlds_differ_from_theirs_only_in_the_goals(base):
+    narrow, wall = load_world(base), load_world(base.replace("_v1", "_wall_v1"))
+    for goal in wall.goals:
+        # The study's goal: the end wall, but for 0.2 m posts; the goal box spans it too.
+        assert goal.mouth_width == pytest.approx(wall.field.width - 0.4)
+        assert goal.mouth_width <= goal.box_width <= wall.field.width
+    same = dataclasses.replace(wall, id=narrow.id, description=narrow.description,
+                               goals=narrow.goals)
+    assert same == narrow
 
 
 def test_study_colours_and_targets(phase2):
