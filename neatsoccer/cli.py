@@ -194,7 +194,8 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     from neatsoccer.evaluation.benchmark import conditions_for, evaluate, results_table
 
     camera = _camera_spec(args)
-    results = evaluate(args.genome, conditions_for(args.world), args.trials, args.seed,
+    conditions = conditions_for(args.world, args.wall_goals)
+    results = evaluate(args.genome, conditions, args.trials, args.seed,
                        defender=args.defender or "chase", camera=camera, ticks=args.ticks,
                        defender_every=args.defender_every, workers=args.workers or 1)
     if args.json:
@@ -202,11 +203,13 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
 
         print(json.dumps({"genome": args.genome, "defender": args.defender or "chase",
                           "seed": args.seed, "trials": args.trials, "camera": args.camera,
+                          "wall_goals": args.wall_goals,
                           "noise": not args.no_noise,
                           "conditions": [r.to_json() for r in results]}, indent=1))
     else:
+        where = ", goals across the end walls" if args.wall_goals else ""
         print(f"{args.genome} on {args.trials} held-out scenarios per condition (seed "
-              f"{args.seed}, defender {args.defender or 'chase'}, {args.camera} camera):")
+              f"{args.seed}, defender {args.defender or 'chase'}, {args.camera} camera{where}):")
         for line in results_table(results):
             print(line)
     return 0
@@ -327,8 +330,12 @@ def build_parser() -> argparse.ArgumentParser:
                                          "or module:Class")
     evaluate.add_argument("--defender", help="the defender (default: chase, the scripted "
                                              "reference)")
-    evaluate.add_argument("--world", action="append", help="a world to evaluate in (repeat); "
-                          "default: the three goalie modes, without and with a defender")
+    worlds = evaluate.add_mutually_exclusive_group()
+    worlds.add_argument("--world", action="append", help="a world to evaluate in (repeat); "
+                        "default: the three goalie modes, without and with a defender")
+    worlds.add_argument("--wall-goals", action="store_true",
+                        help="the default conditions in the study's geometry: the *_wall_v1 "
+                             "worlds, each goal across its end wall")
     evaluate.add_argument("--trials", type=_positive_int, default=200)
     evaluate.add_argument("--seed", type=_non_negative_int, default=0)
     evaluate.add_argument("--ticks", type=_positive_int, default=250)

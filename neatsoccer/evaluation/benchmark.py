@@ -6,7 +6,9 @@ two never coincide: the first entry of a held-out seed, ``HELD_OUT``, is larger 
 seed the CLI accepts. The same command and seed always give the same numbers.
 
 The default conditions are the study's three goalie modes, each without a defender (the
-phase-1 worlds) and with one (the phase-2 world, the goalie mode overridden).
+phase-1 worlds) and with one (the phase-2 world, the goalie mode overridden). The wall
+conditions are the same in the study's geometry: the ``*_wall_v1`` worlds, whose goals span
+their end walls, as the study's coloured walls did.
 """
 
 from __future__ import annotations
@@ -53,11 +55,19 @@ DEFAULT_CONDITIONS = (
 )
 
 
-def conditions_for(worlds: Sequence[str] | None) -> tuple[Condition, ...]:
-    """The default conditions, or one per named world (its own goalie mode, a defender if the
-    world has one)."""
+WALL_CONDITIONS = tuple(Condition(c.world.replace("_v1", "_wall_v1"), c.goalie, c.defender)
+                        for c in DEFAULT_CONDITIONS)
+"""The default conditions in the wall worlds (goals across the end walls, as in the study)."""
+
+
+def conditions_for(worlds: Sequence[str] | None,
+                   wall_goals: bool = False) -> tuple[Condition, ...]:
+    """The default conditions (in the wall worlds with ``wall_goals``), or one per named world
+    (its own goalie mode, a defender if the world has one)."""
+    if worlds and wall_goals:
+        raise ValueError("name worlds or ask for the wall goals, not both")
     if not worlds:
-        return DEFAULT_CONDITIONS
+        return WALL_CONDITIONS if wall_goals else DEFAULT_CONDITIONS
     chosen = []
     for world in worlds:
         spec = load_world(world)

@@ -5,8 +5,15 @@ import json
 import pytest
 
 from neatsoccer.cli import main
-from neatsoccer.evaluation.benchmark import HELD_OUT, Condition, evaluate
+from neatsoccer.evaluation.benchmark import (
+    DEFAULT_CONDITIONS,
+    HELD_OUT,
+    Condition,
+    conditions_for,
+    evaluate,
+)
 from neatsoccer.evaluation.wilson import wilson_interval
+from neatsoccer.world.loading import load_world
 
 
 @pytest.mark.parametrize("successes, trials, low, high", [
@@ -35,6 +42,24 @@ def test_evaluate_is_reproducible_and_parallel_equals_serial():
     assert [r.to_json() for r in pooled] == [r.to_json() for r in first]
     assert first[0].scored > 0  # the scripted chaser beats a static goalie sometimes
     assert HELD_OUT > 2**32  # held-out entropy can never equal a training run seed
+
+
+def test_wall_goals_play_the_default_conditions_in_the_wall_worlds(capsys):
+    walls = conditions_for(None, wall_goals=True)
+    assert [(c.goalie, c.defender) for c in walls] == \
+        [(c.goalie, c.defender) for c in DEFAULT_CONDITIONS]
+    for wall, narrow in zip(walls, DEFAULT_CONDITIONS, strict=True):
+        assert load_world(wall.world).goals[0].mouth_width > \
+            load_world(narrow.world).goals[0].mouth_width
+    with pytest.raises(ValueError):
+        conditions_for(["phase1_static_v1"], wall_goals=True)
+    assert main(["evaluate", "chase", "--wall-goals", "--trials", "2", "--ticks", "40",
+                 "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["wall_goals"] is True
+    assert [c["world"] for c in report["conditions"]] == [c.world for c in walls]
+    with pytest.raises(SystemExit):  # argparse: --world and --wall-goals exclude each other
+        main(["evaluate", "chase", "--wall-goals", "--world", "phase1_static_v1"])
 
 
 def test_evaluate_cli_json_and_bad_genome(tmp_path, capsys):
