@@ -15,7 +15,9 @@ a fixed reference defender (the phase-2 world; ``--defender``, by default the sc
 
 Run: ``python benchmarks/learning_curve.py --seeds 5 --trials 200`` (hours on 2 cores);
 ``--seeds 2 --generations 5 --trials 40`` gives a quick look. ``--every K`` judges only every
-K-th generation (and the last), for long runs; ``--experiment`` picks another experiment.
+K-th generation (and the last), for long runs; ``--experiment`` picks another experiment;
+``--wall-goals`` judges in the study's geometry (the ``*_wall_v1`` worlds, goals across the
+end walls) instead of the v1 worlds.
 ``--runs DIR [DIR ...]`` judges finished run directories instead of running evolution (the
 champion of every generation is kept in ``champions/player-genNNNN.json``, and wall time and
 evaluations come from ``statistics.jsonl``); one run per seed.
@@ -39,14 +41,18 @@ CONDITIONS = (Condition("phase1_static_v1", "static", False),
               Condition("phase1_track_v1", "track", False),
               Condition("phase1_active_v1", "active", False),
               Condition("phase2_v1", "active", True))
+WALL_CONDITIONS = tuple(Condition(c.world.replace("_v1", "_wall_v1"), c.goalie, c.defender)
+                        for c in CONDITIONS)
+"""The same in the study's geometry (``--wall-goals``): goals across the end walls."""
 
 
 class ChampionJudge:
     """A loop subscriber: after each generation, evaluate the player champion."""
 
     def __init__(self, trials: int, defender: str, workers: int, seed: int, every: int = 1,
-                 generations: int = 0) -> None:
+                 generations: int = 0, conditions: tuple[Condition, ...] = CONDITIONS) -> None:
         self.trials, self.defender, self.workers, self.seed = trials, defender, workers, seed
+        self.conditions = conditions
         self.every, self.generations = every, generations
         self.rows: list[dict] = []
         self.wall = 0.0
@@ -60,7 +66,7 @@ class ChampionJudge:
         if generation % self.every and not last:
             return
         champion = run.run_dir / "champions" / f"player-gen{line['generation']:04d}.json"
-        results = evaluate(str(champion), CONDITIONS, self.trials, self.seed,
+        results = evaluate(str(champion), self.conditions, self.trials, self.seed,
                            defender=self.defender, camera=run.config.camera,
                            ticks=run.config.ticks, workers=self.workers)
         self.rows.append({
@@ -117,15 +123,18 @@ def main() -> None:
     parser.add_argument("--runs", type=Path, nargs="+",
                         help="judge these finished run directories instead of evolving")
     parser.add_argument("--out", default="benchmarks/results")
+    parser.add_argument("--wall-goals", action="store_true",
+                        help="judge in the study's geometry: the *_wall_v1 worlds")
     parser.add_argument("--replot", action="store_true",
                         help="only redraw the plot from --out's learning_curve.json")
     args = parser.parse_args()
     if args.every < 1:
         parser.error(f"--every {args.every}: must be >= 1")
     out = Path(args.out)
+    conditions = WALL_CONDITIONS if args.wall_goals else CONDITIONS
     if args.replot:
         report = json.loads((out / "learning_curve.json").read_text())
-        labels = [c.label for c in CONDITIONS]
+        labels = [c.label for c in conditions]
         plot(report["per_seed"], report["median_iqr"], labels, out / "learning_curve.png",
              report["trials"])
         print(json.dumps({"written": [str(out / "learning_curve.png")]}))
@@ -136,7 +145,8 @@ def main() -> None:
     for run_dir in args.runs or ():
         run = FinishedRun(run_dir)
         judge = ChampionJudge(args.trials, args.defender, args.workers,
-                              seed=10_000 + run.config.seed, every=args.every)
+                              seed=10_000 + run.config.seed, every=args.every,
+                              conditions=conditions)
         run.replay_to(judge)
         if run.config.seed in per_seed:
             parser.error(f"--runs {run_dir}: a second run with seed {run.config.seed}")
@@ -145,11 +155,12 @@ def main() -> None:
         experiment = with_overrides(base, seed=seed, generations=args.generations,
                                     backend="process", workers=args.workers)
         judge = ChampionJudge(args.trials, args.defender, args.workers, seed=10_000 + seed,
-                              every=args.every, generations=experiment.config.generations)
+                              every=args.every, generations=experiment.config.generations,
+                              conditions=conditions)
         with tempfile.TemporaryDirectory() as folder:
             Coevolution.start(experiment, Path(folder) / "run", [judge]).run()
         per_seed[seed] = judge.rows
-    labels = [c.label for c in CONDITIONS]
+    labels = [c.label for c in conditions]
     # The generations every seed judged (runs of different lengths judge different last ones).
     by_generation = {s: {row["generation"]: row for row in rows} for s, rows in per_seed.items()}
     common = sorted(set.intersection(*(set(rows) for rows in by_generation.values())))
@@ -165,6 +176,7 @@ def main() -> None:
                                     for s, rows in per_seed.items()}
                        for level in args.levels} for label in labels}
     report = {"experiment": base.config.name,
+              "worlds": [c.world for c in conditions],
               "runs": [str(r) for r in args.runs] if args.runs else None,
               "seeds": list(per_seed), "trials": args.trials,
               "defender": args.defender, "per_seed": per_seed, "median_iqr": summary,
