@@ -44,14 +44,18 @@ class Striker:
     A stronger scripted baseline than :class:`Chaser` (which aims at the middle of the mouth,
     where a goalie stands): an estimate of what a player that sees everything can score in a
     world, against which evolved players are judged. ``margin``: metres kept between the ball
-    and a post or the goalie's side at the target. It reads the global view.
+    and a post at the target. ``aim``: where in the gap it aims, from 0 (the goalie's side) to 1
+    (the post); 0.5 is the gap's middle. It reads the global view.
     """
 
     def __init__(self, margin: float = 0.05, kick_range: float = 1.2,
-                 clear_range: float = 2.5) -> None:
+                 clear_range: float = 2.5, aim: float = 0.5) -> None:
+        if not 0.0 <= aim <= 1.0:
+            raise ValueError(f"aim = {aim}: must be between 0 and 1")
         self.margin = margin
         self.kick_range = kick_range
         self.clear_range = clear_range
+        self.aim = aim
 
     def reset(self, rng: np.random.Generator) -> None:
         pass
@@ -64,8 +68,9 @@ class Striker:
                      if r.role == "goalie" and r.defends == me.attacks), None)
 
     def target_y(self, observation: Observation) -> float:
-        """Where on the goal line it aims: the middle of the wider gap beside the goalie
-        (the middle of the mouth if there is no goalie)."""
+        """Where on the goal line it aims: ``aim`` of the way across the wider gap beside the
+        goalie, from the goalie's side toward the post (the middle of the mouth if there is no
+        goalie)."""
         view = observation.view
         goal = view.geometry.goal(observation.me.attacks)
         edge = goal.mouth_half_width - view.ball.radius - self.margin
@@ -74,7 +79,10 @@ class Striker:
             return 0.0
         half = max(keeper.length, keeper.width) / 2
         above, below = keeper.y + half, keeper.y - half
-        target = (above + edge) / 2 if edge - above > below + edge else (below - edge) / 2
+        if edge - above > below + edge:
+            target = above + self.aim * (edge - above)
+        else:
+            target = below - self.aim * (below + edge)
         return max(-edge, min(edge, target))
 
     def act(self, observation: Observation) -> Action:
