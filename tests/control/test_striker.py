@@ -56,3 +56,15 @@ def test_striker_is_a_built_in_name():
 def test_striker_scores_against_the_static_goalie():
     static = [Condition("phase1_static_v1", "static", False)]
     assert evaluate("striker", static, trials=16, seed=5)[0].scored >= 13
+
+
+def test_aim_runs_from_the_goalies_side_to_the_post():
+    obs, world = player_observation(0.3)
+    keeper = obs.view.robot("goalie")
+    edge = world.geometry.goal("left").mouth_half_width - obs.view.ball.radius - 0.05
+    side = keeper.y - max(keeper.length, keeper.width) / 2  # the wider gap is below it
+    assert Striker(aim=1.0).target_y(obs) == pytest.approx(-edge)
+    assert Striker(aim=0.0).target_y(obs) == pytest.approx(side)
+    assert Striker(aim=0.5).target_y(obs) == pytest.approx((side - edge) / 2)
+    with pytest.raises(ValueError):
+        Striker(aim=1.5)
