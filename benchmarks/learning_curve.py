@@ -31,7 +31,7 @@ import statistics
 import tempfile
 from pathlib import Path
 
-from neatsoccer.evaluation.benchmark import Condition, evaluate
+from neatsoccer.evaluation.benchmark import Condition, evaluate, with_wall_goals
 from neatsoccer.evaluation.wilson import wilson_interval
 from neatsoccer.evolution.experiment import load_experiment, with_overrides
 from neatsoccer.evolution.loop import STATS_FILE, Coevolution
@@ -41,8 +41,7 @@ CONDITIONS = (Condition("phase1_static_v1", "static", False),
               Condition("phase1_track_v1", "track", False),
               Condition("phase1_active_v1", "active", False),
               Condition("phase2_v1", "active", True))
-WALL_CONDITIONS = tuple(Condition(c.world.replace("_v1", "_wall_v1"), c.goalie, c.defender)
-                        for c in CONDITIONS)
+WALL_CONDITIONS = tuple(with_wall_goals(c) for c in CONDITIONS)
 """The same in the study's geometry (``--wall-goals``): goals across the end walls."""
 
 

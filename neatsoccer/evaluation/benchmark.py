@@ -55,8 +55,13 @@ DEFAULT_CONDITIONS = (
 )
 
 
-WALL_CONDITIONS = tuple(Condition(c.world.replace("_v1", "_wall_v1"), c.goalie, c.defender)
-                        for c in DEFAULT_CONDITIONS)
+def with_wall_goals(condition: Condition) -> Condition:
+    """The same condition in its world's wall twin (``phase2_v1`` -> ``phase2_wall_v1``)."""
+    return Condition(condition.world.replace("_v1", "_wall_v1"), condition.goalie,
+                     condition.defender)
+
+
+WALL_CONDITIONS = tuple(with_wall_goals(c) for c in DEFAULT_CONDITIONS)
 """The default conditions in the wall worlds (goals across the end walls, as in the study)."""
 
 
