@@ -1,7 +1,7 @@
 """Pick a run's best generation champion on validation scenarios, not on the report's.
 
     .venv/bin/python benchmarks/select_champion.py RUN_DIR [--every 10] [--trials 50]
-        [--seed 1] [--workers 2] [--out PATH]
+        [--seed 1] [--workers 2] [--wall-goals] [--out PATH]
 
 A run keeps every generation's player champion (``champions/player-genNNNN.json``), each
 crowned on a dozen matches, so the last one is not reliably the best. This judges every
@@ -10,8 +10,10 @@ learning curve (each goalie mode alone, and the active goalie with the scripted 
 defender), with evaluation seed ``--seed``, and picks the one with the highest mean scoring
 rate over those conditions (ties: the later generation). Report the pick with another seed:
 ``neatsoccer evaluate PICK --seed 0`` plays scenarios disjoint from seed 1's, so the reported
-figures are not the ones it was picked on. Prints JSON (every candidate's rates, and the
-pick); ``--out`` also copies the picked genome file there.
+figures are not the ones it was picked on. The champions play with the run's camera and trial
+length. ``--wall-goals`` judges in the wall worlds instead. Prints JSON (every candidate's
+rates, and the pick); ``--out`` also copies the picked genome file there. A bad argument is
+one line on stderr and exit status 2.
 """
 
 from __future__ import annotations
@@ -23,16 +25,21 @@ import sys
 from pathlib import Path
 
 from neatsoccer.evaluation.benchmark import evaluate
+from neatsoccer.evolution.experiment import load_experiment
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from learning_curve import CONDITIONS, WALL_CONDITIONS  # noqa: E402
 
 
 def candidates(run_dir: Path, every: int) -> list[Path]:
+    """Every ``every``-th generation's player champion file of a run (by generation number),
+    and the last one."""
     files = sorted((run_dir / "champions").glob("player-gen*.json"))
     if not files:
-        raise SystemExit(f"{run_dir}: no champions/player-genNNNN.json files")
-    chosen = files[::every]
+        print(f"select_champion: {run_dir}: no champions/player-genNNNN.json files",
+              file=sys.stderr)
+        raise SystemExit(2)
+    chosen = [f for f in files if int(f.stem.removeprefix("player-gen")) % every == 0]
     if files[-1] not in chosen:
         chosen.append(files[-1])
     return chosen
@@ -40,21 +47,29 @@ def candidates(run_dir: Path, every: int) -> list[Path]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("run_dir", type=Path)
-    parser.add_argument("--every", type=int, default=10)
-    parser.add_argument("--trials", type=int, default=50)
-    parser.add_argument("--seed", type=int, default=1)
-    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("run_dir", type=Path, help="a run directory (runs/NAME-seedS)")
+    parser.add_argument("--every", type=int, default=10,
+                        help="judge generations 0, K, 2K, ... and the last")
+    parser.add_argument("--trials", type=int, default=50,
+                        help="held-out scenarios per condition for each candidate")
+    parser.add_argument("--seed", type=int, default=1,
+                        help="evaluation seed of the validation scenarios (report on another)")
+    parser.add_argument("--workers", type=int, default=2, help="worker processes")
     parser.add_argument("--out", type=Path, help="copy the picked genome file here")
     parser.add_argument("--wall-goals", action="store_true",
                         help="judge in the study's geometry: the *_wall_v1 worlds")
     args = parser.parse_args()
-    if args.every < 1 or args.trials < 1:
-        parser.error("--every and --trials must be >= 1")
+    for name in ("every", "trials", "workers"):
+        if getattr(args, name) < 1:
+            parser.error(f"--{name} {getattr(args, name)}: must be >= 1")
+    experiment_file = args.run_dir / "experiment.json"
+    if not experiment_file.is_file():
+        parser.error(f"{args.run_dir}: not a run directory (no experiment.json)")
+    config = load_experiment(experiment_file).config
     rows = []
     for path in candidates(args.run_dir, args.every):
         results = evaluate(str(path), WALL_CONDITIONS if args.wall_goals else CONDITIONS,
-                           args.trials, args.seed,
+                           args.trials, args.seed, camera=config.camera, ticks=config.ticks,
                            workers=args.workers)
         rates = {r.condition.label: r.rate for r in results}
         rows.append({"genome": str(path), "rates": rates,
@@ -66,7 +81,7 @@ def main() -> None:
         args.out.parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(pick["genome"], args.out)
     print(json.dumps({"run": str(args.run_dir), "trials": args.trials, "seed": args.seed,
-                      "wall_goals": args.wall_goals,
+                      "every": args.every, "wall_goals": args.wall_goals,
                       "candidates": rows, "pick": pick["genome"]}, indent=1))
 
 

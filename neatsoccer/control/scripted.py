@@ -42,23 +42,33 @@ class Striker:
     the target, or within ``clear_range`` metres with the goalie off the shot's line.
 
     A stronger scripted baseline than :class:`Chaser` (which aims at the middle of the mouth,
-    where a goalie stands): an estimate of what a player that sees everything can score in a
-    world, against which evolved players are judged. ``margin``: metres kept between the ball
-    and a post at the target. ``aim``: where in the gap it aims, from 0 (the goalie's side) to 1
-    (the post); 0.5 is the gap's middle. It reads the global view.
+    where a goalie stands), and a yardstick for evolved players: what a simple rule that sees
+    everything scores in a world (a lower bound on what the world allows, not a ceiling).
+    ``margin``: metres kept between the ball and a post at the target. ``aim``: where in the gap
+    it aims, from 0 (the goalie's side) to 1 (the post); 0.5 is the gap's middle. ``switch``:
+    metres by which the other gap must be wider before it changes sides, so that a goalie
+    level with the ball does not make it flip from side to side. "Clear" means clear of the
+    goalie; it does not look at other robots. It reads the global view.
     """
 
     def __init__(self, margin: float = 0.05, kick_range: float = 1.2,
-                 clear_range: float = 2.5, aim: float = 0.5) -> None:
+                 clear_range: float = 2.5, aim: float = 0.5, switch: float = 0.1) -> None:
         if not 0.0 <= aim <= 1.0:
             raise ValueError(f"aim = {aim}: must be between 0 and 1")
+        for name, value in (("margin", margin), ("kick_range", kick_range),
+                            ("clear_range", clear_range), ("switch", switch)):
+            if not value >= 0.0:
+                raise ValueError(f"{name} = {value}: must be >= 0")
         self.margin = margin
         self.kick_range = kick_range
         self.clear_range = clear_range
         self.aim = aim
+        self.switch = switch
+        self.side = 0.0
+        """+1 aiming above the goalie, -1 below, 0 not yet chosen this trial."""
 
     def reset(self, rng: np.random.Generator) -> None:
-        pass
+        self.side = 0.0
 
     @staticmethod
     def keeper(observation: Observation) -> RobotState | None:
@@ -78,12 +88,14 @@ class Striker:
         if keeper is None or edge <= 0:
             return 0.0
         half = max(keeper.length, keeper.width) / 2
-        above, below = keeper.y + half, keeper.y - half
-        if edge - above > below + edge:
-            target = above + self.aim * (edge - above)
-        else:
-            target = below - self.aim * (below + edge)
-        return max(-edge, min(edge, target))
+        above = max(-edge, min(edge, keeper.y + half))  # the goalie's edges, within the mouth
+        below = max(-edge, min(edge, keeper.y - half))
+        wider_above = (edge - above) - (below + edge)  # > 0: the gap above is the wider
+        if self.side == 0.0 or wider_above * self.side < -self.switch:
+            self.side = 1.0 if wider_above > 0 else -1.0
+        if self.side > 0:
+            return above + self.aim * (edge - above)
+        return below - self.aim * (below + edge)
 
     def act(self, observation: Observation) -> Action:
         me, ball = observation.me, observation.view.ball
@@ -98,7 +110,12 @@ class Striker:
                          kick=kick)
 
     def __repr__(self) -> str:
-        return "striker"
+        names = ("margin", "kick_range", "clear_range", "aim", "switch")
+        values = (self.margin, self.kick_range, self.clear_range, self.aim, self.switch)
+        changed = [f"{name}={value}" for name, value, default
+                   in zip(names, values, Striker.__init__.__defaults__ or (), strict=True)
+                   if value != default]
+        return f"striker({', '.join(changed)})" if changed else "striker"
 
 
 def _line_clear(x0: float, y0: float, x1: float, y1: float, robot: RobotState | None,

@@ -57,7 +57,11 @@ DEFAULT_CONDITIONS = (
 
 def with_wall_goals(condition: Condition) -> Condition:
     """The same condition in its world's wall twin (``phase2_v1`` -> ``phase2_wall_v1``)."""
-    return Condition(condition.world.replace("_v1", "_wall_v1"), condition.goalie,
+    world = condition.world
+    if not world.endswith("_v1") or world.endswith("_wall_v1"):
+        raise ValueError(f"world {world!r} has no wall twin (only a *_v1 world that is not "
+                         f"itself a wall world has one)")
+    return Condition(world.removesuffix("_v1") + "_wall_v1", condition.goalie,
                      condition.defender)
 
 
@@ -70,7 +74,8 @@ def conditions_for(worlds: Sequence[str] | None,
     """The default conditions (in the wall worlds with ``wall_goals``), or one per named world
     (its own goalie mode, a defender if the world has one)."""
     if worlds and wall_goals:
-        raise ValueError("name worlds or ask for the wall goals, not both")
+        raise ValueError(f"worlds {', '.join(worlds)} named with wall_goals: name worlds or "
+                         f"ask for the wall goals, not both")
     if not worlds:
         return WALL_CONDITIONS if wall_goals else DEFAULT_CONDITIONS
     chosen = []

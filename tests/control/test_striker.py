@@ -68,3 +68,43 @@ def test_aim_runs_from_the_goalies_side_to_the_post():
     assert Striker(aim=0.5).target_y(obs) == pytest.approx((side - edge) / 2)
     with pytest.raises(ValueError):
         Striker(aim=1.5)
+
+
+def lined_up(goalie_y: float, ball=(-1.0, 0.0)):
+    """The player right behind the ball, facing the left goal; the goalie at goalie_y."""
+    spec = load_world("phase1_static_v1")
+    behind = spec.robot("player").length / 2 + spec.ball.radius + 0.02
+    scenario = Scenario(ball=ball, robots={"player": (ball[0] + behind, ball[1], 3.14159),
+                                           "goalie": (-2.6, goalie_y, 1.57)})
+    return observation(World(spec, scenario).view(), "player")
+
+
+def test_striker_kicks_in_range_or_with_a_clear_shot_only():
+    # The ball is 2 m from the goal line; the goalie stands well off or right on the shot.
+    off, on = lined_up(goalie_y=0.45), lined_up(goalie_y=-0.2)
+    assert Striker(kick_range=2.5, clear_range=0.0).act(on).kick  # in range: kicks anyway
+    assert not Striker(kick_range=1.0, clear_range=0.0).act(off).kick  # out of range
+    assert Striker(kick_range=1.0, clear_range=3.0).act(off).kick  # clear shot
+    blocked = Striker(kick_range=1.0, clear_range=3.0, aim=0.0, margin=0.0)
+    keeper = on.view.robot("goalie")
+    gy = blocked.target_y(on)
+    assert not _line_clear(on.view.ball.x, 0.0, -3.0, gy, keeper, on.view.ball.radius)
+    assert not blocked.act(on).kick  # its shot grazes the goalie: no clear shot
+
+
+def test_striker_keeps_its_side_while_the_goalie_is_level_with_the_ball():
+    striker = Striker()
+    first = striker.target_y(player_observation(0.01)[0])
+    # The goalie crosses the middle by 2 cm: the other gap is only 4 cm wider, less than
+    # ``switch``, so the striker keeps its side rather than circling round.
+    assert np.sign(striker.target_y(player_observation(-0.01)[0])) == np.sign(first)
+    assert np.sign(striker.target_y(player_observation(-0.3)[0])) == -np.sign(first)
+    striker.reset(np.random.default_rng(0))
+    assert np.sign(striker.target_y(player_observation(-0.01)[0])) == 1.0
+
+
+def test_striker_repr_names_what_differs_from_the_default():
+    assert repr(Striker()) == "striker"
+    assert repr(Striker(kick_range=2.0, aim=0.85)) == "striker(kick_range=2.0, aim=0.85)"
+    with pytest.raises(ValueError):
+        Striker(kick_range=-1.0)

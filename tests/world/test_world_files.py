@@ -29,10 +29,14 @@ def test_shipped_worlds_load_and_list():
                                   "phase2_v1"])
 def test_wall_worlds_differ_from_theirs_only_in_the_goals(base):
     narrow, wall = load_world(base), load_world(base.replace("_v1", "_wall_v1"))
-    for goal in wall.goals:
+    assert len(wall.goals) == len(narrow.goals)
+    for goal, twin in zip(wall.goals, narrow.goals, strict=True):
         # The study's goal: the end wall, but for 0.2 m posts; the goal box spans it too.
         assert goal.mouth_width == pytest.approx(wall.field.width - 0.4)
         assert goal.mouth_width <= goal.box_width <= wall.field.width
+        # Side, colour, depth and box depth are the narrow twin's.
+        assert dataclasses.replace(goal, mouth_width=twin.mouth_width,
+                                   box_width=twin.box_width) == twin
     same = dataclasses.replace(wall, id=narrow.id, description=narrow.description,
                                goals=narrow.goals)
     assert same == narrow
