@@ -8,6 +8,7 @@ import numpy as np
 
 from neatsoccer.control.protocol import Observation
 from neatsoccer.control.steering import push_ball
+from neatsoccer.world.geometry import segment_distance
 from neatsoccer.world.state import Action, RobotState
 
 
@@ -124,8 +125,5 @@ def _line_clear(x0: float, y0: float, x1: float, y1: float, robot: RobotState | 
     robot (taken as a disc of half its larger side)."""
     if robot is None:
         return True
-    dx, dy = x1 - x0, y1 - y0
-    along = ((robot.x - x0) * dx + (robot.y - y0) * dy) / ((dx * dx + dy * dy) or 1.0)
-    along = max(0.0, min(1.0, along))
-    gap = math.hypot(robot.x - (x0 + along * dx), robot.y - (y0 + along * dy))
-    return gap > max(robot.length, robot.width) / 2 + radius
+    return (segment_distance(x0, y0, x1, y1, robot.x, robot.y)
+            > max(robot.length, robot.width) / 2 + radius)

@@ -25,16 +25,21 @@ term                          condition at tick ``t``                           
 ``goals_conceded``            minus one per goal in the robot's own goal             0    0
 ``ball_farther_from_goal``    minus one when ball-to-target-goal distance rose by    0    0
                               > min_progress, before the trial's first goal
+``clear_shots``               per kick that sent the ball at the target mouth, its   0    -
+                              line clear of every opponent by ``shot_clearance``
 ============================  ====================================================  ==== ====
 
-The last three terms are not in Fig. 3 and are off by default. The goal terms reward the goal
+The last four terms are not in Fig. 3 and are off by default. The goal terms reward the goal
 itself (the study scored only behaviour on the way to one). ``ball_farther_from_goal`` closes a
 loophole of Fig. 3: ``ball_closer_to_goal`` pays for every tick the ball moves toward the goal
 and charges nothing for ticks it moves away, so a robot that rocks the ball to and fro in front
 of the goal earns it without ever scoring. With equal weights the two together pay for the net
 progress only, up to the trial's first goal: the new term stops there (after it the ball rolls
 about in the net, whose back is farther from the mouth than the line is), while Fig. 3's term
-goes on counting as the figure has it.
+goes on counting as the figure has it. ``clear_shots`` (player only) pays for the shot rather
+than its outcome (:func:`~neatsoccer.fitness.signals.clear_shots`): a goalie that keeps in line
+with the ball is beaten by kicking early past its side, which a goal term rewards only when it
+comes off.
 
 The *target goal* is the goal the robot attacks (``trace.attacks``): blue for the player,
 purple for the defender. Camera terms read the robot's own blobs (``trace.blobs[robot]``); a
@@ -83,6 +88,7 @@ from neatsoccer.fitness.signals import (
     ball_goal_distance,
     ball_regions,
     camera_rows,
+    clear_shots,
     decreased,
     increased,
     normalised_proximity,
@@ -104,11 +110,12 @@ PLAYER_WEIGHTS: dict[str, float] = {
     "goals_scored": 0.0,
     "goals_conceded": 0.0,
     "ball_farther_from_goal": 0.0,
+    "clear_shots": 0.0,
 }
-"""Fig. 3a's multipliers, per tick; then three terms that Fig. 3 does not have (0 by default):
+"""Fig. 3a's multipliers, per tick; then four terms that Fig. 3 does not have (0 by default):
 ``goals_scored`` per goal in the goal the robot attacks, ``goals_conceded`` (a penalty) per goal
-in the one it defends, and ``ball_farther_from_goal`` (a penalty) per tick the ball moved away
-from the goal the robot attacks."""
+in the one it defends, ``ball_farther_from_goal`` (a penalty) per tick the ball moved away from
+the goal the robot attacks, and ``clear_shots`` per kick at the mouth clear of the opponents."""
 
 DEFENDER_WEIGHTS: dict[str, float] = {
     "ball_middle": 2.0,
@@ -123,7 +130,7 @@ DEFENDER_WEIGHTS: dict[str, float] = {
     "goals_conceded": 0.0,
     "ball_farther_from_goal": 0.0,
 }
-"""Fig. 3b's multipliers, per tick; then the three extra terms, as for the player."""
+"""Fig. 3b's multipliers, per tick; then the first three extra terms, as for the player."""
 
 COMMON_SETTINGS: dict[str, float] = {
     "middle_half_width": 1.0 / 3.0,
@@ -139,10 +146,13 @@ PLAYER_SETTINGS: dict[str, float] = {
     **COMMON_SETTINGS,
     "goal_area_small_threshold": 10.0 / PYROBOT_IMAGE_PIXELS,
     "goal_area_large_threshold": 100.0 / PYROBOT_IMAGE_PIXELS,
+    "shot_clearance": 0.32,
+    # Metres: a robot's half-length plus the ball's radius.
 }
 """Settings: ``middle_half_width`` (blob x, image half-widths), ``min_progress`` (metres per
 tick), ``ball_view_proximity`` (0..1), ``proximity_floor`` (metres), goal-area thresholds
-(fractions of the image)."""
+(fractions of the image), ``shot_clearance`` (metres between a clear shot's line and an
+opponent's centre)."""
 
 DEFENDER_SETTINGS: dict[str, float] = {
     **COMMON_SETTINGS,
@@ -159,6 +169,7 @@ def _player(trace: Trace, robot: str, params: Mapping[str, float]) -> FitnessRes
     small = ~large & (area > params["goal_area_small_threshold"])
     counts["goal_area_large"] = float(large.sum())
     counts["goal_area_small"] = float(small.sum())
+    counts["clear_shots"] = float(clear_shots(trace, robot, params["shot_clearance"]))
     return _weigh(counts, params, PLAYER_WEIGHTS)
 
 
@@ -244,6 +255,9 @@ def _check_common(params: Mapping[str, float], where: ConfigLocation) -> None:
 
 def _check_player(params: Mapping[str, float], where: ConfigLocation) -> None:
     _check_common(params, where)
+    for name in ("clear_shots", "shot_clearance"):
+        if params[name] < 0:
+            raise where.error(name, params[name], "must be >= 0")
     small, large = params["goal_area_small_threshold"], params["goal_area_large_threshold"]
     if not 0.0 <= small < 1.0:
         raise where.error("goal_area_small_threshold", small,

@@ -15,6 +15,7 @@ import numpy as np
 
 from neatsoccer.fitness.module import FitnessError
 from neatsoccer.fitness.trace import BLOB_FIELDS, Trace
+from neatsoccer.world.geometry import segment_distance
 
 SEEN, X, AREA = (BLOB_FIELDS.index(name) for name in ("seen", "x", "area"))
 
@@ -198,3 +199,29 @@ def runs_reaching(flags: np.ndarray, length: int) -> list[int]:
         if run == length:
             hits.append(i)
     return hits
+
+
+def clear_shots(trace: Trace, robot: str, clearance: float) -> int:
+    """Kicks by ``robot`` that sent the ball at the mouth of the goal it attacks, clear of every
+    opponent: for each kick that hit the ball in tick ``t``, the ball's straight line from its
+    state ``t + 1`` (position and velocity) must reach the goal line with its centre inside the
+    mouth, and pass no opponent's centre (at state ``t + 1``) nearer than ``clearance`` metres.
+    Where the ball then went (a later bounce, a goalie that moved) does not count: this scores
+    the shot, not its outcome."""
+    goal = trace.geometry.goal(trace.attacks[robot])
+    others = [trace.index(name) for name in opponents(trace, robot)]
+    shots = 0
+    for event in trace.events:
+        if event.kind != "kick" or event.robot != robot or not event.hit:
+            continue
+        state = min(event.tick + 1, trace.ticks)
+        x, y, vx, vy = (float(v) for v in trace.ball[state])
+        if (goal.line_x - x) * vx <= 0.0:
+            continue  # not heading for the goal line
+        end_y = y + vy * (goal.line_x - x) / vx
+        if abs(end_y) >= goal.mouth_half_width:
+            continue
+        if all(segment_distance(x, y, goal.line_x, end_y, *trace.poses[state, i, :2])
+               > clearance for i in others):
+            shots += 1
+    return shots

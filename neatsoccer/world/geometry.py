@@ -6,6 +6,7 @@ against it) and the renderer (which draws it), so the three can never disagree.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from neatsoccer.world.spec import GoalSpec, WorldSpec
@@ -113,3 +114,11 @@ def field_geometry(spec: WorldSpec) -> FieldGeometry:
         walls.append(WallSegment(post, -m - h, back, -m - h, goal.colour, t, side))
         walls.append(WallSegment(post, m + h, back, m + h, goal.colour, t, side))
     return FieldGeometry(half_length=hl, half_width=hw, walls=tuple(walls), goals=goals)
+
+
+def segment_distance(x0: float, y0: float, x1: float, y1: float, px: float, py: float) -> float:
+    """Distance from the point (px, py) to the segment from (x0, y0) to (x1, y1), in metres."""
+    dx, dy = x1 - x0, y1 - y0
+    along = ((px - x0) * dx + (py - y0) * dy) / ((dx * dx + dy * dy) or 1.0)
+    along = max(0.0, min(1.0, along))
+    return math.hypot(px - (x0 + along * dx), py - (y0 + along * dy))

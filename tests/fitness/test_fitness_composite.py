@@ -11,6 +11,7 @@ from neatsoccer.fitness import FitnessError, defender_composite, make_fitness, p
 from neatsoccer.fitness.composite import DEFENDER_WEIGHTS, PLAYER_WEIGHTS
 from neatsoccer.fitness.signals import PYROBOT_IMAGE_PIXELS, ball_proximity
 from neatsoccer.fitness.testing import TraceBuilder
+from neatsoccer.world.state import Event
 
 T = 10
 
@@ -278,7 +279,7 @@ def test_default_weights_are_fig_3():
                               "ball_in_gripper": 3, "closer_to_ball": 3,
                               "ball_closer_to_goal": 6, "goal_area_large": 4,
                               "goal_area_small": 2, "goals_scored": 0, "goals_conceded": 0,
-                              "ball_farther_from_goal": 0}
+                              "ball_farther_from_goal": 0, "clear_shots": 0}
     assert DEFENDER_WEIGHTS == {"ball_middle": 2, "ball_left": 1, "ball_right": 1,
                                 "closer_to_ball": 3, "ball_closer_to_goal": 6,
                                 "ball_in_gripper": 4, "goal_in_sight": 6, "closer_to_goal": 3,
@@ -362,3 +363,36 @@ def test_world_without_the_target_goal_is_a_clear_error():
 
 def test_zero_tick_trace_scores_zero():
     assert player_composite(TraceBuilder(ticks=0).build(), "player").primary == 0
+
+
+# -- clear shots -----------------------------------------------------------------------------
+
+
+def shot(goalie_y: float, velocity=(-3.0, 0.0), hit=True, robot="player", tick=3):
+    """A kick in ``tick`` from (-1, 0); the ball's state after it moves with ``velocity``. The
+    goalie stands at (-2.55, goalie_y) and the defender far away."""
+    b = TraceBuilder(ticks=T).ball_at(-1.0, 0.0).place("goalie", -2.55, goalie_y)
+    b.place("defender", 2.0, 2.0)
+    b.ball[tick + 1, 2:] = velocity
+    return b.event(Event("kick", tick, robot=robot, hit=hit))
+
+
+def test_clear_shots_count_kicks_at_the_mouth_past_the_opponents():
+    weights = {"clear_shots": 50}
+    assert player_terms(shot(goalie_y=0.5, velocity=(-3.0, -0.3)), weights)["clear_shots"] == 50
+    assert player_terms(shot(goalie_y=0.5, velocity=(-3.0, -0.3)))["clear_shots"] == 0  # off
+    # Straight at the goalie; wide of the mouth; away from the goal; a kick that missed the
+    # ball; another robot's kick: none counts.
+    for builder in (shot(goalie_y=0.0), shot(goalie_y=0.5, velocity=(-3.0, -1.5)),
+                    shot(goalie_y=0.5, velocity=(3.0, 0.0)), shot(goalie_y=0.5, hit=False),
+                    shot(goalie_y=0.5, robot="defender")):
+        assert player_terms(builder, weights)["clear_shots"] == 0
+
+
+def test_shot_clearance_decides_how_near_the_goalie_a_shot_may_pass():
+    # The shot's line passes 0.25 m from the goalie's centre on the goal line side.
+    near = shot(goalie_y=0.25)
+    assert player_terms(near, {"clear_shots": 1})["clear_shots"] == 0
+    assert player_terms(near, {"clear_shots": 1, "shot_clearance": 0.2})["clear_shots"] == 1
+    with pytest.raises(SpecError):
+        make_fitness("player_composite", weights={"clear_shots": -1})
