@@ -82,10 +82,12 @@ class Striker:
         """Where on the goal line it aims: ``aim`` of the way across the wider gap beside the
         goalie, from the goalie's side toward the post (the middle of the mouth if there is no
         goalie)."""
+        return self._target_y(observation, self.keeper(observation))
+
+    def _target_y(self, observation: Observation, keeper: RobotState | None) -> float:
         view = observation.view
         goal = view.geometry.goal(observation.me.attacks)
         edge = goal.mouth_half_width - view.ball.radius - self.margin
-        keeper = self.keeper(observation)
         if keeper is None or edge <= 0:
             return 0.0
         half = max(keeper.length, keeper.width) / 2
@@ -100,13 +102,15 @@ class Striker:
 
     def act(self, observation: Observation) -> Action:
         me, ball = observation.me, observation.view.ball
-        gx, gy = observation.view.geometry.goal(me.attacks).line_x, self.target_y(observation)
+        keeper = self.keeper(observation)
+        gx = observation.view.geometry.goal(me.attacks).line_x
+        gy = self._target_y(observation, keeper)
         ux, uy = gx - ball.x, gy - ball.y
         distance = math.hypot(ux, uy) or 1.0
         kick = me.kick_ready and (
             distance < self.kick_range
             or (distance < self.clear_range
-                and _line_clear(ball.x, ball.y, gx, gy, self.keeper(observation), ball.radius)))
+                and _line_clear(ball.x, ball.y, gx, gy, keeper, ball.radius)))
         return push_ball(me, ball.x, ball.y, ball.radius, (ux / distance, uy / distance),
                          kick=kick)
 
