@@ -4,6 +4,7 @@ Encoders are chosen by name in the experiment config and recorded in every saved
 
 - ``paper7``: the study's seven inputs (see :class:`Paper7Encoder`).
 - ``blobs``: a richer encoding of the robot's own camera (see :class:`BlobsEncoder`).
+- ``blobs_edges``: ``blobs`` plus the left and right edges of the attacked goal's blob.
 
 An encoder is bound to a world and a robot (it needs the colours of the ball, the goals and the
 other robots); ``make_encoder(name, spec, robot)`` does that.
@@ -100,17 +101,28 @@ class BlobsEncoder:
     (blob centre, -1 left to +1 right; 0 when unseen), ``<what>_size`` (square root of the
     blob's area fraction, which shrinks roughly as 1/distance), ``<what>_seen`` (0 or 1).
     Then ``breakbeam`` and ``stalled`` (0 or 1).
+    Targets named in ``edges`` also give ``<what>_left`` and ``<what>_right`` after their
+    three: the blob's bounding-box edges, -1 to +1 like ``x`` (0 when unseen). A goal's
+    centre and size do not say where it ends; with its edges and the goalie's ``x`` a
+    network can tell which gap beside the goalie is wider and aim into it, as the scripted
+    ``striker`` does from the world state. (The goalie does not split the goal's blob: the
+    camera sees the goal wall above it.)
     It uses nothing but the robot's own camera and sensors.
     """
 
     targets: tuple[tuple[str, str], ...]
     """(input-name prefix, colour) pairs."""
     name: str = "blobs"
+    edges: tuple[str, ...] = ()
+    """Prefixes of the targets that also report their blob's left and right edges."""
 
     @property
     def input_names(self) -> tuple[str, ...]:
-        names = [f"{prefix}_{part}" for prefix, _ in self.targets
-                 for part in ("x", "size", "seen")]
+        names: list[str] = []
+        for prefix, _ in self.targets:
+            parts = ("x", "size", "seen", "left", "right") if prefix in self.edges else (
+                "x", "size", "seen")
+            names += (f"{prefix}_{part}" for part in parts)
         return (*names, "breakbeam", "stalled")
 
     def encode(self, observation: Observation) -> list[float]:
@@ -118,12 +130,17 @@ class BlobsEncoder:
         if blobs is None:
             raise ValueError(f"the blobs encoder needs a camera on {observation.robot!r}")
         inputs: list[float] = []
-        for _, colour in self.targets:
+        for prefix, colour in self.targets:
             blob = blobs.get(colour)
-            if blob is not None and blob.seen:
+            seen = blob is not None and blob.seen
+            if seen:
                 inputs.extend((blob.x, math.sqrt(blob.area), 1.0))
             else:
                 inputs.extend((0.0, 0.0, 0.0))
+            if prefix in self.edges:
+                # x is the box's centre and width its share of the image's: in x's units the
+                # box spans x - width to x + width.
+                inputs.extend((blob.x - blob.width, blob.x + blob.width) if seen else (0.0, 0.0))
         inputs.append(1.0 if observation.breakbeam else 0.0)
         inputs.append(1.0 if observation.stalled else 0.0)
         return inputs
@@ -155,7 +172,13 @@ def _blobs(spec: WorldSpec, robot: str) -> BlobsEncoder:
     return BlobsEncoder(targets=tuple(targets))
 
 
-ENCODERS: dict[str, Callable[[WorldSpec, str], Encoder]] = {"paper7": _paper7, "blobs": _blobs}
+def _blobs_edges(spec: WorldSpec, robot: str) -> BlobsEncoder:
+    return BlobsEncoder(targets=_blobs(spec, robot).targets, name="blobs_edges",
+                        edges=("goal",))
+
+
+ENCODERS: dict[str, Callable[[WorldSpec, str], Encoder]] = {
+    "paper7": _paper7, "blobs": _blobs, "blobs_edges": _blobs_edges}
 
 
 def encoder_names() -> Sequence[str]:

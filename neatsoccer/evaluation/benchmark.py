@@ -23,6 +23,7 @@ from typing import Any
 from neatsoccer.control.resolve import resolve_controller
 from neatsoccer.evaluation.wilson import wilson_interval
 from neatsoccer.fitness.goals import goal_record
+from neatsoccer.fitness.trace import Trace
 from neatsoccer.sim.trial import TrialOptions, run_trial
 from neatsoccer.vision.camera import CameraRig
 from neatsoccer.vision.spec import CameraSpec
@@ -146,12 +147,20 @@ def _setup(job: EvaluationJob, condition: Condition) -> tuple[Any, dict, dict, d
     return spec, controllers, cameras, act_every, player
 
 
-def _play(args: tuple[EvaluationJob, int, Condition, int]) -> tuple[int, int, int | None, int]:
-    """One held-out trial: (condition index, goals for, first goal tick, goals against)."""
-    job, index, condition, trial = args
+def held_out_trial(job: EvaluationJob, index: int, condition: Condition, trial: int
+                   ) -> tuple[Trace, str]:
+    """Trial ``trial`` of condition number ``index``, exactly as ``evaluate`` plays it: its
+    Trace and the player's robot name."""
     spec, controllers, cameras, act_every, player = _setup(job, condition)
     trace = run_trial(spec, (HELD_OUT, job.seed, index, trial), controllers, cameras,
                       TrialOptions(ticks=job.ticks, act_every=act_every))
+    return trace, player
+
+
+def _play(args: tuple[EvaluationJob, int, Condition, int]) -> tuple[int, int, int | None, int]:
+    """One held-out trial: (condition index, goals for, first goal tick, goals against)."""
+    job, index, condition, trial = args
+    trace, player = held_out_trial(job, index, condition, trial)
     record = goal_record(trace, player)
     return index, record.goals_for, record.first_goal_tick, record.goals_against
 

@@ -102,3 +102,46 @@ def test_encoder_needs_a_camera_and_a_known_name(phase2):
         encoder.encode(observation(player_view(phase2), "player", None))
     with pytest.raises(NeatsoccerError, match="unknown encoder 'fancy'; valid encoders: paper7"):
         make_encoder("fancy", phase2, "player")
+
+
+def test_blobs_edges_adds_the_goals_edges(phase2):
+    plain = make_encoder("blobs", phase2, "player").input_names
+    encoder = make_encoder("blobs_edges", phase2, "player")
+    names = encoder.input_names
+    at = plain.index("goal_seen") + 1
+    assert names == (*plain[:at], "goal_left", "goal_right", *plain[at:])
+    seen = observation(player_view(phase2), "player",
+                       blobs(blue=FakeBlob(True, 0.25, 0.0, 0.5, 0.2, 0.04)))
+    inputs = dict(zip(names, encoder.encode(seen), strict=True))
+    assert inputs["goal_left"] == pytest.approx(-0.25)
+    assert inputs["goal_right"] == pytest.approx(0.75)
+    # Every other input is the blobs encoder's.
+    same = dict(zip(plain, make_encoder("blobs", phase2, "player").encode(seen), strict=True))
+    assert {k: v for k, v in inputs.items() if k in same} == same
+    unseen = dict(zip(names, encoder.encode(observation(player_view(phase2), "player",
+                                                        blobs())), strict=True))
+    assert unseen["goal_left"] == unseen["goal_right"] == 0.0
+
+
+@pytest.mark.parametrize("goalie_y", [0.8, -0.8])
+def test_blobs_edges_on_a_real_camera_tell_the_wider_gap(goalie_y):
+    """Facing the goal wall from the centre, the goalie moved to one side sits nearer that
+    side's edge of the goal blob (the image's x grows to the robot's right)."""
+    from neatsoccer.vision.camera import Camera
+    from neatsoccer.vision.spec import CameraSpec
+    from neatsoccer.world.loading import load_world
+
+    spec = load_world("phase1_track_wall_v1")
+    world = World(spec, Scenario(ball=(0.0, 0.0), robots={
+        "player": (1.0, 0.0, math.pi), "goalie": (-2.6, goalie_y, math.pi / 2)}))
+    view = world.view()
+    encoder = make_encoder("blobs_edges", spec, "player")
+    seen = Camera(CameraSpec(), "player").observe(view)
+    inputs = dict(zip(encoder.input_names, encoder.encode(observation(view, "player", seen)),
+                      strict=True))
+    left, right, goalie = inputs["goal_left"], inputs["goal_right"], inputs["goalie_x"]
+    assert inputs["goal_seen"] == inputs["goalie_seen"] == 1.0
+    assert -1.0 <= left < goalie < right <= 1.0
+    # Facing -x, the robot's right is +y: a goalie at +y is right of centre.
+    wider_on_left = goalie - left > right - goalie
+    assert wider_on_left == (goalie_y > 0)

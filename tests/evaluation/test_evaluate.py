@@ -9,10 +9,13 @@ from neatsoccer.evaluation.benchmark import (
     DEFAULT_CONDITIONS,
     HELD_OUT,
     Condition,
+    EvaluationJob,
     conditions_for,
     evaluate,
+    held_out_trial,
 )
 from neatsoccer.evaluation.wilson import wilson_interval
+from neatsoccer.vision.spec import CameraSpec
 from neatsoccer.world.loading import load_world
 
 
@@ -42,6 +45,16 @@ def test_evaluate_is_reproducible_and_parallel_equals_serial():
     assert [r.to_json() for r in pooled] == [r.to_json() for r in first]
     assert first[0].scored > 0  # the scripted chaser beats a static goalie sometimes
     assert HELD_OUT > 2**32  # held-out entropy can never equal a training run seed
+
+
+def test_held_out_trial_is_the_trial_evaluate_plays():
+    conditions = (Condition("phase1_track_v1", "track", False),)
+    results = evaluate("chase", conditions, trials=5, seed=2, ticks=150)
+    job = EvaluationJob("chase", "chase", CameraSpec(), 150, 4, 2)
+    traces = [held_out_trial(job, 0, conditions[0], t) for t in range(5)]
+    assert all(player == "player" for _, player in traces)
+    assert sum(trace.goals_for("player") > 0 for trace, _ in traces) == results[0].scored
+    assert len({trace.scenario_seed for trace, _ in traces}) == 5
 
 
 def test_wall_goals_play_the_default_conditions_in_the_wall_worlds(capsys):

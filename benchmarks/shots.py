@@ -1,0 +1,148 @@
+"""How do players score, and how do they miss? Shots on ``evaluate``'s held-out scenarios.
+
+    .venv/bin/python benchmarks/shots.py PLAYER [PLAYER ...] [--goalie track] [--trials 200]
+        [--seed 0] [--wall-goals] [--out PATH]
+
+Each player (a genome file or a scripted controller name, as for ``neatsoccer evaluate``)
+plays the held-out scenarios of one goalie condition without a defender, the very trials
+``evaluate`` plays. For every trial it reads the Trace: how the trial's first goal came (the
+player's own kick, or the ball pushed or deflected in without one), how far from the goal
+line the ball was at the player's last kick before it, how many kicks hit the ball, and
+whether the goalie touched the ball. Prints a Markdown table and writes JSON. A yardstick for
+what separates a striker that scores from an evolved player that does not.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import statistics
+import time
+from pathlib import Path
+
+from neatsoccer.evaluation.benchmark import (
+    DEFAULT_CONDITIONS,
+    WALL_CONDITIONS,
+    EvaluationJob,
+    held_out_trial,
+)
+from neatsoccer.fitness.trace import Trace
+from neatsoccer.vision.spec import CameraSpec
+from neatsoccer.world.geometry import segment_distance
+
+
+def trial_shots(trace: Trace, player: str) -> dict:
+    """One trial's first goal and the player's kicks before it."""
+    attacks = trace.attacks[player]
+    defends = "left" if attacks == "right" else "right"
+    goals = trace.events_of("goal")
+    first = goals[0] if goals else None
+    end = first.tick if first is not None else trace.ticks
+    kicks = [e.tick for e in trace.events_of("kick", player) if e.hit and e.tick <= end]
+    goalie = trace.robot_of_role("goalie") if trace.has_role("goalie") else None
+    blocked = goalie is not None and any(e.tick <= end for e in trace.events_of("touch", goalie))
+    goal = trace.geometry.goal(attacks)
+    me = trace.index(player)
+    keeper = trace.index(goalie) if goalie is not None else None
+    # Row k of the Trace's arrays is the state before tick k's actions; a kick fired at tick k
+    # leaves from it along the player's heading.
+    distances, on_target, clearances = [], [], []
+    for k in kicks:
+        bx, by = float(trace.ball[k, 0]), float(trace.ball[k, 1])
+        heading = float(trace.poses[k, me, 2])
+        dx, dy = math.cos(heading), math.sin(heading)
+        distances.append(abs(bx - goal.line_x))
+        along = (goal.line_x - bx) / dx if dx else -1.0
+        at_line = by + along * dy
+        on_target.append(along > 0 and abs(at_line) < goal.mouth_half_width)
+        if keeper is not None and along > 0:
+            # The goalie's centre from the shot's path, the ball to the goal line.
+            gx, gy = float(trace.poses[k, keeper, 0]), float(trace.poses[k, keeper, 1])
+            clearances.append(segment_distance(bx, by, goal.line_x, at_line, gx, gy))
+        else:
+            clearances.append(None)
+    outcome = ("none" if first is None else "scored" if first.goal == attacks
+               else "own" if first.goal == defends else "none")
+    return {"outcome": outcome, "kicks": len(kicks), "goalie_touched": blocked,
+            "last_kick_m": distances[-1] if distances else None,
+            "last_on_target": on_target[-1] if on_target else None,
+            "last_clearance_m": clearances[-1] if clearances else None,
+            "kick_m": distances}
+
+
+def summary(rows: list[dict]) -> dict:
+    scored = [r for r in rows if r["outcome"] == "scored"]
+    kicked = [r for r in scored if r["last_kick_m"] is not None]
+    missed = [r for r in rows if r["outcome"] != "scored"]
+    every_kick = [d for r in rows for d in r["kick_m"]]
+
+    def median(values: list[float]) -> float | None:
+        return statistics.median(values) if values else None
+
+    return {
+        "trials": len(rows), "scored": len(scored),
+        "own_goals": sum(r["outcome"] == "own" for r in rows),
+        "goals_after_a_kick": len(kicked),
+        "scoring_kick_m_median": median([r["last_kick_m"] for r in kicked]),
+        "kicks_per_trial": sum(r["kicks"] for r in rows) / len(rows),
+        "kick_m_median": median(every_kick),
+        "missed_with_goalie_touch": sum(r["goalie_touched"] for r in missed),
+        "missed_without_a_kick": sum(r["kicks"] == 0 for r in missed),
+        "missed_last_kick_on_target": sum(bool(r["last_on_target"]) for r in missed),
+        "scoring_clearance_m_median": median([r["last_clearance_m"] for r in kicked
+                                              if r["last_clearance_m"] is not None]),
+        "missed_clearance_m_median": median([r["last_clearance_m"] for r in missed
+                                             if r["last_clearance_m"] is not None]),
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("players", nargs="+")
+    parser.add_argument("--goalie", default="track", choices=("static", "track", "active"))
+    parser.add_argument("--trials", type=int, default=200)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--wall-goals", action="store_true",
+                        help="in the study's geometry: the *_wall_v1 worlds")
+    parser.add_argument("--out", default=None, help="JSON file (default: print only)")
+    args = parser.parse_args()
+    if args.trials < 1:
+        parser.error(f"--trials {args.trials}: must be >= 1")
+    conditions = WALL_CONDITIONS if args.wall_goals else DEFAULT_CONDITIONS
+    index, condition = next((i, c) for i, c in enumerate(conditions)
+                            if c.goalie == args.goalie and not c.defender)
+    started = time.perf_counter()
+    results = {}
+    print("| player | scored | own goals | goals after a kick | scoring kick, m from line "
+          "(median) | hitting kicks per trial | kick, m from line (median) | misses the "
+          "goalie touched | misses without a kick | misses whose last kick was on target | goalie "
+          "from the scoring shot's path, m (median) | from a missing shot's, m (median) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for player in args.players:
+        job = EvaluationJob(player, "chase", CameraSpec(), 250, 4, args.seed)
+        rows = [trial_shots(*held_out_trial(job, index, condition, t))
+                for t in range(args.trials)]
+        results[player] = summary(rows)
+        s = results[player]
+
+        def metres(value: float | None) -> str:
+            return "-" if value is None else f"{value:.2f}"
+
+        print(f"| {player} | {s['scored']}/{s['trials']} | {s['own_goals']} | "
+              f"{s['goals_after_a_kick']} | {metres(s['scoring_kick_m_median'])} | "
+              f"{s['kicks_per_trial']:.1f} | {metres(s['kick_m_median'])} | "
+              f"{s['missed_with_goalie_touch']} | {s['missed_without_a_kick']} | "
+              f"{s['missed_last_kick_on_target']} | {metres(s['scoring_clearance_m_median'])} | "
+              f"{metres(s['missed_clearance_m_median'])} |", flush=True)
+    if args.out:
+        out = Path(args.out)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(json.dumps({"condition": condition.label, "world": condition.world,
+                                   "trials": args.trials, "seed": args.seed,
+                                   "results": results,
+                                   "seconds": time.perf_counter() - started}, indent=1) + "\n")
+
+
+if __name__ == "__main__":
+    main()
