@@ -47,7 +47,7 @@ def trial_shots(trace: Trace, player: str) -> dict:
     keeper = trace.index(goalie) if goalie is not None else None
     # Row k of the Trace's arrays is the state before tick k's actions; a kick fired at tick k
     # leaves from it along the player's heading.
-    distances, on_target, clearances = [], [], []
+    distances, on_target, clearances, aims = [], [], [], []
     for k in kicks:
         bx, by = float(trace.ball[k, 0]), float(trace.ball[k, 1])
         heading = float(trace.poses[k, me, 2])
@@ -60,14 +60,22 @@ def trial_shots(trace: Trace, player: str) -> dict:
             # The goalie's centre from the shot's path, the ball to the goal line.
             gx, gy = float(trace.poses[k, keeper, 0]), float(trace.poses[k, keeper, 1])
             clearances.append(segment_distance(bx, by, goal.line_x, at_line, gx, gy))
+            # Where the shot crosses the line, as a fraction of the way from the goalie's
+            # centre to the post on that side (the scripted striker's ``aim``).
+            m = goal.mouth_half_width
+            post_gap = (m - gy) if at_line >= gy else (gy + m)
+            aims.append(abs(at_line - gy) / post_gap if post_gap > 0 and on_target[-1]
+                        else None)
         else:
             clearances.append(None)
+            aims.append(None)
     outcome = ("none" if first is None else "scored" if first.goal == attacks
                else "own" if first.goal == defends else "none")
     return {"outcome": outcome, "kicks": len(kicks), "goalie_touched": blocked,
             "last_kick_m": distances[-1] if distances else None,
             "last_on_target": on_target[-1] if on_target else None,
             "last_clearance_m": clearances[-1] if clearances else None,
+            "last_aim": aims[-1] if aims else None,
             "kick_m": distances}
 
 
@@ -94,7 +102,23 @@ def summary(rows: list[dict]) -> dict:
                                               if r["last_clearance_m"] is not None]),
         "missed_clearance_m_median": median([r["last_clearance_m"] for r in missed
                                              if r["last_clearance_m"] is not None]),
+        "aim_median": median([r["last_aim"] for r in rows if r["last_aim"] is not None]),
     }
+
+
+COLUMNS = (
+    ("scored", "scored"), ("own goals", "own_goals"),
+    ("goals after a kick", "goals_after_a_kick"),
+    ("scoring kick, m from the line (median)", "scoring_kick_m_median"),
+    ("hitting kicks per trial", "kicks_per_trial"),
+    ("misses the goalie touched", "missed_with_goalie_touch"),
+    ("misses without a kick", "missed_without_a_kick"),
+    ("misses whose last kick was on target", "missed_last_kick_on_target"),
+    ("goalie from a scoring shot's path, m (median)", "scoring_clearance_m_median"),
+    ("goalie from a missing shot's path, m (median)", "missed_clearance_m_median"),
+    ("aim, goalie 0 to post 1 (median)", "aim_median"),
+)
+"""(table header, summary key): the printed columns (the JSON has every key)."""
 
 
 def main() -> None:
@@ -114,27 +138,16 @@ def main() -> None:
                             if c.goalie == args.goalie and not c.defender)
     started = time.perf_counter()
     results = {}
-    print("| player | scored | own goals | goals after a kick | scoring kick, m from line "
-          "(median) | hitting kicks per trial | kick, m from line (median) | misses the "
-          "goalie touched | misses without a kick | misses whose last kick was on target | goalie "
-          "from the scoring shot's path, m (median) | from a missing shot's, m (median) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| player | " + " | ".join(header for header, _ in COLUMNS) + " |")
+    print("|---|" + "---|" * len(COLUMNS))
     for player in args.players:
         job = EvaluationJob(player, "chase", CameraSpec(), 250, 4, args.seed)
         rows = [trial_shots(*held_out_trial(job, index, condition, t))
                 for t in range(args.trials)]
-        results[player] = summary(rows)
-        s = results[player]
-
-        def metres(value: float | None) -> str:
-            return "-" if value is None else f"{value:.2f}"
-
-        print(f"| {player} | {s['scored']}/{s['trials']} | {s['own_goals']} | "
-              f"{s['goals_after_a_kick']} | {metres(s['scoring_kick_m_median'])} | "
-              f"{s['kicks_per_trial']:.1f} | {metres(s['kick_m_median'])} | "
-              f"{s['missed_with_goalie_touch']} | {s['missed_without_a_kick']} | "
-              f"{s['missed_last_kick_on_target']} | {metres(s['scoring_clearance_m_median'])} | "
-              f"{metres(s['missed_clearance_m_median'])} |", flush=True)
+        results[player] = found = summary(rows)
+        cells = ("-" if found[key] is None else f"{found[key]:.2f}"
+                 if isinstance(found[key], float) else str(found[key]) for _, key in COLUMNS)
+        print(f"| {player} | " + " | ".join(cells) + " |", flush=True)
     if args.out:
         out = Path(args.out)
         out.parent.mkdir(parents=True, exist_ok=True)

@@ -165,6 +165,37 @@ def _play(args: tuple[EvaluationJob, int, Condition, int]) -> tuple[int, int, in
     return index, record.goals_for, record.first_goal_tick, record.goals_against
 
 
+def _outcomes(job: EvaluationJob, conditions: Sequence[Condition], trials: int,
+              workers: int, played: Sequence[int] | None = None
+              ) -> list[tuple[int, int, int | None, int]]:
+    """:func:`_play`'s outcome of every trial of the conditions numbered ``played`` (default:
+    all), condition by condition, trial by trial. A condition's number picks its scenarios."""
+    chosen = range(len(conditions)) if played is None else played
+    for i in chosen:  # fail early, in this process, on a bad name or file
+        _setup(job, conditions[i])
+    tasks = [(job, i, conditions[i], t) for i in chosen for t in range(trials)]
+    if workers > 1:
+        with multiprocessing.get_context("spawn").Pool(workers) as pool:
+            return pool.map(_play, tasks, chunksize=max(1, len(tasks) // (8 * workers)))
+    return [_play(task) for task in tasks]
+
+
+def scored_by_trial(player: str, conditions: Sequence[Condition], trials: int, seed: int,
+                    defender: str = "chase", camera: CameraSpec | None = None,
+                    ticks: int = 250, defender_every: int = 4, workers: int = 1,
+                    played: Sequence[int] | None = None) -> dict[int, list[bool]]:
+    """Whether the player scored in each held-out trial, by condition number: the trials
+    :func:`evaluate` plays with these ``conditions``, in order (``played``, if given, names
+    the condition numbers to play; the others are skipped, not renumbered). Two players or
+    two defenders compared on the same scenarios give paired outcomes (see
+    :class:`~neatsoccer.evaluation.paired.PairedResult`)."""
+    job = EvaluationJob(player, defender, camera or CameraSpec(), ticks, defender_every, seed)
+    found: dict[int, list[bool]] = {}
+    for index, goals_for, _, _ in _outcomes(job, conditions, trials, workers, played):
+        found.setdefault(index, []).append(goals_for > 0)
+    return found
+
+
 def evaluate(player: str, conditions: Sequence[Condition], trials: int, seed: int,
              defender: str = "chase", camera: CameraSpec | None = None, ticks: int = 250,
              defender_every: int = 4, workers: int = 1) -> list[ConditionResult]:
@@ -174,14 +205,7 @@ def evaluate(player: str, conditions: Sequence[Condition], trials: int, seed: in
     ``workers`` > 1 the trials run in a process pool; the numbers are the same.
     """
     job = EvaluationJob(player, defender, camera or CameraSpec(), ticks, defender_every, seed)
-    for condition in conditions:  # fail early, in this process, on a bad name or file
-        _setup(job, condition)
-    tasks = [(job, i, c, t) for i, c in enumerate(conditions) for t in range(trials)]
-    if workers > 1:
-        with multiprocessing.get_context("spawn").Pool(workers) as pool:
-            outcomes = pool.map(_play, tasks, chunksize=max(1, len(tasks) // (8 * workers)))
-    else:
-        outcomes = [_play(task) for task in tasks]
+    outcomes = _outcomes(job, conditions, trials, workers)
     control_dt = {c.world: load_world(c.world).physics.control_dt for c in conditions}
     results = []
     for index, condition in enumerate(conditions):
