@@ -27,9 +27,11 @@ term                          condition at tick ``t``                           
                               > min_progress, before the trial's first goal
 ``clear_shots``               per kick that sent the ball at the target mouth, its   0    -
                               line clear of every opponent by ``shot_clearance``
+``wild_kicks``                minus one per kick that hit the ball and did not send  0    -
+                              it at the target mouth
 ============================  ====================================================  ==== ====
 
-The last four terms are not in Fig. 3 and are off by default. The goal terms reward the goal
+The last five terms are not in Fig. 3 and are off by default. The goal terms reward the goal
 itself (the study scored only behaviour on the way to one). ``ball_farther_from_goal`` closes a
 loophole of Fig. 3: ``ball_closer_to_goal`` pays for every tick the ball moves toward the goal
 and charges nothing for ticks it moves away, so a robot that rocks the ball to and fro in front
@@ -39,7 +41,9 @@ about in the net, whose back is farther from the mouth than the line is), while 
 goes on counting as the figure has it. ``clear_shots`` (player only) pays for the shot rather
 than its outcome (:func:`~neatsoccer.fitness.signals.clear_shots`): a goalie that keeps in line
 with the ball is beaten by kicking early past its side, which a goal term rewards only when it
-comes off.
+comes off. ``wild_kicks`` (player only) charges for the other kicks, wide, sideways or back
+(:func:`~neatsoccer.fitness.signals.wild_kicks`): an evolved player's missed trials mostly end
+with such a kick (``benchmarks/shots.py``).
 
 The *target goal* is the goal the robot attacks (``trace.attacks``): blue for the player,
 purple for the defender. Camera terms read the robot's own blobs (``trace.blobs[robot]``); a
@@ -95,6 +99,7 @@ from neatsoccer.fitness.signals import (
     require_robot,
     robot_goal_distance,
     seen_area,
+    wild_kicks,
 )
 from neatsoccer.fitness.trace import Trace
 
@@ -111,11 +116,13 @@ PLAYER_WEIGHTS: dict[str, float] = {
     "goals_conceded": 0.0,
     "ball_farther_from_goal": 0.0,
     "clear_shots": 0.0,
+    "wild_kicks": 0.0,
 }
-"""Fig. 3a's multipliers, per tick; then four terms that Fig. 3 does not have (0 by default):
+"""Fig. 3a's multipliers, per tick; then five terms that Fig. 3 does not have (0 by default):
 ``goals_scored`` per goal in the goal the robot attacks, ``goals_conceded`` (a penalty) per goal
 in the one it defends, ``ball_farther_from_goal`` (a penalty) per tick the ball moved away from
-the goal the robot attacks, and ``clear_shots`` per kick at the mouth clear of the opponents."""
+the goal the robot attacks, ``clear_shots`` per kick at the mouth clear of the opponents, and
+``wild_kicks`` (a penalty) per kick that hit the ball but not at the mouth."""
 
 DEFENDER_WEIGHTS: dict[str, float] = {
     "ball_middle": 2.0,
@@ -170,6 +177,7 @@ def _player(trace: Trace, robot: str, params: Mapping[str, float]) -> FitnessRes
     counts["goal_area_large"] = float(large.sum())
     counts["goal_area_small"] = float(small.sum())
     counts["clear_shots"] = float(clear_shots(trace, robot, params["shot_clearance"]))
+    counts["wild_kicks"] = -float(wild_kicks(trace, robot))
     return _weigh(counts, params, PLAYER_WEIGHTS)
 
 
@@ -258,6 +266,8 @@ def _check_player(params: Mapping[str, float], where: ConfigLocation) -> None:
     for name in ("clear_shots", "shot_clearance"):
         if params[name] < 0:
             raise where.error(name, params[name], "must be >= 0")
+    if params["wild_kicks"] < 0:
+        raise where.error("wild_kicks", params["wild_kicks"], "must be >= 0 (it is subtracted)")
     small, large = params["goal_area_small_threshold"], params["goal_area_large_threshold"]
     if not 0.0 <= small < 1.0:
         raise where.error("goal_area_small_threshold", small,

@@ -15,7 +15,8 @@ import numpy as np
 
 from neatsoccer.fitness.module import FitnessError
 from neatsoccer.fitness.trace import BLOB_FIELDS, Trace
-from neatsoccer.world.geometry import segment_distance
+from neatsoccer.world.geometry import GoalGeometry, segment_distance
+from neatsoccer.world.state import Event
 
 SEEN, X, AREA = (BLOB_FIELDS.index(name) for name in ("seen", "x", "area"))
 
@@ -201,27 +202,48 @@ def runs_reaching(flags: np.ndarray, length: int) -> list[int]:
     return hits
 
 
+def shot_line(trace: Trace, event: Event, goal: GoalGeometry
+              ) -> tuple[float, float, float] | None:
+    """Where a kick that hit the ball in tick ``t`` sends it: the ball's straight line from its
+    state ``t + 1`` (position and velocity) to ``goal``'s line, as (x, y, y at the line), or
+    None if that line does not reach the line inside the mouth (wide, or away from the goal).
+    Where the ball then went (a bounce, a goalie that moved) does not count."""
+    state = min(event.tick + 1, trace.ticks)
+    x, y, vx, vy = (float(v) for v in trace.ball[state])
+    if (goal.line_x - x) * vx <= 0.0:
+        return None  # not heading for the goal line
+    end_y = y + vy * (goal.line_x - x) / vx
+    if abs(end_y) >= goal.mouth_half_width:
+        return None
+    return x, y, end_y
+
+
+def _hits(trace: Trace, robot: str) -> list[Event]:
+    return [e for e in trace.events if e.kind == "kick" and e.robot == robot and e.hit]
+
+
 def clear_shots(trace: Trace, robot: str, clearance: float) -> int:
-    """Kicks by ``robot`` that sent the ball at the mouth of the goal it attacks, clear of every
-    opponent: for each kick that hit the ball in tick ``t``, the ball's straight line from its
-    state ``t + 1`` (position and velocity) must reach the goal line with its centre inside the
-    mouth, and pass no opponent's centre (at state ``t + 1``) nearer than ``clearance`` metres.
-    Where the ball then went (a later bounce, a goalie that moved) does not count: this scores
-    the shot, not its outcome."""
+    """Kicks by ``robot`` that sent the ball at the mouth of the goal it attacks
+    (:func:`shot_line`), clear of every opponent: the line passes no opponent's centre (at
+    state ``t + 1``) nearer than ``clearance`` metres. This scores the shot, not its
+    outcome."""
     goal = trace.geometry.goal(trace.attacks[robot])
     others = [trace.index(name) for name in opponents(trace, robot)]
     shots = 0
-    for event in trace.events:
-        if event.kind != "kick" or event.robot != robot or not event.hit:
+    for event in _hits(trace, robot):
+        line = shot_line(trace, event, goal)
+        if line is None:
             continue
+        x, y, end_y = line
         state = min(event.tick + 1, trace.ticks)
-        x, y, vx, vy = (float(v) for v in trace.ball[state])
-        if (goal.line_x - x) * vx <= 0.0:
-            continue  # not heading for the goal line
-        end_y = y + vy * (goal.line_x - x) / vx
-        if abs(end_y) >= goal.mouth_half_width:
-            continue
         if all(segment_distance(x, y, goal.line_x, end_y, *trace.poses[state, i, :2])
                > clearance for i in others):
             shots += 1
     return shots
+
+
+def wild_kicks(trace: Trace, robot: str) -> int:
+    """Kicks by ``robot`` that hit the ball and did not send it at the mouth of the goal it
+    attacks (:func:`shot_line` is None): shots wide, sideways or back toward its own goal."""
+    goal = trace.geometry.goal(trace.attacks[robot])
+    return sum(shot_line(trace, e, goal) is None for e in _hits(trace, robot))

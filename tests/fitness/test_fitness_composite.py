@@ -279,7 +279,8 @@ def test_default_weights_are_fig_3():
                               "ball_in_gripper": 3, "closer_to_ball": 3,
                               "ball_closer_to_goal": 6, "goal_area_large": 4,
                               "goal_area_small": 2, "goals_scored": 0, "goals_conceded": 0,
-                              "ball_farther_from_goal": 0, "clear_shots": 0}
+                              "ball_farther_from_goal": 0, "clear_shots": 0,
+                              "wild_kicks": 0}
     assert DEFENDER_WEIGHTS == {"ball_middle": 2, "ball_left": 1, "ball_right": 1,
                                 "closer_to_ball": 3, "ball_closer_to_goal": 6,
                                 "ball_in_gripper": 4, "goal_in_sight": 6, "closer_to_goal": 3,
@@ -396,3 +397,20 @@ def test_shot_clearance_decides_how_near_the_goalie_a_shot_may_pass():
     assert player_terms(near, {"clear_shots": 1, "shot_clearance": 0.2})["clear_shots"] == 1
     with pytest.raises(SpecError):
         make_fitness("player_composite", weights={"clear_shots": -1})
+
+
+def test_wild_kicks_charge_the_kicks_that_miss_the_mouth():
+    weights = {"wild_kicks": 40}
+    # Wide of the mouth; away from the goal: each costs the weight.
+    for builder in (shot(goalie_y=0.5, velocity=(-3.0, -1.5)),
+                    shot(goalie_y=0.5, velocity=(3.0, 0.0))):
+        assert player_terms(builder, weights)["wild_kicks"] == -40
+        assert player_terms(builder)["wild_kicks"] == 0  # off by default
+    # At the mouth (even straight at the goalie); a kick that missed the ball; another
+    # robot's kick: free.
+    for builder in (shot(goalie_y=0.0), shot(goalie_y=0.5, velocity=(-3.0, -0.3)),
+                    shot(goalie_y=0.5, velocity=(3.0, 0.0), hit=False),
+                    shot(goalie_y=0.5, velocity=(3.0, 0.0), robot="defender")):
+        assert player_terms(builder, weights)["wild_kicks"] == 0
+    with pytest.raises(SpecError, match="wild_kicks"):
+        make_fitness("player_composite", weights={"wild_kicks": -1})
