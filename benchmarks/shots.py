@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import statistics
 import time
 from pathlib import Path
@@ -27,6 +26,7 @@ from neatsoccer.evaluation.benchmark import (
     EvaluationJob,
     held_out_trial,
 )
+from neatsoccer.fitness.signals import shot_line
 from neatsoccer.fitness.trace import Trace
 from neatsoccer.vision.spec import CameraSpec
 from neatsoccer.world.geometry import segment_distance
@@ -39,36 +39,32 @@ def trial_shots(trace: Trace, player: str) -> dict:
     goals = trace.events_of("goal")
     first = goals[0] if goals else None
     end = first.tick if first is not None else trace.ticks
-    kicks = [e.tick for e in trace.events_of("kick", player) if e.hit and e.tick <= end]
+    kicks = [e for e in trace.events_of("kick", player) if e.hit and e.tick <= end]
     goalie = trace.robot_of_role("goalie") if trace.has_role("goalie") else None
     blocked = goalie is not None and any(e.tick <= end for e in trace.events_of("touch", goalie))
     goal = trace.geometry.goal(attacks)
-    me = trace.index(player)
     keeper = trace.index(goalie) if goalie is not None else None
-    # Row k of the Trace's arrays is the state before tick k's actions; a kick fired at tick k
-    # leaves from it along the player's heading.
+    # A kick is judged as the fitness terms judge it (signals.shot_line): by the ball's state
+    # just after it, its line to the goal line inside the mouth or not.
     distances, on_target, clearances, aims = [], [], [], []
-    for k in kicks:
-        bx, by = float(trace.ball[k, 0]), float(trace.ball[k, 1])
-        heading = float(trace.poses[k, me, 2])
-        dx, dy = math.cos(heading), math.sin(heading)
-        distances.append(abs(bx - goal.line_x))
-        along = (goal.line_x - bx) / dx if dx else -1.0
-        at_line = by + along * dy
-        on_target.append(along > 0 and abs(at_line) < goal.mouth_half_width)
-        if keeper is not None and along > 0:
-            # The goalie's centre from the shot's path, the ball to the goal line.
-            gx, gy = float(trace.poses[k, keeper, 0]), float(trace.poses[k, keeper, 1])
-            clearances.append(segment_distance(bx, by, goal.line_x, at_line, gx, gy))
-            # Where the shot crosses the line, as a fraction of the way from the goalie's
-            # centre to the post on that side (the scripted striker's ``aim``).
-            m = goal.mouth_half_width
-            post_gap = (m - gy) if at_line >= gy else (gy + m)
-            aims.append(abs(at_line - gy) / post_gap if post_gap > 0 and on_target[-1]
-                        else None)
-        else:
+    for kick in kicks:
+        state = min(kick.tick + 1, trace.ticks)
+        distances.append(abs(float(trace.ball[state, 0]) - goal.line_x))
+        line = shot_line(trace, kick, goal)
+        on_target.append(line is not None)
+        if line is None or keeper is None:
             clearances.append(None)
             aims.append(None)
+            continue
+        x, y, at_line = line
+        gx, gy = float(trace.poses[state, keeper, 0]), float(trace.poses[state, keeper, 1])
+        # The goalie's centre from the shot's path, the ball to the goal line.
+        clearances.append(segment_distance(x, y, goal.line_x, at_line, gx, gy))
+        # Where the shot crosses the line, as a fraction of the way from the goalie's centre
+        # to the post on that side (the scripted striker's ``aim``).
+        m = goal.mouth_half_width
+        post_gap = (m - gy) if at_line >= gy else (gy + m)
+        aims.append(min(1.0, abs(at_line - gy) / post_gap) if post_gap > 0 else None)
     outcome = ("none" if first is None else "scored" if first.goal == attacks
                else "own" if first.goal == defends else "none")
     return {"outcome": outcome, "kicks": len(kicks), "goalie_touched": blocked,
