@@ -80,14 +80,22 @@ class Terminated(KeyboardInterrupt):
     """SIGTERM, handled as Ctrl-C: the run checkpoints, its workers stop, the command exits."""
 
 
+_SIGTERM_SEEN: list[bool] = [False]
+"""Set by the SIGTERM handler. Ray's ``ray.get`` runs Python's signal handlers itself and
+turns whatever they raise into a plain KeyboardInterrupt, so the exception alone cannot tell
+SIGTERM from Ctrl-C."""
+
+
 @contextlib.contextmanager
 def _terminate_as_interrupt() -> Iterator[None]:
     """While a run runs, SIGTERM (``kill``, a batch system's time limit) raises
     :class:`Terminated`, so it ends like Ctrl-C instead of leaving worker processes behind."""
     def handler(signum: int, frame: Any) -> None:
         signal.signal(signal.SIGTERM, signal.SIG_IGN)  # a second one must not cut the cleanup
+        _SIGTERM_SEEN[0] = True
         raise Terminated()
 
+    _SIGTERM_SEEN[0] = False
     try:
         previous = signal.signal(signal.SIGTERM, handler)
     except ValueError:  # not the main thread: leave signals alone
@@ -450,11 +458,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     except NeatsoccerError as exc:
         print(f"neatsoccer {args.command}: {exc}", file=sys.stderr)
         return EXIT_USAGE
-    except Terminated:
-        print(f"neatsoccer {args.command}: terminated (SIGTERM); every finished generation "
-              "is checkpointed, resume the run to go on", file=sys.stderr)
-        return 128 + signal.SIGTERM
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as interrupt:
+        if isinstance(interrupt, Terminated) or _SIGTERM_SEEN[0]:
+            print(f"neatsoccer {args.command}: terminated (SIGTERM); every finished generation "
+                  "is checkpointed, resume the run to go on", file=sys.stderr)
+            return 128 + signal.SIGTERM
         print(f"neatsoccer {args.command}: interrupted", file=sys.stderr)
         return 130
 

@@ -73,3 +73,33 @@ def test_snapshot_writes_png_and_rejects_other_names(tmp_path, capsys):
     assert cv2.imread(str(out)) is not None
     assert main(["snapshot", "phase2_v1", "--out", str(tmp_path / "scene.jpg")]) == 2
     assert "give a .png file name" in capsys.readouterr().err
+
+
+def test_sigterm_is_reported_as_such_even_when_a_library_turns_it_into_ctrl_c(
+        tmp_path, capsys, monkeypatch):
+    """Ray's ``ray.get`` runs signal handlers itself and re-raises what they raise as a plain
+    KeyboardInterrupt; the command must still say SIGTERM and exit 143, and Ctrl-C 130."""
+    import os
+    import signal
+
+    from neatsoccer.cli import Terminated
+    from neatsoccer.evolution.loop import Coevolution
+
+    def like_ray(self):
+        try:
+            os.kill(os.getpid(), signal.SIGTERM)
+            signal.sigtimedwait([], 0)  # let the handler run here, as a blocking call would
+        except Terminated:
+            raise KeyboardInterrupt() from None
+
+    monkeypatch.setattr(Coevolution, "run", like_ray)
+    args = ["evolve", "configs/phase1.toml", "--quiet", "--run-dir"]
+    assert main([*args, str(tmp_path / "a")]) == 128 + signal.SIGTERM
+    assert "terminated (SIGTERM)" in capsys.readouterr().err
+
+    def ctrl_c(self):
+        raise KeyboardInterrupt()
+
+    monkeypatch.setattr(Coevolution, "run", ctrl_c)
+    assert main([*args, str(tmp_path / "b")]) == 130
+    assert "interrupted" in capsys.readouterr().err
