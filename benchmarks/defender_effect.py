@@ -21,9 +21,11 @@ import sys
 import time
 from pathlib import Path
 
+from neatsoccer.control.resolve import resolve_controller
 from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evaluation.benchmark import DEFAULT_CONDITIONS, WALL_CONDITIONS, scored_by_trial
 from neatsoccer.evaluation.paired import PairedResult
+from neatsoccer.world.loading import load_world
 
 SHIPPED_DEFENDER = "genomes/phase2-seed1-defender.json"
 
@@ -46,6 +48,17 @@ def main() -> int:
     played = [i for i, c in enumerate(conditions) if c.defender]
     started = time.perf_counter()
     try:
+        # Every name and the output folder are checked before any trial is played.
+        spec = load_world(conditions[played[0]].world)
+        for name, robot, key in ((args.player, "player", "PLAYER"),
+                                 (args.defender, "defender", "--defender"),
+                                 (args.baseline, "defender", "--baseline")):
+            resolve_controller(name, spec, robot, key)
+        if args.out:
+            try:
+                Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+            except OSError as error:
+                raise NeatsoccerError(f"--out {args.out}: {error.strerror}") from None
         runs = {name: scored_by_trial(args.player, conditions, args.trials, args.seed,
                                       defender=name, workers=args.workers, played=played)
                 for name in (args.defender, args.baseline)}
@@ -66,9 +79,7 @@ def main() -> int:
               f"{r.difference * 100:+.1f} points | {r.only_a} | {r.only_b} | "
               f"{r.p_value:.3f} |")
     if args.out:
-        out = Path(args.out)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        out.write_text(json.dumps({
+        Path(args.out).write_text(json.dumps({
             "player": args.player, "a": args.baseline, "b": args.defender,
             "trials": args.trials, "seed": args.seed, "wall_goals": args.wall_goals,
             "conditions": {k: r.to_json() for k, r in rows.items()},

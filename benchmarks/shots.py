@@ -17,9 +17,12 @@ from __future__ import annotations
 import argparse
 import json
 import statistics
+import sys
 import time
 from pathlib import Path
 
+from neatsoccer.control.resolve import resolve_controller
+from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evaluation.benchmark import (
     DEFAULT_CONDITIONS,
     WALL_CONDITIONS,
@@ -30,6 +33,7 @@ from neatsoccer.fitness.signals import shot_line
 from neatsoccer.fitness.trace import Trace
 from neatsoccer.vision.spec import CameraSpec
 from neatsoccer.world.geometry import segment_distance
+from neatsoccer.world.loading import load_world
 
 
 def trial_shots(trace: Trace, player: str) -> dict:
@@ -117,7 +121,7 @@ COLUMNS = (
 """(table header, summary key): the printed columns (the JSON has every key)."""
 
 
-def main() -> None:
+def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("players", nargs="+")
     parser.add_argument("--goalie", default="track", choices=("static", "track", "active"))
@@ -133,6 +137,18 @@ def main() -> None:
     index, condition = next((i, c) for i, c in enumerate(conditions)
                             if c.goalie == args.goalie and not c.defender)
     started = time.perf_counter()
+    try:  # every player and the output folder are checked before any trial is played
+        spec = load_world(condition.world)
+        for player in args.players:
+            resolve_controller(player, spec, "player", "PLAYER")
+        if args.out:
+            try:
+                Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+            except OSError as error:
+                raise NeatsoccerError(f"--out {args.out}: {error.strerror}") from None
+    except (NeatsoccerError, OSError) as error:
+        print(f"shots: {error}", file=sys.stderr)
+        return 2
     results = {}
     print("| player | " + " | ".join(header for header, _ in COLUMNS) + " |")
     print("|---|" + "---|" * len(COLUMNS))
@@ -145,13 +161,12 @@ def main() -> None:
                  if isinstance(found[key], float) else str(found[key]) for _, key in COLUMNS)
         print(f"| {player} | " + " | ".join(cells) + " |", flush=True)
     if args.out:
-        out = Path(args.out)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        out.write_text(json.dumps({"condition": condition.label, "world": condition.world,
-                                   "trials": args.trials, "seed": args.seed,
-                                   "results": results,
-                                   "seconds": time.perf_counter() - started}, indent=1) + "\n")
+        Path(args.out).write_text(json.dumps({
+            "condition": condition.label, "world": condition.world, "trials": args.trials,
+            "seed": args.seed, "results": results,
+            "seconds": time.perf_counter() - started}, indent=1) + "\n")
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

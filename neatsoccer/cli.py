@@ -95,7 +95,6 @@ def _terminate_as_interrupt() -> Iterator[None]:
         _SIGTERM_SEEN[0] = True
         raise Terminated()
 
-    _SIGTERM_SEEN[0] = False
     try:
         previous = signal.signal(signal.SIGTERM, handler)
     except ValueError:  # not the main thread: leave signals alone
@@ -453,6 +452,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     run: Callable[[argparse.Namespace], int] = args.run
+    _SIGTERM_SEEN[0] = False
     try:
         return run(args)
     except NeatsoccerError as exc:

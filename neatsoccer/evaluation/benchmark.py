@@ -170,7 +170,10 @@ def _outcomes(job: EvaluationJob, conditions: Sequence[Condition], trials: int,
               ) -> list[tuple[int, int, int | None, int]]:
     """:func:`_play`'s outcome of every trial of the conditions numbered ``played`` (default:
     all), condition by condition, trial by trial. A condition's number picks its scenarios."""
-    chosen = range(len(conditions)) if played is None else played
+    chosen = list(range(len(conditions)) if played is None else played)
+    if len(set(chosen)) != len(chosen) or not all(0 <= i < len(conditions) for i in chosen):
+        raise ValueError(f"played = {chosen}: condition numbers must be distinct, from 0 to "
+                         f"{len(conditions) - 1}")
     for i in chosen:  # fail early, in this process, on a bad name or file
         _setup(job, conditions[i])
     tasks = [(job, i, conditions[i], t) for i in chosen for t in range(trials)]

@@ -22,8 +22,9 @@ def mcnemar_p(only_first: int, only_second: int) -> float:
     if n == 0:
         return 1.0
     low = min(only_first, only_second)
-    tail = math.fsum(math.comb(n, k) for k in range(low + 1)) / 2.0**n
-    return min(1.0, 2.0 * tail)
+    # Exact integers, divided once: floats would overflow from about 1,024 pairs.
+    tail = 2 * sum(math.comb(n, k) for k in range(low + 1))
+    return min(1.0, tail / (1 << n))
 
 
 @dataclass(frozen=True)

@@ -13,6 +13,7 @@ from neatsoccer.evaluation.benchmark import (
     conditions_for,
     evaluate,
     held_out_trial,
+    scored_by_trial,
 )
 from neatsoccer.evaluation.wilson import wilson_interval
 from neatsoccer.vision.spec import CameraSpec
@@ -54,6 +55,9 @@ def test_held_out_trial_is_the_trial_evaluate_plays():
     traces = [held_out_trial(job, 0, conditions[0], t) for t in range(5)]
     assert all(player == "player" for _, player in traces)
     assert sum(trace.goals_for("player") > 0 for trace, _ in traces) == results[0].scored
+    # Trial for trial, too: the same outcome, in the same order.
+    by_trial = scored_by_trial("chase", conditions, trials=5, seed=2, ticks=150)[0]
+    assert [trace.goals_for("player") > 0 for trace, _ in traces] == by_trial
     assert len({trace.scenario_seed for trace, _ in traces}) == 5
 
 

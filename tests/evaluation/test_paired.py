@@ -20,6 +20,12 @@ def test_mcnemar_matches_a_direct_binomial_sum():
     n, k = 31, 9
     direct = 2 * sum(math.comb(n, i) for i in range(k + 1)) / 2**n
     assert mcnemar_p(k, n - k) == pytest.approx(direct)
+    # Thousands of discordant pairs (a long pooled comparison) must not overflow: 600 of
+    # 1,100 is about 2.4 standard deviations from an even split (normal approximation 0.0026,
+    # within its error of the exact tail), and an even split is 1.
+    assert mcnemar_p(500, 600) == pytest.approx(0.0028, abs=5e-4)
+    assert mcnemar_p(1100, 0) == pytest.approx(0.0)
+    assert mcnemar_p(2500, 2500) == 1.0
     with pytest.raises(ValueError, match="must be >= 0"):
         mcnemar_p(-1, 2)
 
@@ -33,6 +39,8 @@ def test_paired_result_counts_discordant_trials():
     assert result.p_value == mcnemar_p(2, 1)
     with pytest.raises(ValueError, match="equal, non-empty"):
         PairedResult.of([True], [True, False])
+    with pytest.raises(ValueError, match="equal, non-empty"):
+        PairedResult.of([], [])
 
 
 def test_scored_by_trial_is_evaluates_trials_and_keeps_condition_numbers():
@@ -43,3 +51,6 @@ def test_scored_by_trial_is_evaluates_trials_and_keeps_condition_numbers():
     # Playing only condition 1 plays the very same trials as in the full run.
     assert scored_by_trial("chase", conditions, trials=6, seed=4, ticks=120,
                            played=[1]) == {1: everything[1]}
+    for bad in ([2], [-1], [1, 1]):
+        with pytest.raises(ValueError, match="condition numbers"):
+            scored_by_trial("chase", conditions, trials=6, seed=4, played=bad)

@@ -401,9 +401,10 @@ def test_shot_clearance_decides_how_near_the_goalie_a_shot_may_pass():
 
 def test_wild_kicks_charge_the_kicks_that_miss_the_mouth():
     weights = {"wild_kicks": 40}
-    # Wide of the mouth; away from the goal: each costs the weight.
+    # Wide of the mouth, away from the goal, or a ball that stops dead: each costs the weight.
     for builder in (shot(goalie_y=0.5, velocity=(-3.0, -1.5)),
-                    shot(goalie_y=0.5, velocity=(3.0, 0.0))):
+                    shot(goalie_y=0.5, velocity=(3.0, 0.0)),
+                    shot(goalie_y=0.5, velocity=(0.0, 0.0))):
         assert player_terms(builder, weights)["wild_kicks"] == -40
         assert player_terms(builder)["wild_kicks"] == 0  # off by default
     # At the mouth (even straight at the goalie); a kick that missed the ball; another
