@@ -21,11 +21,12 @@ import sys
 import time
 from pathlib import Path
 
-from neatsoccer.control.resolve import resolve_controller
 from neatsoccer.errors import NeatsoccerError
-from neatsoccer.evaluation.benchmark import DEFAULT_CONDITIONS, WALL_CONDITIONS, scored_by_trial
+from neatsoccer.evaluation.benchmark import scored_by_trial
 from neatsoccer.evaluation.paired import PairedResult
-from neatsoccer.world.loading import load_world
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import held_out  # noqa: E402
 
 SHIPPED_DEFENDER = "genomes/phase2-seed1-defender.json"
 
@@ -35,30 +36,17 @@ def main() -> int:
     parser.add_argument("player")
     parser.add_argument("--defender", default=SHIPPED_DEFENDER)
     parser.add_argument("--baseline", default="stop")
-    parser.add_argument("--trials", type=int, default=200)
-    parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--wall-goals", action="store_true",
-                        help="in the study's geometry: the *_wall_v1 worlds")
-    parser.add_argument("--out", default=None, help="JSON file (default: print only)")
+    held_out.add_arguments(parser)
     args = parser.parse_args()
-    if args.trials < 1:
-        parser.error(f"--trials {args.trials}: must be >= 1")
-    conditions = WALL_CONDITIONS if args.wall_goals else DEFAULT_CONDITIONS
+    conditions = held_out.conditions(parser, args)
     played = [i for i, c in enumerate(conditions) if c.defender]
     started = time.perf_counter()
     try:
-        # Every name and the output folder are checked before any trial is played.
-        spec = load_world(conditions[played[0]].world)
-        for name, robot, key in ((args.player, "player", "PLAYER"),
-                                 (args.defender, "defender", "--defender"),
-                                 (args.baseline, "defender", "--baseline")):
-            resolve_controller(name, spec, robot, key)
-        if args.out:
-            try:
-                Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-            except OSError as error:
-                raise NeatsoccerError(f"--out {args.out}: {error.strerror}") from None
+        held_out.check(conditions[played[0]].world,
+                       ((args.player, "player", "PLAYER"),
+                        (args.defender, "defender", "--defender"),
+                        (args.baseline, "defender", "--baseline")), args.out)
         runs = {name: scored_by_trial(args.player, conditions, args.trials, args.seed,
                                       defender=name, workers=args.workers, played=played)
                 for name in (args.defender, args.baseline)}

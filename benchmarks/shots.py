@@ -21,19 +21,15 @@ import sys
 import time
 from pathlib import Path
 
-from neatsoccer.control.resolve import resolve_controller
 from neatsoccer.errors import NeatsoccerError
-from neatsoccer.evaluation.benchmark import (
-    DEFAULT_CONDITIONS,
-    WALL_CONDITIONS,
-    EvaluationJob,
-    held_out_trial,
-)
-from neatsoccer.fitness.signals import shot_line
+from neatsoccer.evaluation.benchmark import EvaluationJob, held_out_trial
+from neatsoccer.fitness.signals import shot_line, state_after
 from neatsoccer.fitness.trace import Trace
 from neatsoccer.vision.spec import CameraSpec
 from neatsoccer.world.geometry import segment_distance
-from neatsoccer.world.loading import load_world
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import held_out  # noqa: E402
 
 
 def trial_shots(trace: Trace, player: str) -> dict:
@@ -52,7 +48,7 @@ def trial_shots(trace: Trace, player: str) -> dict:
     # just after it, its line to the goal line inside the mouth or not.
     distances, on_target, clearances, aims = [], [], [], []
     for kick in kicks:
-        state = min(kick.tick + 1, trace.ticks)
+        state = state_after(trace, kick)
         distances.append(abs(float(trace.ball[state, 0]) - goal.line_x))
         line = shot_line(trace, kick, goal)
         on_target.append(line is not None)
@@ -125,28 +121,16 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("players", nargs="+")
     parser.add_argument("--goalie", default="track", choices=("static", "track", "active"))
-    parser.add_argument("--trials", type=int, default=200)
-    parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--wall-goals", action="store_true",
-                        help="in the study's geometry: the *_wall_v1 worlds")
-    parser.add_argument("--out", default=None, help="JSON file (default: print only)")
+    held_out.add_arguments(parser)
     args = parser.parse_args()
-    if args.trials < 1:
-        parser.error(f"--trials {args.trials}: must be >= 1")
-    conditions = WALL_CONDITIONS if args.wall_goals else DEFAULT_CONDITIONS
+    conditions = held_out.conditions(parser, args)
     index, condition = next((i, c) for i, c in enumerate(conditions)
                             if c.goalie == args.goalie and not c.defender)
     started = time.perf_counter()
-    try:  # every player and the output folder are checked before any trial is played
-        spec = load_world(condition.world)
-        for player in args.players:
-            resolve_controller(player, spec, "player", "PLAYER")
-        if args.out:
-            try:
-                Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-            except OSError as error:
-                raise NeatsoccerError(f"--out {args.out}: {error.strerror}") from None
-    except (NeatsoccerError, OSError) as error:
+    try:
+        held_out.check(condition.world, ((p, "player", "PLAYER") for p in args.players),
+                       args.out)
+    except NeatsoccerError as error:
         print(f"shots: {error}", file=sys.stderr)
         return 2
     results = {}

@@ -202,14 +202,19 @@ def runs_reaching(flags: np.ndarray, length: int) -> list[int]:
     return hits
 
 
+def state_after(trace: Trace, event: Event) -> int:
+    """The Trace row just after an event's tick (row ``t`` is the state before tick ``t``'s
+    actions), at most the last row."""
+    return min(event.tick + 1, trace.ticks)
+
+
 def shot_line(trace: Trace, event: Event, goal: GoalGeometry
               ) -> tuple[float, float, float] | None:
     """Where a kick that hit the ball in tick ``t`` sends it: the ball's straight line from its
     state ``t + 1`` (position and velocity) to ``goal``'s line, as (x, y, y at the line), or
     None if that line does not reach the line inside the mouth (wide, or away from the goal).
     Where the ball then went (a bounce, a goalie that moved) does not count."""
-    state = min(event.tick + 1, trace.ticks)
-    x, y, vx, vy = (float(v) for v in trace.ball[state])
+    x, y, vx, vy = (float(v) for v in trace.ball[state_after(trace, event)])
     if (goal.line_x - x) * vx <= 0.0:
         return None  # not heading for the goal line
     end_y = y + vy * (goal.line_x - x) / vx
@@ -235,7 +240,7 @@ def clear_shots(trace: Trace, robot: str, clearance: float) -> int:
         if line is None:
             continue
         x, y, end_y = line
-        state = min(event.tick + 1, trace.ticks)
+        state = state_after(trace, event)
         if all(segment_distance(x, y, goal.line_x, end_y, *trace.poses[state, i, :2])
                > clearance for i in others):
             shots += 1

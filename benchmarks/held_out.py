@@ -1,0 +1,45 @@
+"""What the benchmark scripts that replay ``evaluate``'s held-out trials share: their
+command-line arguments, and the checks made before any trial is played (so that a bad name or
+``--out`` is one line on stderr, exit status 2, before minutes of work rather than after)."""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Iterable
+from pathlib import Path
+
+from neatsoccer.control.resolve import resolve_controller
+from neatsoccer.errors import NeatsoccerError
+from neatsoccer.evaluation.benchmark import DEFAULT_CONDITIONS, WALL_CONDITIONS, Condition
+from neatsoccer.world.loading import load_world
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--trials``, ``--seed``, ``--wall-goals`` and ``--out`` (a JSON file)."""
+    parser.add_argument("--trials", type=int, default=200)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--wall-goals", action="store_true",
+                        help="in the study's geometry: the *_wall_v1 worlds")
+    parser.add_argument("--out", default=None, help="JSON file (default: print only)")
+
+
+def conditions(parser: argparse.ArgumentParser, args: argparse.Namespace
+               ) -> tuple[Condition, ...]:
+    """``evaluate``'s default conditions, or their wall twins; a bad ``--trials`` is a usage
+    error."""
+    if args.trials < 1:
+        parser.error(f"--trials {args.trials}: must be >= 1")
+    return WALL_CONDITIONS if args.wall_goals else DEFAULT_CONDITIONS
+
+
+def check(world: str, controllers: Iterable[tuple[str, str, str]], out: str | None) -> None:
+    """Raise NeatsoccerError unless every (name, robot, option) resolves to a controller in
+    ``world`` and ``out``'s folder exists or can be made."""
+    spec = load_world(world)
+    for name, robot, option in controllers:
+        resolve_controller(name, spec, robot, option)
+    if out:
+        try:
+            Path(out).parent.mkdir(parents=True, exist_ok=True)
+        except OSError as error:
+            raise NeatsoccerError(f"--out {out}: {error.strerror}") from None
