@@ -1,17 +1,20 @@
 """Pick a run's best generation champion on validation scenarios, not on the report's.
 
-    .venv/bin/python benchmarks/select_champion.py RUN_DIR [--every 10] [--trials 50]
-        [--seed 1] [--workers 2] [--wall-goals] [--out PATH]
+    .venv/bin/python benchmarks/select_champion.py RUN_DIR [RUN_DIR ...] [--every 10]
+        [--trials 50] [--seed 1] [--workers 2] [--wall-goals] [--by mean] [--out PATH]
 
 A run keeps every generation's player champion (``champions/player-genNNNN.json``), each
 crowned on a dozen matches, so the last one is not reliably the best. This judges every
 ``--every``-th (and the last) on ``--trials`` held-out scenarios per condition of the
 learning curve (each goalie mode alone, and the active goalie with the scripted ``chase``
 defender), with evaluation seed ``--seed``, and picks the one with the highest mean scoring
-rate over those conditions (ties: the later generation). Report the pick with another seed:
+rate over those conditions, or with ``--by static|track|active|defender`` the highest rate in
+that one condition (ties: the later generation). Given several runs (say, one experiment on
+several seeds), it judges the candidates of each and picks the best of them all (ties: the
+later run on the command line). Report the pick with another seed:
 ``neatsoccer evaluate PICK --seed 0`` plays scenarios disjoint from seed 1's, so the reported
-figures are not the ones it was picked on. The champions play with the run's camera and trial
-length. ``--wall-goals`` judges in the wall worlds instead. Prints JSON (every candidate's
+figures are not the ones it was picked on. The champions play with their run's camera and
+trial length. ``--wall-goals`` judges in the wall worlds instead. Prints JSON (every candidate's
 rates, and the pick); ``--out`` also copies the picked genome file there. A bad argument is
 one line on stderr and exit status 2.
 """
@@ -45,9 +48,24 @@ def candidates(run_dir: Path, every: int) -> list[Path]:
     return chosen
 
 
+BY = {"static": "static goalie", "track": "track goalie", "active": "active goalie",
+      "defender": "active goalie + defender"}
+"""``--by`` choices: the label of the condition each names."""
+
+
+def pick(rows: list[dict], by: str) -> dict:
+    """The row with the highest mean rate, or the highest rate in condition ``by`` (a key of
+    :data:`BY`); on a tie, the later one."""
+    def score(row: dict) -> float:
+        return row["mean"] if by == "mean" else row["rates"][BY[by]]
+
+    return max(reversed(rows), key=score)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("run_dir", type=Path, help="a run directory (runs/NAME-seedS)")
+    parser.add_argument("run_dirs", type=Path, nargs="+", metavar="run_dir",
+                        help="a run directory (runs/NAME-seedS)")
     parser.add_argument("--every", type=int, default=10,
                         help="judge generations 0, K, 2K, ... and the last")
     parser.add_argument("--trials", type=int, default=50,
@@ -58,31 +76,39 @@ def main() -> None:
     parser.add_argument("--out", type=Path, help="copy the picked genome file here")
     parser.add_argument("--wall-goals", action="store_true",
                         help="judge in the study's geometry: the *_wall_v1 worlds")
+    parser.add_argument("--by", default="mean", choices=("mean", *BY),
+                        help="pick on the mean rate (default) or on one condition's")
     args = parser.parse_args()
     for name in ("every", "trials", "workers"):
         if getattr(args, name) < 1:
             parser.error(f"--{name} {getattr(args, name)}: must be >= 1")
-    experiment_file = args.run_dir / "experiment.json"
-    if not experiment_file.is_file():
-        parser.error(f"{args.run_dir}: not a run directory (no experiment.json)")
-    config = load_experiment(experiment_file).config
+    runs = []
+    for run_dir in args.run_dirs:  # every directory checked before any candidate plays
+        experiment_file = run_dir / "experiment.json"
+        if not experiment_file.is_file():
+            parser.error(f"{run_dir}: not a run directory (no experiment.json)")
+        runs.append((run_dir, load_experiment(experiment_file).config,
+                     candidates(run_dir, args.every)))
     rows = []
-    for path in candidates(args.run_dir, args.every):
-        results = evaluate(str(path), WALL_CONDITIONS if args.wall_goals else CONDITIONS,
-                           args.trials, args.seed, camera=config.camera, ticks=config.ticks,
-                           workers=args.workers)
-        rates = {r.condition.label: r.rate for r in results}
-        rows.append({"genome": str(path), "rates": rates,
-                     "mean": sum(rates.values()) / len(rates)})
-        print(f"{path.name}: mean {rows[-1]['mean']:.1%} "
-              + ", ".join(f"{k} {v:.0%}" for k, v in rates.items()), file=sys.stderr)
-    pick = max(reversed(rows), key=lambda row: row["mean"])
+    for run_dir, config, paths in runs:
+        for path in paths:
+            results = evaluate(str(path), WALL_CONDITIONS if args.wall_goals else CONDITIONS,
+                               args.trials, args.seed, camera=config.camera,
+                               ticks=config.ticks, workers=args.workers)
+            rates = {r.condition.label: r.rate for r in results}
+            rows.append({"genome": str(path), "run": str(run_dir),
+                         "generation": int(path.stem.removeprefix("player-gen")),
+                         "rates": rates, "mean": sum(rates.values()) / len(rates)})
+            print(f"{path}: mean {rows[-1]['mean']:.1%} "
+                  + ", ".join(f"{k} {v:.0%}" for k, v in rates.items()), file=sys.stderr)
+    chosen = pick(rows, args.by)
     if args.out:
         args.out.parent.mkdir(parents=True, exist_ok=True)
-        shutil.copyfile(pick["genome"], args.out)
-    print(json.dumps({"run": str(args.run_dir), "trials": args.trials, "seed": args.seed,
-                      "every": args.every, "wall_goals": args.wall_goals,
-                      "candidates": rows, "pick": pick["genome"]}, indent=1))
+        shutil.copyfile(chosen["genome"], args.out)
+    print(json.dumps({"runs": [str(r) for r in args.run_dirs], "trials": args.trials,
+                      "seed": args.seed,
+                      "every": args.every, "wall_goals": args.wall_goals, "by": args.by,
+                      "candidates": rows, "pick": chosen["genome"]}, indent=1))
 
 
 if __name__ == "__main__":

@@ -7,8 +7,9 @@ Each player (a genome file or a scripted controller name, as for ``neatsoccer ev
 plays the held-out scenarios of one goalie condition without a defender, the very trials
 ``evaluate`` plays. For every trial it reads the Trace: how the trial's first goal came (the
 player's own kick, or the ball pushed or deflected in without one), how far from the goal
-line the ball was at the player's last kick before it, how many kicks hit the ball, and
-whether the goalie touched the ball. Prints a Markdown table and writes JSON. A yardstick for
+line the ball was at the player's last kick before it, how many kicks hit the ball, whether
+the goalie touched the ball, and whether the player ever reached it (touched it or hit it
+with the kicker). Prints a Markdown table and writes JSON. A yardstick for
 what separates a striker that scores from an evolved player that does not.
 """
 
@@ -42,6 +43,8 @@ def trial_shots(trace: Trace, player: str) -> dict:
     kicks = [e for e in trace.events_of("kick", player) if e.hit and e.tick <= end]
     goalie = trace.robot_of_role("goalie") if trace.has_role("goalie") else None
     blocked = goalie is not None and any(e.tick <= end for e in trace.events_of("touch", goalie))
+    # Touched or hit with the kicker (a kick needs no contact: the ball is in the kick zone).
+    touched = bool(kicks) or any(e.tick <= end for e in trace.events_of("touch", player))
     goal = trace.geometry.goal(attacks)
     keeper = trace.index(goalie) if goalie is not None else None
     # A kick is judged as the fitness terms judge it (signals.shot_line): by the ball's state
@@ -68,6 +71,7 @@ def trial_shots(trace: Trace, player: str) -> dict:
     outcome = ("none" if first is None else "scored" if first.goal == attacks
                else "own" if first.goal == defends else "none")
     return {"outcome": outcome, "kicks": len(kicks), "goalie_touched": blocked,
+            "player_touched": touched,
             "last_kick_m": distances[-1] if distances else None,
             "last_on_target": on_target[-1] if on_target else None,
             "last_clearance_m": clearances[-1] if clearances else None,
@@ -93,6 +97,7 @@ def summary(rows: list[dict]) -> dict:
         "kick_m_median": median(every_kick),
         "missed_with_goalie_touch": sum(r["goalie_touched"] for r in missed),
         "missed_without_a_kick": sum(r["kicks"] == 0 for r in missed),
+        "missed_without_a_touch": sum(not r["player_touched"] for r in missed),
         "missed_last_kick_on_target": sum(bool(r["last_on_target"]) for r in missed),
         "scoring_clearance_m_median": median([r["last_clearance_m"] for r in kicked
                                               if r["last_clearance_m"] is not None]),
@@ -109,6 +114,7 @@ COLUMNS = (
     ("hitting kicks per trial", "kicks_per_trial"),
     ("misses the goalie touched", "missed_with_goalie_touch"),
     ("misses without a kick", "missed_without_a_kick"),
+    ("misses, ball never touched", "missed_without_a_touch"),
     ("misses whose last kick was on target", "missed_last_kick_on_target"),
     ("goalie from a scoring shot's path, m (median)", "scoring_clearance_m_median"),
     ("goalie from a missing shot's path, m (median)", "missed_clearance_m_median"),
