@@ -62,8 +62,7 @@ class CompiledAnalytic:
         self._analytic = analytic
         self._colours = len(spec.colours)
         self._class_colour = analytic.colour_of_class.astype(np.int64)
-        self._prepared: dict[tuple[str, ...], tuple[_Workspace, np.ndarray, np.ndarray,
-                                                    np.ndarray]] = {}
+        self._prepared: dict[tuple[str, ...], _Prepared] = {}
 
     def layers(self, view: WorldView, robots: tuple[str, ...]
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -79,7 +78,8 @@ class CompiledAnalytic:
         with the same draws."""
         spec = self.spec
         arguments = self._cast_arguments(view, robots)
-        _, class_layer, edges, chance = self._prepared[robots]
+        prepared = self._prepared[robots]
+        class_layer, edges, chance = prepared.class_layer, prepared.edges, prepared.chance
         jitter = float(spec.noise.blob_jitter_px) if rng is not None else 0.0
         drop = float(spec.noise.drop_probability) if rng is not None else 0.0
         if jitter > 0 or drop > 0:
@@ -91,17 +91,34 @@ class CompiledAnalytic:
         return frame_rows(*arguments, class_layer, self._class_colour, edges, chance, jitter,
                           drop, spec.min_blob_px)
 
+    def project(self, view: WorldView, robots: tuple[str, ...]
+                ) -> tuple[_Workspace, np.ndarray, np.ndarray]:
+        """:meth:`ColumnCaster.project <neatsoccer.vision.raycast.ColumnCaster.project>`
+        compiled, with the same bits: the workspace, (2, N) the cameras' positions, and
+        (2B, N) ``local``; the workspace's rays and their matrix product as there. One compiled
+        call (:func:`prepare`) does the per-robot arithmetic and the rays, and numpy makes the
+        same two matrix products, because BLAS decides their bits."""
+        caster = self._caster
+        work = caster._workspaces.get(robots)
+        if work is None or not work.fits(view):
+            work = caster._workspace(view, robots)
+        prepared = self._prepared.get(robots)
+        if prepared is None or prepared.work is not work:
+            prepared = self._prepared[robots] = _Prepared(self, work, view, robots)
+        state = prepared.state
+        state[:] = [(r.x, r.y, r.heading) for r in view.robots.values()]
+        prepare(state, prepared.cameras, prepared.half_lengths, work.robot_slots, caster.u,
+                work.constants, work.trig, work.rays, prepared.positions)
+        positions = prepared.positions
+        local = work.frame @ positions
+        np.matmul(work.frame, work.rays_flat, out=work.inverse)
+        return work, positions, local
+
     def _cast_arguments(self, view: WorldView, robots: tuple[str, ...]) -> tuple:
         """:func:`cast_layers`' arguments for ``view``; prepares what a new workspace (a new
         world or set of cameras) needs."""
         caster, spec = self._caster, self.spec
-        work, _, _, positions, local = caster.project(view, robots, fill_rays)
-        prepared = self._prepared.get(robots)
-        if prepared is None or prepared[0] is not work:
-            self._prepared[robots] = (
-                work, self._analytic.sources(work.layer_colours).astype(np.int64),
-                np.zeros((len(robots), self._colours, 4)),
-                np.zeros((len(robots), self._colours)))
+        work, positions, local = self.project(view, robots)
         ball = view.ball
         return (local, work.offset, work.inverse_3d, work.half_bounds,
                 caster.depth_limit_above, work.wall_colours, work.n_walls, work.trig,
@@ -109,6 +126,53 @@ class CompiledAnalytic:
                 2 * ball.radius <= spec.mount_height_m, caster.robots_look_down, caster.u,
                 caster.norm_sq, caster.inv_norm_sq, work.top_scales, work.bottom_scale,
                 caster.centre_row - 0.5, spec.height_px, NEAR_M)
+
+
+class _Prepared:
+    """What the compiled frame keeps for one workspace (a world and a set of cameras): the
+    blob finder's class layers, scratch for the noise draws and the robots' poses, which robot
+    carries each camera, and the cameras' distances ahead of their robots' centres."""
+
+    def __init__(self, compiled: CompiledAnalytic, work: _Workspace, view: WorldView,
+                 robots: tuple[str, ...]) -> None:
+        self.work = work
+        self.class_layer = compiled._analytic.sources(work.layer_colours).astype(np.int64)
+        self.edges = np.zeros((len(robots), compiled._colours, 4))
+        self.chance = np.zeros((len(robots), compiled._colours))
+        self.state = np.zeros((len(work.names), 3))
+        self.cameras = np.array([work.names.index(name) for name in robots], dtype=np.int64)
+        self.half_lengths = np.array([view.robots[name].length / 2 for name in robots])
+        self.positions = np.zeros((2, len(robots)))
+
+
+@numba.njit(cache=True)
+def prepare(state, cameras, half_lengths, robot_slots, u, constants, trig, rays,
+            positions) -> None:
+    """The per-robot arithmetic of :meth:`ColumnCaster.project
+    <neatsoccer.vision.raycast.ColumnCaster.project>`, in its order: from (R, 3) each robot's
+    x, y and heading, every robot box's axes and offsets into ``constants`` (at
+    ``robot_slots``), then each camera's (``cameras``: its robot's row) heading cosine and
+    sine into ``trig``, its position ``half_lengths`` ahead of the robot's centre into
+    ``positions`` (2, N), and its rays (:func:`fill_rays`)."""
+    for i in range(state.shape[0]):
+        x, y, heading = state[i, 0], state[i, 1], state[i, 2]
+        cos, sin = math.cos(heading), math.sin(heading)
+        k = 6 * i
+        constants[robot_slots[k]] = cos
+        constants[robot_slots[k + 1]] = sin
+        constants[robot_slots[k + 2]] = -sin
+        constants[robot_slots[k + 3]] = cos
+        constants[robot_slots[k + 4]] = cos * x + sin * y
+        constants[robot_slots[k + 5]] = cos * y - sin * x
+    for n in range(cameras.shape[0]):
+        i = cameras[n]
+        x, y, heading = state[i, 0], state[i, 1], state[i, 2]
+        half = half_lengths[n]
+        positions[0, n] = x + half * math.cos(heading)
+        positions[1, n] = y + half * math.sin(heading)
+        trig[0, n] = math.cos(heading)
+        trig[1, n] = math.sin(heading)
+    fill_rays(u, trig, rays)
 
 
 @numba.njit(cache=True)

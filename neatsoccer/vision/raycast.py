@@ -341,12 +341,13 @@ class ColumnCaster:
     def project(self, view: WorldView, robots: Sequence[str],
                 fill_rays: Callable[[np.ndarray, np.ndarray, np.ndarray], None] | None = None
                 ) -> Projection:
-        """The first step of a cast, which both the numpy and the compiled paths take: every
-        camera's position and rays in every box's frame. Its two matrix products and the
-        headings' sines and cosines stay in numpy whichever path follows, because BLAS and
-        numpy's vectorized trigonometry decide their bits (by CPU), and the paths must agree
-        on them. ``fill_rays(u, trig, rays)``, if given, writes the (2, N, W) ray directions
-        in place of numpy's two array passes, with the same arithmetic."""
+        """The first step of a cast: every camera's position and rays in every box's frame.
+        Its two matrix products are handed to BLAS, which decides their bits (by CPU), so the
+        compiled path (:meth:`CompiledAnalytic.project
+        <neatsoccer.vision.compiled.CompiledAnalytic.project>`) makes the same two calls.
+        Sines and cosines are the C library's (``math``), as compiled code's are.
+        ``fill_rays(u, trig, rays)``, if given, writes the (2, N, W) ray directions in place
+        of numpy's two array passes, with the same arithmetic."""
         cameras = tuple(robots)
         work = self._workspaces.get(cameras)
         if work is None or not work.fits(view):
@@ -369,9 +370,8 @@ class ColumnCaster:
         # right, i.e. (cos + u sin, sin - u cos) in the world; matrix products turn every
         # camera's rays and position into every box's frame.
         trig = work.trig
-        heading = np.array(headings)
-        np.cos(heading, out=trig[0])
-        np.sin(heading, out=trig[1])
+        trig[0] = [math.cos(h) for h in headings]
+        trig[1] = [math.sin(h) for h in headings]
         if fill_rays is None:
             rays = np.multiply(self._u_signed, work.trig_swapped, out=work.rays)
             rays += work.trig_column

@@ -83,6 +83,11 @@ class Robot:
         self._pivot = cp.handle(pivot)
 
         self.front = half_l
+        self.gripper = gripper.enabled
+        self.constants = (spec.role, spec.colour, spec.length, spec.width, spec.attacks,
+                          spec.kicker.enabled)
+        """What the world's view reports of this robot that never changes: role, colour,
+        length, width, the goal it attacks, and whether it has a kicker."""
         self.half_wheel_base = spec.wheel_base / 2
         self.left = 0.0
         self.right = 0.0

@@ -21,6 +21,12 @@ from neatsoccer.world.spec import WorldSpec
 from neatsoccer.world.state import STOP, Action, BallState, Event, RobotState, WorldView
 
 WALL, BALL, ROBOT, GOAL_SENSOR = 1, 2, 3, 4
+
+
+def _robot_state(fields: tuple) -> RobotState:
+    """A RobotState from its fields in order, without keyword parsing (the view builds one
+    per robot every tick)."""
+    return tuple.__new__(RobotState, fields)
 COLLISION_SLOP = 0.002
 """Metres of allowed overlap. pymunk's default (0.1) assumes pixels; in metres it is a hand."""
 
@@ -238,22 +244,22 @@ class World:
         velocity = cp.get_velocity(self._ball)
         bx, by, bvx, bvy = position.x, position.y, velocity.x, velocity.y
         radius = self.spec.ball.radius
+        get_position, get_velocity = cp.get_position, cp.get_velocity
+        get_angle, get_spin = cp.get_angle, cp.get_angular_velocity
+        pi, tau, make = math.pi, math.tau, _robot_state
         robots = {}
         for name, robot in self.robots.items():
             body = robot._body
-            position = cp.get_position(body)
-            velocity = cp.get_velocity(body)
-            spec = robot.spec
-            robots[name] = RobotState(
-                name=name, role=spec.role, colour=spec.colour, x=position.x, y=position.y,
-                heading=(cp.get_angle(body) + math.pi) % math.tau - math.pi,
-                vx=velocity.x, vy=velocity.y,
-                angular_velocity=cp.get_angular_velocity(body), length=spec.length,
-                width=spec.width, attacks=spec.attacks,
-                breakbeam=robot.breakbeam(bx, by, radius), stalled=robot.stalled,
-                touching_ball=robot.ball_contacts > 0,
-                kick_ready=spec.kicker.enabled and robot.kick_cooldown == 0,
-            )
+            position = get_position(body)
+            velocity = get_velocity(body)
+            role, colour, length, width, attacks, kicks = robot.constants
+            # RobotState's fields, in order (see world.state).
+            robots[name] = make((
+                name, role, colour, position.x, position.y,
+                (get_angle(body) + pi) % tau - pi, velocity.x, velocity.y, get_spin(body),
+                length, width, attacks,
+                robot.gripper and robot.breakbeam(bx, by, radius), robot.stalled,
+                robot.ball_contacts > 0, kicks and robot.kick_cooldown == 0))
         self._view = WorldView(
             tick=self.tick, time=self.time,
             ball=BallState(x=bx, y=by, vx=bvx, vy=bvy, radius=radius,

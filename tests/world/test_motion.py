@@ -200,3 +200,25 @@ def test_unequal_wheels_follow_the_differential_drive_arc(phase1):
     assert max(abs(d - radius) for d in distances) < 0.02
     rate = (right - left) * spec.max_wheel_speed / spec.wheel_base
     assert world.view().robot("player").angular_velocity == pytest.approx(rate, rel=0.02)
+
+
+def test_view_reports_each_robot_from_its_spec_and_body(phase1):
+    world = lone_player(phase1, (-1.0, -0.5, 0.4))
+    run(world, Action(0.8, 1.0, kick=True), 3)
+    view = world.view()
+    for spec in phase1.robots:
+        state = view.robot(spec.name)
+        body = world.robots[spec.name].body
+        assert type(state).__name__ == "RobotState"
+        assert (state.name, state.role, state.colour, state.attacks) == (
+            spec.name, spec.role, spec.colour, spec.attacks)
+        assert (state.length, state.width) == (spec.length, spec.width)
+        assert (state.x, state.y) == tuple(body.position)
+        assert (state.vx, state.vy, state.angular_velocity) == (*body.velocity,
+                                                                body.angular_velocity)
+        assert state.heading == (body.angle + math.pi) % math.tau - math.pi
+        robot = world.robots[spec.name]
+        assert state.kick_ready == (spec.kicker.enabled and robot.kick_cooldown == 0)
+        assert state.stalled is robot.stalled and state.touching_ball is False
+        assert state.breakbeam is False  # no gripper
+    assert view.robot("player").kick_ready is False  # it kicked: cooling down
