@@ -131,21 +131,36 @@ class EarlyStopConfig:
 
 @dataclass(frozen=True)
 class CurriculumStage:
-    """One goalie mode of a curriculum, played until a generation or a scoring rate."""
+    """One stage of a curriculum, played until a generation or a scoring rate: a goalie mode
+    (``goalie``), or a mix of modes within each generation (``goalie_modes``, as the
+    experiment's own ``goalie_modes``), one of the two."""
 
-    goalie: str
+    goalie: str = ""
+    goalie_modes: tuple[str, ...] = ()
     until_generation: int | None = None
     """Move on once this many generations have been played (counting from 0)."""
     until_scoring_rate: float | None = None
     """Move on once the player champion scored in at least this fraction of its matches."""
 
     def __post_init__(self) -> None:
-        if self.goalie not in GOALIE_MODES:
-            raise FieldCheckError("goalie", self.goalie,
-                                  f"unknown goalie mode; valid: {', '.join(GOALIE_MODES)}")
+        if bool(self.goalie) == bool(self.goalie_modes):
+            raise FieldCheckError("goalie", self.goalie or list(self.goalie_modes),
+                                  "a stage needs one of goalie (a mode) and goalie_modes (a "
+                                  "mix)")
+        for key, modes in (("goalie", (self.goalie,) if self.goalie else ()),
+                           ("goalie_modes", self.goalie_modes)):
+            for mode in modes:
+                if mode not in GOALIE_MODES:
+                    raise FieldCheckError(key, mode, "unknown goalie mode; valid: "
+                                                     f"{', '.join(GOALIE_MODES)}")
         if self.until_scoring_rate is not None and not 0 < self.until_scoring_rate <= 1:
             raise FieldCheckError("until_scoring_rate", self.until_scoring_rate,
                                   "must be in (0, 1]")
+
+    @property
+    def modes(self) -> tuple[str, ...]:
+        """The goalie modes this stage's trials cycle through (trial t: ``modes[t % len]``)."""
+        return (self.goalie,) if self.goalie else self.goalie_modes
 
 
 @dataclass(frozen=True)
@@ -238,6 +253,11 @@ class ExperimentConfig:
         if self.goalie_modes and self.curriculum:
             raise FieldCheckError("goalie_modes", list(self.goalie_modes),
                                   "cannot be combined with a [[curriculum]]")
+        for stage in self.curriculum:
+            if len(stage.goalie_modes) > self.trials:
+                raise FieldCheckError("curriculum.goalie_modes", list(stage.goalie_modes),
+                                      f"more modes than trials ({self.trials}): some would "
+                                      "never be played")
         if self.pairing.scheme == "rotation" and "defender" not in self.roles:
             object.__setattr__(self, "pairing",
                                dataclasses.replace(self.pairing, scheme="champion"))

@@ -189,7 +189,7 @@ class Coevolution:
         generation = state.generation
         started = perf_counter()
         stages = config.curriculum
-        goalie_modes = (stages[state.stage].goalie,) if stages else config.goalie_modes
+        goalie_modes = stages[state.stage].modes if stages else config.goalie_modes
         entrants = {role: self._entrants(role) for role in self.populations}
         jobs = plan_matches(config.pairing.scheme, generation, config.seed, config.trials,
                             entrants["player"], entrants.get("defender", []), state.champions,
@@ -328,7 +328,7 @@ class Coevolution:
         if (stage.until_generation is not None and played >= stage.until_generation) or \
                 (stage.until_scoring_rate is not None and rate >= stage.until_scoring_rate):
             state.stage += 1
-            line["curriculum_advanced_to"] = stages[state.stage].goalie
+            line["curriculum_advanced_to"] = "+".join(stages[state.stage].modes)
 
     def _check_early_stop(self, line: dict[str, Any]) -> None:
         rule, state = self.config.early_stop, self.state

@@ -64,6 +64,20 @@ def test_goalie_mix_and_curriculum_are_exclusive(tiny_experiment, tmp_path, caps
     assert "goalie_modes = ['track']: cannot be combined with a [[curriculum]]" in err
 
 
+@pytest.mark.parametrize("stage, message", [
+    ('goalie = "track"\ngoalie_modes = ["static"]', "a stage needs one of goalie"),
+    ("until_generation = 2", "a stage needs one of goalie"),
+    ('goalie_modes = ["static", "sleepy"]', "goalie_modes = 'sleepy': unknown goalie mode"),
+    ('goalie_modes = ["static", "track", "active"]', "more modes than trials (2)"),
+])
+def test_bad_curriculum_stage(tiny_experiment, tmp_path, capsys, stage, message):
+    path = tiny_experiment(extra=f"[[curriculum]]\n{stage}\n")
+    code, err = run_cli(capsys, "evolve", path, "--run-dir", tmp_path / "run")
+    assert code == 2 and err.count("\n") == 1, err
+    assert str(path) in err and message in err, err
+    assert not (tmp_path / "run").exists()
+
+
 @pytest.mark.parametrize("old, new, message", [
     ("num_inputs              = 7", "num_inputs              = 9",
      "DefaultGenome.num_inputs = 9: must be 7"),

@@ -112,6 +112,28 @@ goalie = "track"
     assert stats[0]["evaluations"] == 6 * 2
 
 
+def test_curriculum_stage_of_mixed_modes(tiny_experiment, tmp_path):
+    def run(name, extra):
+        exp = tiny_experiment(phase=1, generations=2, extra=extra)
+        exp.write_text(exp.read_text().replace("trials = 2", "trials = 3"))
+        assert evolve(exp, "--run-dir", tmp_path / name) == 0
+        return stats_of(tmp_path / name)
+    staged = run("staged", """
+[[curriculum]]
+goalie = "track"
+until_generation = 1
+
+[[curriculum]]
+goalie_modes = ["static", "track", "active"]
+""")
+    assert [line["goalie"] for line in staged] == ["track", "static+track+active"]
+    assert staged[0]["curriculum_advanced_to"] == "static+track+active"
+    # A stage of one mix from the start plays the first generation against the mix.
+    mixed = run("mixed", '[[curriculum]]\ngoalie_modes = ["static", "track", "active"]\n')
+    assert mixed[0]["goalie"] == "static+track+active"
+    assert mixed[0]["roles"]["player"]["fitness"] != staged[0]["roles"]["player"]["fitness"]
+
+
 def test_goalie_modes_mix_within_a_generation(tiny_experiment, tmp_path):
     def run(name, modes):
         exp = tiny_experiment(phase=1, generations=1)
