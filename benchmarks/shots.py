@@ -1,7 +1,7 @@
 """How do players score, and how do they miss? Shots on ``evaluate``'s held-out scenarios.
 
     .venv/bin/python benchmarks/shots.py PLAYER [PLAYER ...] [--goalie track] [--trials 200]
-        [--seed 0] [--wall-goals] [--out PATH]
+        [--seed 0] [--wall-goals] [--fitness EXPERIMENT] [--out PATH]
 
 Each player (a genome file or a scripted controller name, as for ``neatsoccer evaluate``)
 plays the held-out scenarios of one goalie condition without a defender, the very trials
@@ -9,8 +9,11 @@ plays the held-out scenarios of one goalie condition without a defender, the ver
 player's own kick, or the ball pushed or deflected in without one), how far from the goal
 line the ball was at the player's last kick before it, how many kicks hit the ball, whether
 the goalie touched the ball, and whether the player ever reached it (touched it or hit it
-with the kicker). Prints a Markdown table and writes JSON. A yardstick for
-what separates a striker that scores from an evolved player that does not.
+with the kicker), and how near it came. ``--fitness EXPERIMENT`` also scores every trial
+with that experiment's player fitness, to show what the fitness pays for a goal and for a
+miss (the trials stop at their first goal, as ``evaluate``'s do; training trials may not).
+Prints a Markdown table and writes JSON. A yardstick for what separates a striker that scores
+from an evolved player that does not.
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ from pathlib import Path
 
 from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evaluation.benchmark import EvaluationJob, held_out_trial
+from neatsoccer.evolution.experiment import load_experiment
 from neatsoccer.fitness.signals import shot_line, state_after
 from neatsoccer.fitness.trace import Trace
 from neatsoccer.vision.spec import CameraSpec
@@ -72,6 +76,7 @@ def trial_shots(trace: Trace, player: str) -> dict:
                else "own" if first.goal == defends else "none")
     return {"outcome": outcome, "kicks": len(kicks), "goalie_touched": blocked,
             "player_touched": touched,
+            "closest_m": float(trace.ball_distance(player).min()),
             "last_kick_m": distances[-1] if distances else None,
             "last_on_target": on_target[-1] if on_target else None,
             "last_clearance_m": clearances[-1] if clearances else None,
@@ -83,6 +88,7 @@ def summary(rows: list[dict]) -> dict:
     scored = [r for r in rows if r["outcome"] == "scored"]
     kicked = [r for r in scored if r["last_kick_m"] is not None]
     missed = [r for r in rows if r["outcome"] != "scored"]
+    untouched = [r for r in missed if not r["player_touched"]]
     every_kick = [d for r in rows for d in r["kick_m"]]
 
     def median(values: list[float]) -> float | None:
@@ -97,13 +103,17 @@ def summary(rows: list[dict]) -> dict:
         "kick_m_median": median(every_kick),
         "missed_with_goalie_touch": sum(r["goalie_touched"] for r in missed),
         "missed_without_a_kick": sum(r["kicks"] == 0 for r in missed),
-        "missed_without_a_touch": sum(not r["player_touched"] for r in missed),
+        "missed_without_a_touch": len(untouched),
+        "untouched_closest_m_median": median([r["closest_m"] for r in untouched]),
         "missed_last_kick_on_target": sum(bool(r["last_on_target"]) for r in missed),
         "scoring_clearance_m_median": median([r["last_clearance_m"] for r in kicked
                                               if r["last_clearance_m"] is not None]),
         "missed_clearance_m_median": median([r["last_clearance_m"] for r in missed
                                              if r["last_clearance_m"] is not None]),
         "aim_median": median([r["last_aim"] for r in rows if r["last_aim"] is not None]),
+        **({"fitness_scored_median": median([r["fitness"] for r in scored]),
+            "fitness_untouched_median": median([r["fitness"] for r in untouched])}
+           if rows and "fitness" in rows[0] else {}),
     }
 
 
@@ -115,18 +125,26 @@ COLUMNS = (
     ("misses the goalie touched", "missed_with_goalie_touch"),
     ("misses without a kick", "missed_without_a_kick"),
     ("misses, ball never touched", "missed_without_a_touch"),
+    ("closest approach in those misses, m (median)", "untouched_closest_m_median"),
     ("misses whose last kick was on target", "missed_last_kick_on_target"),
     ("goalie from a scoring shot's path, m (median)", "scoring_clearance_m_median"),
     ("goalie from a missing shot's path, m (median)", "missed_clearance_m_median"),
     ("aim, goalie 0 to post 1 (median)", "aim_median"),
 )
 """(table header, summary key): the printed columns (the JSON has every key)."""
+FITNESS_COLUMNS = (
+    ("fitness of a scored trial (median)", "fitness_scored_median"),
+    ("fitness of a miss, ball never touched (median)", "fitness_untouched_median"),
+)
+"""The columns ``--fitness`` adds."""
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("players", nargs="+")
     parser.add_argument("--goalie", default="track", choices=("static", "track", "active"))
+    parser.add_argument("--fitness", metavar="EXPERIMENT",
+                        help="score every trial with this experiment's player fitness")
     held_out.add_arguments(parser)
     args = parser.parse_args()
     conditions = held_out.conditions(parser, args)
@@ -136,24 +154,30 @@ def main() -> int:
     try:
         held_out.check(condition.world, ((p, "player", "PLAYER") for p in args.players),
                        args.out)
+        fitness = load_experiment(args.fitness).fitness["player"] if args.fitness else None
     except NeatsoccerError as error:
         print(f"shots: {error}", file=sys.stderr)
         return 2
+    columns = COLUMNS + (FITNESS_COLUMNS if fitness is not None else ())
     results = {}
-    print("| player | " + " | ".join(header for header, _ in COLUMNS) + " |")
-    print("|---|" + "---|" * len(COLUMNS))
+    print("| player | " + " | ".join(header for header, _ in columns) + " |")
+    print("|---|" + "---|" * len(columns))
     for player in args.players:
         job = EvaluationJob(player, "chase", CameraSpec(), 250, 4, args.seed)
-        rows = [trial_shots(*held_out_trial(job, index, condition, t))
-                for t in range(args.trials)]
+        rows = []
+        for t in range(args.trials):
+            trace, robot = held_out_trial(job, index, condition, t)
+            rows.append(trial_shots(trace, robot))
+            if fitness is not None:
+                rows[-1]["fitness"] = fitness.evaluate(trace, robot).primary
         results[player] = found = summary(rows)
         cells = ("-" if found[key] is None else f"{found[key]:.2f}"
-                 if isinstance(found[key], float) else str(found[key]) for _, key in COLUMNS)
+                 if isinstance(found[key], float) else str(found[key]) for _, key in columns)
         print(f"| {player} | " + " | ".join(cells) + " |", flush=True)
     if args.out:
         Path(args.out).write_text(json.dumps({
             "condition": condition.label, "world": condition.world, "trials": args.trials,
-            "seed": args.seed, "results": results,
+            "seed": args.seed, "fitness": args.fitness, "results": results,
             "seconds": time.perf_counter() - started}, indent=1) + "\n")
     return 0
 
