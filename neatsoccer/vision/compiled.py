@@ -4,20 +4,23 @@ Selected by :mod:`neatsoccer.vision.kernels`; this module imports numba. Two com
 frame do, for all of a rig's cameras at once, what :meth:`ColumnCaster.cast_layer_major
 <neatsoccer.vision.raycast.ColumnCaster.cast_layer_major>`,
 :meth:`AnalyticBlobs.found_of <neatsoccer.vision.analytic.AnalyticBlobs.found_of>` and
-:func:`~neatsoccer.vision.noise.noisy_rows_from_boxes` do in numpy: :func:`fill_rays` writes
-the rays, and after numpy's matrix products :func:`frame_rows` does the slab tests, the ball's
-drum, projection to rows (:func:`cast_layers`), then occlusion, column chains and blob rows
-with their noise (:func:`blob_rows`). What keeps the bits the same:
+:func:`~neatsoccer.vision.noise.noisy_rows_from_boxes` do in numpy: :func:`prepare` works out
+every robot box's frame and every camera's position and rays (:func:`fill_rays`), and after
+numpy's matrix products :func:`frame_rows` does the slab tests, the ball's drum, projection to
+rows (:func:`cast_layers`), then occlusion, column chains and blob rows with their noise
+(:func:`blob_rows`). What keeps the bits the same:
 
 - Every floating-point operation is the numpy path's, in its order, with the same rounding:
   no fastmath (numba contracts nothing into fused multiply-adds without it), Python's
   ``min``/``max`` tie rules where the numpy path uses them, and numpy's NaN-propagating
   ``minimum``/``maximum`` in the slab test.
-- What the kernels cannot reproduce stays in numpy and comes in as input: the headings' sines
-  and cosines and the two matrix products of :meth:`ColumnCaster.project
-  <neatsoccer.vision.raycast.ColumnCaster.project>` (numpy's vectorized trigonometry and BLAS
-  pick their bits by CPU), and every noise draw, made with the same generator calls in the
-  same order before the kernel runs (a frame's draws never depend on the scene).
+- Sines and cosines are the C library's on both paths (``math`` there, compiled ``math``
+  here), not numpy's vectorized ones, which may pick their bits by CPU.
+- What the kernels cannot reproduce stays in numpy and comes in as input: the two matrix
+  products of :meth:`ColumnCaster.project <neatsoccer.vision.raycast.ColumnCaster.project>`
+  (BLAS picks their bits by CPU, fusing multiply-adds or not), and every noise draw, made with
+  the same generator calls in the same order before the kernel runs (a frame's draws never
+  depend on the scene).
 - The rest is integers: rows, runs and boxes.
 
 Two shortcuts of the numpy path are not taken, because they change no result: the kernel works

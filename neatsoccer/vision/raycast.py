@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import bisect
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from typing import NamedTuple
 
 import numpy as np
@@ -338,16 +338,12 @@ class ColumnCaster:
         return Layers(camera_major(cast.depth), camera_major(cast.start),
                       camera_major(cast.end), camera_major(colour))
 
-    def project(self, view: WorldView, robots: Sequence[str],
-                fill_rays: Callable[[np.ndarray, np.ndarray, np.ndarray], None] | None = None
-                ) -> Projection:
+    def project(self, view: WorldView, robots: Sequence[str]) -> Projection:
         """The first step of a cast: every camera's position and rays in every box's frame.
         Its two matrix products are handed to BLAS, which decides their bits (by CPU), so the
         compiled path (:meth:`CompiledAnalytic.project
         <neatsoccer.vision.compiled.CompiledAnalytic.project>`) makes the same two calls.
-        Sines and cosines are the C library's (``math``), as compiled code's are.
-        ``fill_rays(u, trig, rays)``, if given, writes the (2, N, W) ray directions in place
-        of numpy's two array passes, with the same arithmetic."""
+        Sines and cosines are the C library's (``math``), as compiled code's are."""
         cameras = tuple(robots)
         work = self._workspaces.get(cameras)
         if work is None or not work.fits(view):
@@ -372,11 +368,8 @@ class ColumnCaster:
         trig = work.trig
         trig[0] = [math.cos(h) for h in headings]
         trig[1] = [math.sin(h) for h in headings]
-        if fill_rays is None:
-            rays = np.multiply(self._u_signed, work.trig_swapped, out=work.rays)
-            rays += work.trig_column
-        else:
-            fill_rays(self.u, trig, work.rays)
+        rays = np.multiply(self._u_signed, work.trig_swapped, out=work.rays)
+        rays += work.trig_column
         positions = np.array((xs, ys))
         local = work.frame @ positions
         np.matmul(work.frame, work.rays_flat, out=work.inverse)

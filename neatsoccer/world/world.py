@@ -21,14 +21,14 @@ from neatsoccer.world.spec import WorldSpec
 from neatsoccer.world.state import STOP, Action, BallState, Event, RobotState, WorldView
 
 WALL, BALL, ROBOT, GOAL_SENSOR = 1, 2, 3, 4
+COLLISION_SLOP = 0.002
+"""Metres of allowed overlap. pymunk's default (0.1) assumes pixels; in metres it is a hand."""
 
 
 def _robot_state(fields: tuple) -> RobotState:
     """A RobotState from its fields in order, without keyword parsing (the view builds one
     per robot every tick)."""
     return tuple.__new__(RobotState, fields)
-COLLISION_SLOP = 0.002
-"""Metres of allowed overlap. pymunk's default (0.1) assumes pixels; in metres it is a hand."""
 
 
 class World:
