@@ -1,0 +1,62 @@
+"""Does a change alter what evolution sees? One hash of many held-out trials' full traces.
+
+    .venv/bin/python benchmarks/trace_digest.py [--trials 10] [--player P] [--defender D]
+
+Plays ``--trials`` held-out scenarios (evaluation seed 0) of every condition of ``evaluate``,
+in the v1 worlds and in the wall worlds (twelve conditions), with the shipped player and
+defender by default, and prints one SHA-256 of every trace's poses, ball, actions, blobs,
+network outputs and events. A speed-up that claims the same bits must leave it unchanged, on
+both camera kernels (``NEATSOCCER_NUMBA=0`` and ``1``): run it before and after.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import sys
+import time
+
+import numpy as np
+
+from neatsoccer.evaluation.benchmark import (
+    DEFAULT_CONDITIONS,
+    WALL_CONDITIONS,
+    EvaluationJob,
+    held_out_trial,
+)
+from neatsoccer.vision.camera import Camera
+from neatsoccer.vision.spec import CameraSpec
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--trials", type=int, default=10, help="trials per condition")
+    parser.add_argument("--player", default="genomes/phase2-seed1-player.json")
+    parser.add_argument("--defender", default="genomes/phase2-seed1-defender.json")
+    args = parser.parse_args()
+    if args.trials < 1:
+        parser.error(f"--trials {args.trials}: must be >= 1")
+    started = time.perf_counter()
+    job = EvaluationJob(args.player, args.defender, CameraSpec(), 250, 4, 0)
+    digest = hashlib.sha256()
+    played = 0
+    for conditions in (DEFAULT_CONDITIONS, WALL_CONDITIONS):
+        for index, condition in enumerate(conditions):
+            for trial in range(args.trials):
+                trace, _ = held_out_trial(job, index, condition, trial)
+                for array in (trace.poses, trace.ball, trace.actions, *trace.blobs.values(),
+                              *trace.outputs.values()):
+                    digest.update(np.ascontiguousarray(array).tobytes())
+                digest.update(repr(trace.events).encode())
+                played += 1
+    kernels = Camera(CameraSpec(), "player").kernels
+    print(json.dumps({"benchmark": "trace_digest", "trials": played, "kernels": kernels,
+                      "player": args.player, "defender": args.defender,
+                      "sha256": digest.hexdigest(),
+                      "seconds": round(time.perf_counter() - started, 1)}))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
