@@ -27,6 +27,7 @@ import shutil
 import sys
 from pathlib import Path
 
+from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evaluation.benchmark import evaluate
 from neatsoccer.evolution.experiment import load_experiment
 
@@ -86,9 +87,15 @@ def main() -> None:
     for run_dir in args.run_dirs:  # every directory checked before any candidate plays
         experiment_file = run_dir / "experiment.json"
         if not experiment_file.is_file():
-            parser.error(f"{run_dir}: not a run directory (no experiment.json)")
-        runs.append((run_dir, load_experiment(experiment_file).config,
-                     candidates(run_dir, args.every)))
+            print(f"select_champion: {run_dir}: not a run directory (no experiment.json)",
+                  file=sys.stderr)
+            raise SystemExit(2)
+        try:
+            config = load_experiment(experiment_file).config
+        except NeatsoccerError as error:
+            print(f"select_champion: {error}", file=sys.stderr)
+            raise SystemExit(2) from None
+        runs.append((run_dir, config, candidates(run_dir, args.every)))
     rows = []
     for run_dir, config, paths in runs:
         for path in paths:

@@ -16,9 +16,11 @@ import hashlib
 import json
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
+from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evaluation.benchmark import (
     DEFAULT_CONDITIONS,
     WALL_CONDITIONS,
@@ -27,6 +29,9 @@ from neatsoccer.evaluation.benchmark import (
 )
 from neatsoccer.vision.camera import Camera
 from neatsoccer.vision.spec import CameraSpec
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import held_out  # noqa: E402
 
 
 def main() -> int:
@@ -39,6 +44,13 @@ def main() -> int:
         parser.error(f"--trials {args.trials}: must be >= 1")
     started = time.perf_counter()
     job = EvaluationJob(args.player, args.defender, CameraSpec(), 250, 4, 0)
+    try:
+        for condition in (DEFAULT_CONDITIONS[-1], WALL_CONDITIONS[-1]):  # names checked first
+            held_out.check(condition.world, ((args.player, "player", "--player"),
+                                             (args.defender, "defender", "--defender")), None)
+    except NeatsoccerError as error:
+        print(f"trace_digest: {error}", file=sys.stderr)
+        return 2
     digest = hashlib.sha256()
     played = 0
     for conditions in (DEFAULT_CONDITIONS, WALL_CONDITIONS):

@@ -143,10 +143,13 @@ class CurriculumStage:
     """Move on once the player champion scored in at least this fraction of its matches."""
 
     def __post_init__(self) -> None:
-        if bool(self.goalie) == bool(self.goalie_modes):
-            raise FieldCheckError("goalie", self.goalie or list(self.goalie_modes),
-                                  "a stage needs one of goalie (a mode) and goalie_modes (a "
-                                  "mix)")
+        if self.goalie and self.goalie_modes:
+            raise FieldCheckError("goalie_modes", list(self.goalie_modes),
+                                  f"a stage takes goalie (here {self.goalie!r}) or "
+                                  "goalie_modes, not both")
+        if not self.goalie and not self.goalie_modes:
+            raise FieldCheckError("goalie", missing(), "missing: a stage needs goalie (a mode) "
+                                                       "or goalie_modes (a mix)")
         for key, modes in (("goalie", (self.goalie,) if self.goalie else ()),
                            ("goalie_modes", self.goalie_modes)):
             for mode in modes:
@@ -253,9 +256,9 @@ class ExperimentConfig:
         if self.goalie_modes and self.curriculum:
             raise FieldCheckError("goalie_modes", list(self.goalie_modes),
                                   "cannot be combined with a [[curriculum]]")
-        for stage in self.curriculum:
+        for i, stage in enumerate(self.curriculum):
             if len(stage.goalie_modes) > self.trials:
-                raise FieldCheckError("curriculum.goalie_modes", list(stage.goalie_modes),
+                raise FieldCheckError(f"curriculum[{i}].goalie_modes", list(stage.goalie_modes),
                                       f"more modes than trials ({self.trials}): some would "
                                       "never be played")
         if self.pairing.scheme == "rotation" and "defender" not in self.roles:

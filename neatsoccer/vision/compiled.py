@@ -14,8 +14,9 @@ rows (:func:`cast_layers`), then occlusion, column chains and blob rows with the
   no fastmath (numba contracts nothing into fused multiply-adds without it), Python's
   ``min``/``max`` tie rules where the numpy path uses them, and numpy's NaN-propagating
   ``minimum``/``maximum`` in the slab test.
-- Sines and cosines are the C library's on both paths (``math`` there, compiled ``math``
-  here), not numpy's vectorized ones, which may pick their bits by CPU.
+- Sines and cosines are Python's ``math`` (the C library's) on both paths, computed before
+  the kernels run: not numpy's vectorized ones, which may pick their bits by CPU, nor
+  compiled ones, which numba may vectorize (with Intel's SVML, when installed).
 - What the kernels cannot reproduce stays in numpy and comes in as input: the two matrix
   products of :meth:`ColumnCaster.project <neatsoccer.vision.raycast.ColumnCaster.project>`
   (BLAS picks their bits by CPU, fusing multiply-adds or not), and every noise draw, made with
@@ -108,8 +109,8 @@ class CompiledAnalytic:
         prepared = self._prepared.get(robots)
         if prepared is None or prepared.work is not work:
             prepared = self._prepared[robots] = _Prepared(self, work, view, robots)
-        state = prepared.state
-        state[:] = [(r.x, r.y, r.heading) for r in view.robots.values()]
+        state, cos, sin = prepared.state, math.cos, math.sin
+        state[:] = [(r.x, r.y, cos(r.heading), sin(r.heading)) for r in view.robots.values()]
         prepare(state, prepared.cameras, prepared.half_lengths, work.robot_slots, caster.u,
                 work.constants, work.trig, work.rays, prepared.positions)
         positions = prepared.positions
@@ -142,7 +143,7 @@ class _Prepared:
         self.class_layer = compiled._analytic.sources(work.layer_colours).astype(np.int64)
         self.edges = np.zeros((len(robots), compiled._colours, 4))
         self.chance = np.zeros((len(robots), compiled._colours))
-        self.state = np.zeros((len(work.names), 3))
+        self.state = np.zeros((len(work.names), 4))
         self.cameras = np.array([work.names.index(name) for name in robots], dtype=np.int64)
         self.half_lengths = np.array([view.robots[name].length / 2 for name in robots])
         self.positions = np.zeros((2, len(robots)))
@@ -152,14 +153,14 @@ class _Prepared:
 def prepare(state, cameras, half_lengths, robot_slots, u, constants, trig, rays,
             positions) -> None:
     """The per-robot arithmetic of :meth:`ColumnCaster.project
-    <neatsoccer.vision.raycast.ColumnCaster.project>`, in its order: from (R, 3) each robot's
-    x, y and heading, every robot box's axes and offsets into ``constants`` (at
-    ``robot_slots``), then each camera's (``cameras``: its robot's row) heading cosine and
-    sine into ``trig``, its position ``half_lengths`` ahead of the robot's centre into
-    ``positions`` (2, N), and its rays (:func:`fill_rays`)."""
+    <neatsoccer.vision.raycast.ColumnCaster.project>`, in its order: from (R, 4) each robot's
+    x, y and its heading's cosine and sine (Python's ``math``, as on the numpy path: compiled
+    code could vectorize its own with other last bits), every robot box's axes and offsets
+    into ``constants`` (at ``robot_slots``), then each camera's (``cameras``: its robot's row)
+    heading cosine and sine into ``trig``, its position ``half_lengths`` ahead of the robot's
+    centre into ``positions`` (2, N), and its rays (:func:`fill_rays`)."""
     for i in range(state.shape[0]):
-        x, y, heading = state[i, 0], state[i, 1], state[i, 2]
-        cos, sin = math.cos(heading), math.sin(heading)
+        x, y, cos, sin = state[i, 0], state[i, 1], state[i, 2], state[i, 3]
         k = 6 * i
         constants[robot_slots[k]] = cos
         constants[robot_slots[k + 1]] = sin
@@ -169,12 +170,12 @@ def prepare(state, cameras, half_lengths, robot_slots, u, constants, trig, rays,
         constants[robot_slots[k + 5]] = cos * y - sin * x
     for n in range(cameras.shape[0]):
         i = cameras[n]
-        x, y, heading = state[i, 0], state[i, 1], state[i, 2]
+        x, y, cos, sin = state[i, 0], state[i, 1], state[i, 2], state[i, 3]
         half = half_lengths[n]
-        positions[0, n] = x + half * math.cos(heading)
-        positions[1, n] = y + half * math.sin(heading)
-        trig[0, n] = math.cos(heading)
-        trig[1, n] = math.sin(heading)
+        positions[0, n] = x + half * cos
+        positions[1, n] = y + half * sin
+        trig[0, n] = cos
+        trig[1, n] = sin
     fill_rays(u, trig, rays)
 
 

@@ -2,7 +2,7 @@
 
 - ``numpy``: the reference implementation (:mod:`~neatsoccer.vision.raycast` and
   :mod:`~neatsoccer.vision.analytic`). At a camera's size its cost is mostly per numpy call.
-- ``numba``: the same frame, from the rays to the blob rows, in compiled kernels
+- ``numba``: the same frame, from the robots' poses to the blob rows, in compiled kernels
   (:mod:`~neatsoccer.vision.compiled`), several times faster. Same operations in the same
   order, so the same bits: identical blob rows, and identical draws from the noise generator.
   The image mode has no compiled kernels: it always runs on numpy and OpenCV.

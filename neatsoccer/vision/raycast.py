@@ -343,7 +343,7 @@ class ColumnCaster:
         Its two matrix products are handed to BLAS, which decides their bits (by CPU), so the
         compiled path (:meth:`CompiledAnalytic.project
         <neatsoccer.vision.compiled.CompiledAnalytic.project>`) makes the same two calls.
-        Sines and cosines are the C library's (``math``), as compiled code's are."""
+        Sines and cosines are Python's ``math`` (the C library's), on both paths."""
         cameras = tuple(robots)
         work = self._workspaces.get(cameras)
         if work is None or not work.fits(view):

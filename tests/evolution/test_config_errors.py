@@ -65,10 +65,13 @@ def test_goalie_mix_and_curriculum_are_exclusive(tiny_experiment, tmp_path, caps
 
 
 @pytest.mark.parametrize("stage, message", [
-    ('goalie = "track"\ngoalie_modes = ["static"]', "a stage needs one of goalie"),
-    ("until_generation = 2", "a stage needs one of goalie"),
+    ('goalie = "track"\ngoalie_modes = ["static"]',
+     "curriculum[0].goalie_modes = ['static']: a stage takes goalie (here 'track') or "
+     "goalie_modes, not both"),
+    ("until_generation = 2", "curriculum[0].goalie: missing: a stage needs goalie"),
     ('goalie_modes = ["static", "sleepy"]', "goalie_modes = 'sleepy': unknown goalie mode"),
-    ('goalie_modes = ["static", "track", "active"]', "more modes than trials (2)"),
+    ('goalie_modes = ["static", "track", "active"]',
+     "curriculum[0].goalie_modes = ['static', 'track', 'active']: more modes than trials (2)"),
 ])
 def test_bad_curriculum_stage(tiny_experiment, tmp_path, capsys, stage, message):
     path = tiny_experiment(extra=f"[[curriculum]]\n{stage}\n")

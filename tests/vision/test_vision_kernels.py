@@ -73,6 +73,19 @@ def test_kernels_agree_on_random_play(phase2, numba_kernels, noise):
     assert np.all(seen >= 20), seen  # every colour class, many times over
 
 
+def test_kernels_agree_as_worlds_change(phase1, phase2, numba_kernels):
+    """One rig and camera over trials of two worlds in turn, with other robots: every new
+    world rebuilds what the compiled frame keeps."""
+    views = []
+    for seed in range(6):
+        rng = np.random.default_rng(seed)
+        world = World.from_rng((phase1, phase2)[seed % 2], rng)
+        for _ in range(10):
+            views.append(world.view())
+            world.step(random_actions(world, rng))
+    assert_kernels_agree(CameraSpec(noise=DEFAULT_NOISE), views, robots=("player",))
+
+
 @pytest.mark.parametrize("batch", range(2))
 def test_kernels_agree_on_random_cameras_and_scenes(geometry, numba_kernels, batch):
     rng = np.random.default_rng(2000 + batch)

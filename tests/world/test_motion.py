@@ -222,3 +222,11 @@ def test_view_reports_each_robot_from_its_spec_and_body(phase1):
         assert state.stalled is robot.stalled and state.touching_ball is False
         assert state.breakbeam is False  # no gripper
     assert view.robot("player").kick_ready is False  # it kicked: cooling down
+    # Each flag in its own field: set the player's so that its neighbours differ.
+    player = world.robots["player"]
+    player.stalled, player.ball_contacts, player.kick_cooldown = True, 1, 0
+    world._view = None
+    state = world.view().robot("player")
+    assert (state.breakbeam, state.stalled, state.touching_ball, state.kick_ready) == (
+        False, True, True, True)
+    assert len(state) == len(type(state)._fields) == 16
