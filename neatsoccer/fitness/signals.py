@@ -224,7 +224,7 @@ def shot_line(trace: Trace, event: Event, goal: GoalGeometry
 
 
 def _hits(trace: Trace, robot: str) -> list[Event]:
-    return [e for e in trace.events if e.kind == "kick" and e.robot == robot and e.hit]
+    return [e for e in trace.events_of("kick", robot) if e.hit]
 
 
 def clear_shots(trace: Trace, robot: str, clearance: float) -> int:

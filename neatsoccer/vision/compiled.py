@@ -103,9 +103,7 @@ class CompiledAnalytic:
         call (:func:`prepare`) does the per-robot arithmetic and the rays, and numpy makes the
         same two matrix products, because BLAS decides their bits."""
         caster = self._caster
-        work = caster._workspaces.get(robots)
-        if work is None or not work.fits(view):
-            work = caster._workspace(view, robots)
+        work = caster._workspace(view, robots)
         prepared = self._prepared.get(robots)
         if prepared is None or prepared.work is not work:
             prepared = self._prepared[robots] = _Prepared(self, work, view, robots)

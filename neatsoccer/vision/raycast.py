@@ -306,6 +306,8 @@ class ColumnCaster:
         self._workspaces: dict[tuple[str, ...], _Workspace] = {}
 
     def _workspace(self, view: WorldView, cameras: tuple[str, ...]) -> _Workspace:
+        """The workspace for ``view``'s world and these cameras: the kept one while it fits,
+        else a new one."""
         work = self._workspaces.get(cameras)
         if work is not None and work.fits(view):
             return work
@@ -345,9 +347,7 @@ class ColumnCaster:
         <neatsoccer.vision.compiled.CompiledAnalytic.project>`) makes the same two calls.
         Sines and cosines are Python's ``math`` (the C library's), on both paths."""
         cameras = tuple(robots)
-        work = self._workspaces.get(cameras)
-        if work is None or not work.fits(view):
-            work = self._workspace(view, cameras)
+        work = self._workspace(view, cameras)
         everyone = view.robots
         values = []
         for r in everyone.values():
