@@ -114,12 +114,18 @@ def _cmd_evolve(args: argparse.Namespace) -> int:
 
     experiment = with_overrides(
         load_experiment(args.experiment), generations=args.generations, seed=args.seed,
-        ticks=args.ticks, trials=args.trials, camera_mode=args.camera)
+        ticks=args.ticks, trials=args.trials, camera_mode=args.camera,
+        player_from=args.player_from, defender_from=args.defender_from)
     config = experiment.config
     run_dir = Path(args.run_dir or f"runs/{config.name}-seed{config.seed}")
     reporter = [ConsoleReporter(quiet=args.quiet)]
     backend = _backend_overrides(args)
     if args.resume and (run_dir / RUN_CONFIG).exists():
+        for role in ("player", "defender"):
+            if getattr(args, f"{role}_from") is not None:
+                raise NeatsoccerError(f"{run_dir}: --{role}-from starts a new run, and a run "
+                                      f"exists here; resume it without --{role}-from, or "
+                                      "choose another --run-dir")
         run = Coevolution.resume(run_dir, reporter, backend, generations=args.generations)
     else:
         run = Coevolution.start(experiment, run_dir, reporter, backend)
@@ -414,6 +420,11 @@ def build_parser() -> argparse.ArgumentParser:
     evolve.add_argument("--camera", choices=("analytic", "image"))
     evolve.add_argument("--resume", action="store_true",
                         help="continue the run in --run-dir if there is one")
+    for role in ("player", "defender"):
+        evolve.add_argument(f"--{role}-from", metavar="CHECKPOINT",
+                            help=f"start the {role}s from another run's population: a "
+                            "checkpoint (RUN/checkpoints/gen-NNNNN.json) or a run directory "
+                            "(its newest checkpoint)")
     _run_options(evolve)
     evolve.set_defaults(run=_cmd_evolve)
 

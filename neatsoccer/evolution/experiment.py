@@ -20,6 +20,7 @@ from neatsoccer.control.encoders import ENCODERS, make_encoder
 from neatsoccer.control.goalie import GOALIE_MODES
 from neatsoccer.control.neat_controller import OutputMap
 from neatsoccer.errors import SpecError, missing
+from neatsoccer.evolution.start import StartError, load_start
 from neatsoccer.fitness.registry import DEFAULT_MODULES, Fitness, fitness_from_config
 from neatsoccer.strict_toml import FieldCheckError, load_dataclass, read_toml, to_plain
 from neatsoccer.vision.spec import CameraSpec
@@ -50,6 +51,10 @@ class RoleConfig:
     """Build recurrent phenotypes (the INI's feed_forward must then be false)."""
     fitness: dict[str, Any] = dc_field(default_factory=dict)
     """``{module = ..., weights = {...}, settings = {...}}``; empty: the role's default."""
+    start_from: str = ""
+    """Start this population from another run's: a checkpoint manifest
+    (``RUN/checkpoints/gen-NNNNN.json``) or a run directory (its newest checkpoint), relative
+    to the experiment file. Empty: a random population. See :mod:`neatsoccer.evolution.start`."""
 
     def __post_init__(self) -> None:
         if self.encoder not in ENCODERS:
@@ -286,6 +291,9 @@ class Experiment:
     fitness: dict[str, Fitness]
     """Role -> its fitness module with weights resolved (the role's default module if the
     config names none)."""
+    start_states: dict[str, dict[str, Any]] = dc_field(default_factory=dict)
+    """Role -> the population state its ``start_from`` checkpoint holds (roles that start
+    from a random population are absent)."""
 
 
 NEAT_SECTIONS = ("NEAT", "DefaultGenome", "DefaultSpeciesSet", "DefaultStagnation",
@@ -306,28 +314,43 @@ def load_experiment(path: str | Path) -> Experiment:
     config = load_dataclass(ExperimentConfig, data, path)
     try:
         world = load_world(config.world if not config.world.endswith(".toml")
-                           else _relative(path, config.world))
+                           else relative_path(path, config.world))
     except SpecError as exc:
         raise SpecError(path, "world", config.world, f"cannot load the world ({exc})") from None
-    neat_configs, fitness = {}, {}
+    neat_configs, fitness, start_states = {}, {}, {}
     for role in config.evolved:
         role_config = config.roles[role]
         key = f"roles.{role}"
         robots = [r for r in world.robots if r.role == role]
         if not robots:
             raise SpecError(path, key, role, f"world {world.id} has no {role} robot")
-        ini = _relative(path, role_config.neat_config)
+        ini = relative_path(path, role_config.neat_config)
         neat_configs[role] = ini
-        encoder = make_encoder(role_config.encoder, world, robots[0].name)
-        check_neat_ini(ini, len(encoder.input_names), role_config.outputs.num_outputs,
+        num_inputs = _num_inputs(world, role, role_config)
+        check_neat_ini(ini, num_inputs, role_config.outputs.num_outputs,
                        role_config.recurrent, f"{key}.neat_config", path)
         fitness[role] = fitness_from_config(
             role_config.fitness or {"module": DEFAULT_MODULES[role]}, path, f"{key}.fitness")
+        if role_config.start_from:
+            start = relative_path(path, role_config.start_from)
+            start_states[role] = _load_start(start, role, role_config, num_inputs, path,
+                                             f"{key}.start_from", role_config.start_from)
     return Experiment(config=config, source=path, world=world, neat_configs=neat_configs,
-                      fitness=fitness)
+                      fitness=fitness, start_states=start_states)
 
 
-def _relative(base: Path, target: str) -> Path:
+def _load_start(start: Path, role: str, role_config: RoleConfig, num_inputs: int,
+                source: str | Path, key: str, shown: str) -> dict[str, Any]:
+    """A role's start population, or a SpecError naming ``source``, ``key`` and ``shown``."""
+    try:
+        return load_start(start, role, role_config.encoder, role_config.kick,
+                          role_config.recurrent, num_inputs, role_config.outputs.num_outputs)
+    except StartError as exc:
+        raise SpecError(source, key, shown, f"cannot start the {role}s from it: {exc}") from None
+
+
+def relative_path(base: Path, target: str) -> Path:
+    """``target`` as given if absolute, else relative to the folder of the file ``base``."""
     candidate = Path(target)
     return candidate if candidate.is_absolute() else (base.parent / candidate).resolve()
 
@@ -402,7 +425,8 @@ def with_overrides(experiment: Experiment, **overrides: Any) -> Experiment:
     """The experiment with command-line overrides applied (None means keep); re-validated.
 
     Keys: ``generations``, ``seed``, ``ticks``, ``trials``, ``backend``, ``workers``,
-    ``address``, ``camera_mode``.
+    ``address``, ``camera_mode``, and ``player_from`` / ``defender_from`` (a start path, see
+    ``RoleConfig.start_from``, relative to the working directory).
     """
     config = experiment.config
     top = {k: overrides[k] for k in ("generations", "seed", "ticks", "trials")
@@ -418,4 +442,23 @@ def with_overrides(experiment: Experiment, **overrides: Any) -> Experiment:
         config = dataclasses.replace(config, **top)
     except FieldCheckError as exc:
         raise SpecError("command line", exc.key, exc.value, exc.expected) from None
-    return dataclasses.replace(experiment, config=config)
+    roles, start_states = dict(config.roles), dict(experiment.start_states)
+    for role in EVOLVED_ROLES:
+        start = overrides.get(f"{role}_from")
+        if start is None:
+            continue
+        if role not in roles:
+            raise SpecError("command line", f"--{role}-from", start,
+                            f"experiment {config.name!r} evolves no {role}")
+        roles[role] = dataclasses.replace(roles[role], start_from=str(Path(start).resolve()))
+        start_states[role] = _load_start(Path(start), role, roles[role],
+                                         _num_inputs(experiment.world, role, roles[role]),
+                                         "command line", f"--{role}-from", start)
+    config = dataclasses.replace(config, roles=roles)
+    return dataclasses.replace(experiment, config=config, start_states=start_states)
+
+
+def _num_inputs(world: WorldSpec, role: str, role_config: RoleConfig) -> int:
+    """How many inputs the role's encoder gives its networks in ``world``."""
+    robot = next(r for r in world.robots if r.role == role)
+    return len(make_encoder(role_config.encoder, world, robot.name).input_names)

@@ -25,9 +25,10 @@ from neatsoccer.control.network import NetworkSpec
 from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evolution.backends import Backend, make_backend
 from neatsoccer.evolution.evaluate import EvaluationContext, RoleSetup
-from neatsoccer.evolution.experiment import Experiment, load_experiment
+from neatsoccer.evolution.experiment import Experiment, load_experiment, relative_path
 from neatsoccer.evolution.matches import Entrant, plan_matches, plan_rejudging
 from neatsoccer.evolution.population import RolePopulation
+from neatsoccer.evolution.start import copy_start
 from neatsoccer.evolution.stats import role_statistics
 from neatsoccer.evolution.storage import latest_checkpoint, save_checkpoint
 
@@ -80,8 +81,11 @@ class Coevolution:
         self.goalie = self.config.goalie.removeprefix("goalie:") if self.config.goalie != \
             "goalie" else experiment.world.goalie_mode
         if state is None:
-            for population in self.populations.values():
-                population.create(self.config.seed)
+            for role, population in self.populations.items():
+                if role in experiment.start_states:
+                    population.adopt(experiment.start_states[role])
+                else:
+                    population.create(self.config.seed)
             state = RunState(0, {}, {r: [] for r in self.populations}, {}, [], 0, None, 0)
         else:
             for role, population in self.populations.items():
@@ -111,6 +115,10 @@ class Coevolution:
             shutil.copyfile(ini, copy)
             resolved["roles"][role]["neat_config"] = copy.name
             resolved["roles"][role]["fitness"] = experiment.fitness[role].to_config()
+            start = experiment.config.roles[role].start_from
+            if start:
+                resolved["roles"][role]["start_from"] = copy_start(
+                    relative_path(experiment.source, start), run_dir, role)
         if experiment.source.suffix == ".toml":
             shutil.copyfile(experiment.source, run_dir / "experiment.toml")
         atomic_write_text(run_dir / RUN_CONFIG, json.dumps(resolved, indent=1) + "\n")

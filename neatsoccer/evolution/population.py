@@ -17,6 +17,7 @@ neat's steps itself, in neat's order. Two traps of neat-python 2.0.0 are handled
 from __future__ import annotations
 
 import contextlib
+import copy
 import random
 import re
 from collections.abc import Iterator, Sequence
@@ -82,6 +83,20 @@ class RolePopulation:
                 self.config.genome_type, self.config.genome_config, self.config.pop_size)
             self.species.speciate(self.config, self.genomes, 0)
         self.generation = 0
+
+    def adopt(self, state: dict[str, Any]) -> None:
+        """Start from another run's population (see :mod:`neatsoccer.evolution.start`): its
+        genomes, species and counters, at generation 0 of this run, with what belongs to its
+        old task cleared: the genomes' fitness, and each species' fitness and history, whose
+        stagnation clock restarts now."""
+        self.restore(copy.deepcopy(state))
+        self.generation = 0
+        for genome in self.genomes.values():
+            genome.fitness = None
+        for species in self.species.species.values():
+            species.created = species.last_improved = 0
+            species.fitness = species.adjusted_fitness = None
+            species.fitness_history = []
 
     def set_fitness(self, fitness: dict[int, float]) -> None:
         missing = [k for k in self.genomes if k not in fitness]

@@ -1,0 +1,104 @@
+"""Starting a role's population from another run's checkpoint instead of a random one.
+
+This is incremental evolution: a run's players carried into a harder task, for instance the
+phase-1 players (no defender, the 4 m field) into phase 2 (the defender, the 5.5 m field). The
+population keeps its genomes, species and innovation counters; what the new run resets is
+what belongs to the old task: the genomes' fitness, and each species' fitness history and
+stagnation clock, which restart at the new run's generation 0.
+
+A start is a checkpoint manifest (``checkpoints/gen-NNNNN.json``) or a run directory (its newest
+checkpoint). The new run copies the checkpoint into its own directory (``start/ROLE/``), so it
+resumes, and can be reproduced, without the source run.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+from typing import Any
+
+from neatsoccer.evolution.storage import (
+    CheckpointError,
+    checkpoint_paths,
+    list_checkpoints,
+    load_checkpoint,
+)
+
+START_FOLDER = "start"
+
+
+class StartError(ValueError):
+    """A start checkpoint cannot seed this role; the message says why."""
+
+
+def start_manifest(path: Path) -> Path:
+    """The checkpoint manifest a start path names: the file itself, or a run directory's
+    newest checkpoint."""
+    path = Path(path)
+    if path.is_dir():
+        folder = path / "checkpoints"
+        generations = list_checkpoints(folder)
+        if not generations:
+            raise StartError("a run directory with no checkpoint (checkpoints/gen-*.json)")
+        return checkpoint_paths(folder, generations[-1])[1]
+    if not path.is_file():
+        raise StartError("no such checkpoint manifest or run directory")
+    return path
+
+
+def load_start(path: Path, role: str, encoder: str, kick: bool, recurrent: bool,
+               num_inputs: int, num_outputs: int) -> dict[str, Any]:
+    """The ``role`` population state in the checkpoint at ``path``, checked against the role
+    that adopts it: its encoder, kick output and recurrence (where the source run's config
+    says them), and the genomes' inputs and outputs."""
+    manifest = start_manifest(path)
+    try:
+        saved = load_checkpoint(manifest)
+    except CheckpointError as exc:
+        raise StartError(str(exc)) from None
+    populations = saved.get("run", {}).get("populations", {})
+    if role not in populations:
+        raise StartError(f"the checkpoint has no {role} population (it has: "
+                         f"{', '.join(sorted(populations)) or 'none'})")
+    source = _source_role(manifest, role)
+    for key, default, want in (("encoder", "paper7", encoder), ("kick", True, kick),
+                               ("recurrent", False, recurrent)):
+        if source is not None and source.get(key, default) != want:
+            raise StartError(f"its run's {role}s have {key} = {source.get(key, default)!r}, "
+                             f"this experiment's have {want!r}")
+    state = populations[role]
+    for genome in state["genomes"].values():
+        inputs = {i for i, _ in genome.connections if i < 0}
+        if inputs and min(inputs) < -num_inputs:
+            raise StartError(f"genome {genome.key} reads input {-min(inputs)}, this role has "
+                             f"{num_inputs} inputs")
+        if any(k not in genome.nodes for k in range(num_outputs)):
+            raise StartError(f"genome {genome.key} lacks some of this role's {num_outputs} "
+                             "output nodes")
+    return state
+
+
+def _source_role(manifest: Path, role: str) -> dict[str, Any] | None:
+    """The role's table in the checkpoint's run config (None if the checkpoint is not in a run
+    directory's ``checkpoints`` folder or the config cannot be read)."""
+    config = manifest.parent.parent / "experiment.json"
+    if manifest.parent.name != "checkpoints" or not config.is_file():
+        return None
+    try:
+        found = json.loads(config.read_text())["roles"][role]
+    except (json.JSONDecodeError, KeyError, TypeError):
+        return None
+    return found if isinstance(found, dict) else None
+
+
+def copy_start(path: Path, run_dir: Path, role: str) -> str:
+    """Copy the start checkpoint into ``run_dir/start/ROLE/``; the copy's manifest path,
+    relative to the run directory."""
+    manifest = start_manifest(path)
+    folder = run_dir / START_FOLDER / role
+    folder.mkdir(parents=True, exist_ok=True)
+    data = manifest.with_name(json.loads(manifest.read_text())["data"])
+    shutil.copyfile(data, folder / data.name)
+    shutil.copyfile(manifest, folder / manifest.name)
+    return str((folder / manifest.name).relative_to(run_dir))
