@@ -1,7 +1,8 @@
 """Pick a run's best generation champion on validation scenarios, not on the report's.
 
     .venv/bin/python benchmarks/select_champion.py RUN_DIR [RUN_DIR ...] [--every 10]
-        [--trials 50] [--seed 1] [--workers 2] [--wall-goals] [--by mean] [--out PATH]
+        [--trials 50] [--seed 1] [--workers 2] [--wall-goals]
+        [--by mean|targets|static|track|active|defender] [--out PATH]
 
 A run keeps every generation's player champion (``champions/player-genNNNN.json``), each
 crowned on a dozen matches, so the last one is not reliably the best. This judges every
@@ -9,7 +10,9 @@ crowned on a dozen matches, so the last one is not reliably the best. This judge
 learning curve (each goalie mode alone, and the active goalie with the scripted ``chase``
 defender), with evaluation seed ``--seed``, and picks the one with the highest mean scoring
 rate over those conditions, or with ``--by static|track|active|defender`` the highest rate in
-that one condition (ties: the later generation). Given several runs (say, one experiment on
+that one condition, or with ``--by targets`` the largest worst margin over issue 8's targets
+(:data:`TARGETS`: the rate minus the target, in the condition where that is least; ties: the
+later generation). Given several runs (say, one experiment on
 several seeds), it judges the candidates of each and picks the best of them all (ties: the
 later run on the command line). Report the pick with another seed:
 ``neatsoccer evaluate PICK --seed 0`` plays scenarios disjoint from seed 1's, so the reported
@@ -54,10 +57,23 @@ BY = {"static": "static goalie", "track": "track goalie", "active": "active goal
 """``--by`` choices: the label of the condition each names."""
 
 
+TARGETS = {"static goalie": 0.9, "track goalie": 0.8, "active goalie": 0.7,
+           "active goalie + defender": 0.6}
+"""The scoring targets of issue 8 ("Evolution that works"), per condition label."""
+
+
+def margin(rates: dict[str, float]) -> float:
+    """The worst margin over :data:`TARGETS`: >= 0 when every target is met."""
+    return min(rates[label] - target for label, target in TARGETS.items())
+
+
 def pick(rows: list[dict], by: str) -> dict:
-    """The row with the highest mean rate, or the highest rate in condition ``by`` (a key of
-    :data:`BY`); on a tie, the later one."""
+    """The row with the highest mean rate, the highest rate in condition ``by`` (a key of
+    :data:`BY`), or (``by = "targets"``) the largest :func:`margin`; on a tie, the later
+    one."""
     def score(row: dict) -> float:
+        if by == "targets":
+            return margin(row["rates"])
         return row["mean"] if by == "mean" else row["rates"][BY[by]]
 
     return max(reversed(rows), key=score)
@@ -77,8 +93,9 @@ def main() -> None:
     parser.add_argument("--out", type=Path, help="copy the picked genome file here")
     parser.add_argument("--wall-goals", action="store_true",
                         help="judge in the study's geometry: the *_wall_v1 worlds")
-    parser.add_argument("--by", default="mean", choices=("mean", *BY),
-                        help="pick on the mean rate (default) or on one condition's")
+    parser.add_argument("--by", default="mean", choices=("mean", "targets", *BY),
+                        help="pick on the mean rate (default), on the worst margin over the "
+                        "targets, or on one condition's rate")
     args = parser.parse_args()
     for name in ("every", "trials", "workers"):
         if getattr(args, name) < 1:

@@ -26,3 +26,17 @@ def test_pick_on_mean_or_one_condition_later_on_ties():
     assert select_champion.pick(rows, "track")["generation"] == 5
     assert select_champion.pick(rows, "static")["generation"] == 10
     assert select_champion.pick(rows[:2], "defender")["generation"] == 0
+
+
+def test_pick_on_the_worst_margin_over_the_targets():
+    assert set(select_champion.TARGETS) == set(select_champion.BY.values())
+    # Generation 5 has the best mean and generation 0 the best tracking rate, but only
+    # generation 10 meets every target.
+    rows = [row(0, 0.80, 0.95, 0.80, 0.70), row(5, 1.0, 0.79, 0.99, 0.99),
+            row(10, 0.91, 0.81, 0.71, 0.61), row(15, 0.95, 0.85, 0.75, 0.59)]
+    assert select_champion.margin(rows[2]["rates"]) > 0 > select_champion.margin(
+        rows[3]["rates"])
+    assert select_champion.pick(rows, "targets")["generation"] == 10
+    assert select_champion.pick(rows, "mean")["generation"] == 5
+    assert select_champion.pick(rows, "track")["generation"] == 0
+    assert select_champion.pick(rows[:2], "targets")["generation"] == 5  # -0.01 beats -0.10
