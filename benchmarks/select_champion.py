@@ -2,7 +2,8 @@
 
     .venv/bin/python benchmarks/select_champion.py RUN_DIR [RUN_DIR ...] [--every 10]
         [--trials 50] [--seed 1] [--workers 2] [--wall-goals]
-        [--by mean|targets|static|track|active|defender] [--out PATH]
+        [--by mean|targets|static|track|active|defender] [--top K] [--top-trials 200]
+        [--out PATH]
 
 A run keeps every generation's player champion (``champions/player-genNNNN.json``), each
 crowned on a dozen matches, so the last one is not reliably the best. This judges every
@@ -14,7 +15,9 @@ that one condition, or with ``--by targets`` the largest worst margin over issue
 (:data:`TARGETS`: the rate minus the target, in the condition where that is least; ties: the
 later generation). Given several runs (say, one experiment on
 several seeds), it judges the candidates of each and picks the best of them all (ties: the
-later run on the command line). Report the pick with another seed:
+later run on the command line). Picking the best of many 50-trial estimates flatters the pick,
+so ``--top K`` judges the K best again on ``--top-trials`` scenarios (the same seed, so the
+first ones are the same) and picks among them on those. Report the pick with another seed:
 ``neatsoccer evaluate PICK --seed 0`` plays scenarios disjoint from seed 1's, so the reported
 figures are not the ones it was picked on. The champions play with their run's camera and
 trial length. ``--wall-goals`` judges in the wall worlds instead. Prints JSON (every candidate's
@@ -67,16 +70,23 @@ def margin(rates: dict[str, float]) -> float:
     return min(rates[label] - target for label, target in TARGETS.items())
 
 
-def pick(rows: list[dict], by: str) -> dict:
-    """The row with the highest mean rate, the highest rate in condition ``by`` (a key of
-    :data:`BY`), or (``by = "targets"``) the largest :func:`margin`; on a tie, the later
-    one."""
-    def score(row: dict) -> float:
-        if by == "targets":
-            return margin(row["rates"])
-        return row["mean"] if by == "mean" else row["rates"][BY[by]]
+def score(row: dict, by: str) -> float:
+    """What ``--by`` ranks a row on: its mean rate, its rate in condition ``by`` (a key of
+    :data:`BY`), or (``by = "targets"``) its :func:`margin`."""
+    if by == "targets":
+        return margin(row["rates"])
+    return row["mean"] if by == "mean" else row["rates"][BY[by]]
 
-    return max(reversed(rows), key=score)
+
+def best(rows: list[dict], by: str, k: int) -> list[dict]:
+    """The ``k`` rows of highest :func:`score` (on a tie, the later ones), in their order."""
+    ranked = sorted(range(len(rows)), key=lambda i: (score(rows[i], by), i), reverse=True)
+    return [rows[i] for i in sorted(ranked[:k])]
+
+
+def pick(rows: list[dict], by: str) -> dict:
+    """The row with the highest :func:`score`; on a tie, the later one."""
+    return max(reversed(rows), key=lambda row: score(row, by))
 
 
 def main() -> None:
@@ -96,10 +106,17 @@ def main() -> None:
     parser.add_argument("--by", default="mean", choices=("mean", "targets", *BY),
                         help="pick on the mean rate (default), on the worst margin over the "
                         "targets, or on one condition's rate")
+    parser.add_argument("--top", type=int, default=0,
+                        help="judge the K best again on --top-trials scenarios and pick on "
+                        "those (default 0: pick on the first judging)")
+    parser.add_argument("--top-trials", type=int, default=200,
+                        help="scenarios per condition for the --top judging")
     args = parser.parse_args()
-    for name in ("every", "trials", "workers"):
+    if args.top < 0:
+        parser.error(f"--top {args.top}: must be >= 0")
+    for name in ("every", "trials", "workers", "top_trials"):
         if getattr(args, name) < 1:
-            parser.error(f"--{name} {getattr(args, name)}: must be >= 1")
+            parser.error(f"--{name.replace('_', '-')} {getattr(args, name)}: must be >= 1")
     runs = []
     for run_dir in args.run_dirs:  # every directory checked before any candidate plays
         experiment_file = run_dir / "experiment.json"
@@ -113,26 +130,36 @@ def main() -> None:
             print(f"select_champion: {error}", file=sys.stderr)
             raise SystemExit(2) from None
         runs.append((run_dir, config, candidates(run_dir, args.every)))
-    rows = []
-    for run_dir, config, paths in runs:
-        for path in paths:
-            results = evaluate(str(path), WALL_CONDITIONS if args.wall_goals else CONDITIONS,
-                               args.trials, args.seed, camera=config.camera,
-                               ticks=config.ticks, workers=args.workers)
-            rates = {r.condition.label: r.rate for r in results}
-            rows.append({"genome": str(path), "run": str(run_dir),
-                         "generation": int(path.stem.removeprefix("player-gen")),
-                         "rates": rates, "mean": sum(rates.values()) / len(rates)})
-            print(f"{path}: mean {rows[-1]['mean']:.1%} "
-                  + ", ".join(f"{k} {v:.0%}" for k, v in rates.items()), file=sys.stderr)
-    chosen = pick(rows, args.by)
+    rows = [judge(path, run_dir, config, args.trials, args)
+            for run_dir, config, paths in runs for path in paths]
+    finalists = []
+    if args.top:
+        configs = {str(run_dir): config for run_dir, config, _ in runs}
+        finalists = [judge(Path(r["genome"]), Path(r["run"]), configs[r["run"]],
+                           args.top_trials, args) for r in best(rows, args.by, args.top)]
+    chosen = pick(finalists or rows, args.by)
     if args.out:
         args.out.parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(chosen["genome"], args.out)
     print(json.dumps({"runs": [str(r) for r in args.run_dirs], "trials": args.trials,
                       "seed": args.seed,
                       "every": args.every, "wall_goals": args.wall_goals, "by": args.by,
-                      "candidates": rows, "pick": chosen["genome"]}, indent=1))
+                      "candidates": rows, "top": args.top, "top_trials": args.top_trials,
+                      "finalists": finalists, "pick": chosen["genome"]}, indent=1))
+
+
+def judge(path: Path, run_dir: Path, config, trials: int, args: argparse.Namespace) -> dict:
+    """One candidate's rates on ``trials`` validation scenarios per condition."""
+    results = evaluate(str(path), WALL_CONDITIONS if args.wall_goals else CONDITIONS, trials,
+                       args.seed, camera=config.camera, ticks=config.ticks,
+                       workers=args.workers)
+    rates = {r.condition.label: r.rate for r in results}
+    row = {"genome": str(path), "run": str(run_dir), "trials": trials,
+           "generation": int(path.stem.removeprefix("player-gen")), "rates": rates,
+           "mean": sum(rates.values()) / len(rates)}
+    print(f"{path} ({trials} trials): mean {row['mean']:.1%} "
+          + ", ".join(f"{k} {v:.0%}" for k, v in rates.items()), file=sys.stderr)
+    return row
 
 
 if __name__ == "__main__":

@@ -40,3 +40,12 @@ def test_pick_on_the_worst_margin_over_the_targets():
     assert select_champion.pick(rows, "mean")["generation"] == 5
     assert select_champion.pick(rows, "track")["generation"] == 0
     assert select_champion.pick(rows[:2], "targets")["generation"] == 5  # -0.01 beats -0.10
+
+
+def test_the_top_k_in_their_order_later_on_ties():
+    rows = [row(0, 0.9, 0.5, 0.7, 0.6), row(5, 0.5, 0.9, 0.6, 0.2), row(10, 0.9, 0.5, 0.7, 0.6),
+            row(15, 0.1, 0.1, 0.1, 0.1)]
+    assert [r["generation"] for r in select_champion.best(rows, "mean", 2)] == [0, 10]
+    assert [r["generation"] for r in select_champion.best(rows, "static", 1)] == [10]
+    assert [r["generation"] for r in select_champion.best(rows, "track", 3)] == [0, 5, 10]
+    assert select_champion.best(rows, "mean", 9) == rows
