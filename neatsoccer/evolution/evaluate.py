@@ -52,6 +52,14 @@ class EvaluationContext:
     """Controller name of the scripted goalie (``goalie`` or ``goalie:<mode>``)."""
     ticks: int
     stop_on_goal: bool = False
+    more_worlds: tuple[WorldSpec, ...] = ()
+    """Worlds mixed in with ``world``: trial t plays in ``worlds[t % len]`` (see
+    :attr:`worlds`)."""
+
+    @property
+    def worlds(self) -> tuple[WorldSpec, ...]:
+        """``world`` and then ``more_worlds``."""
+        return (self.world, *self.more_worlds)
 
 
 @dataclass(frozen=True)
@@ -66,21 +74,35 @@ class MatchResult:
     timings: dict[str, float] = field(default_factory=dict)
 
 
+class _WorldSetup:
+    """What a worker keeps per world of its context: each present role's robot and encoder,
+    the goalie's robot and its controllers by name."""
+
+    def __init__(self, spec: WorldSpec, roles: dict[str, RoleSetup], main: bool) -> None:
+        self.spec = spec
+        self.robots: dict[str, str] = {}
+        for role, setup in roles.items():
+            found = [r.name for r in spec.robots if r.role == role]
+            if main or found:  # the main world names the role's robot itself
+                self.robots[role] = setup.robot if main else found[0]
+        self.encoders = {role: make_encoder(roles[role].encoder, spec, robot)
+                         for role, robot in self.robots.items()}
+        goalies = [r.name for r in spec.robots if r.role == "goalie"]
+        self.goalie_robot = goalies[0] if goalies else None
+        self.goalies: dict[str, Controller] = {}
+
+
 class MatchWorker:
     """Plays matches for one context; build one per process (or Ray actor)."""
 
     def __init__(self, context: EvaluationContext) -> None:
         self.context = context
-        spec = context.world
         self._rigs: dict[tuple[str, ...], CameraRig] = {}
-        self.encoders = {role: make_encoder(setup.encoder, spec, setup.robot)
-                         for role, setup in context.roles.items()}
+        self._worlds = [_WorldSetup(spec, context.roles, main=i == 0)
+                        for i, spec in enumerate(context.worlds)]
         self.fitness: dict[str, Fitness] = {
             role: fitness_from_config(setup.fitness, None, f"roles.{role}.fitness")
             for role, setup in context.roles.items()}
-        goalies = [r.name for r in spec.robots if r.role == "goalie"]
-        self.goalie_robot = goalies[0] if goalies else None
-        self._goalies: dict[str, Controller] = {}
         self._networks: OrderedDict[tuple[str, int], CompiledNetwork] = OrderedDict()
 
     def _network(self, entrant: Entrant) -> CompiledNetwork:
@@ -101,35 +123,42 @@ class MatchWorker:
             self._rigs[robots] = CameraRig(self.context.camera, robots)
         return self._rigs[robots]
 
-    def _goalie(self, mode: str | None) -> Controller:
+    def _goalie(self, world: _WorldSetup, mode: str | None) -> Controller:
         name = f"goalie:{mode}" if mode else self.context.goalie
-        if name not in self._goalies:
-            self._goalies[name] = resolve_controller(name, self.context.world,
-                                                     self.goalie_robot or "goalie", "goalie")
-        return self._goalies[name]
+        if name not in world.goalies:
+            world.goalies[name] = resolve_controller(name, world.spec,
+                                                     world.goalie_robot or "goalie", "goalie")
+        return world.goalies[name]
 
     def play(self, job: MatchJob) -> MatchResult:
+        """Play one match, in the world its trial index picks; a role whose robot that world
+        lacks sits the match out (it is neither played nor scored), and a match that would
+        score no role present is not played at all."""
         context = self.context
+        world = self._worlds[job.trial % len(self._worlds)]
         timings: dict[str, float] = {}
         playing = {role: entrant for role, entrant in
                    (("player", job.player), ("defender", job.defender))
-                   if entrant is not None and role in context.roles}
-        robots = {role: context.roles[role].robot for role in playing}
+                   if entrant is not None and role in world.robots}
+        score = [role for role in job.score if role in playing]
+        if not score:
+            return MatchResult(job.index, {}, {}, 0, timings)
+        robots = {role: world.robots[role] for role in playing}
         controllers: dict[str, Controller] = {
-            robots[role]: NetworkController(self._network(entrant), self.encoders[role],
+            robots[role]: NetworkController(self._network(entrant), world.encoders[role],
                                             context.roles[role].outputs,
                                             label=f"{role}:{entrant.key}")
             for role, entrant in playing.items()}
-        if self.goalie_robot is not None:
-            controllers[self.goalie_robot] = self._goalie(job.goalie_mode)
+        if world.goalie_robot is not None:
+            controllers[world.goalie_robot] = self._goalie(world, job.goalie_mode)
         options = TrialOptions(ticks=context.ticks, stop_on_goal=context.stop_on_goal,
                                act_every={robots[r]: context.roles[r].act_every
                                           for r in playing})
-        trace = run_trial(context.world, job.seed, controllers,
+        trace = run_trial(world.spec, job.seed, controllers,
                           self._rig(tuple(robots.values())), options, timings)
         started = perf_counter()
         fitness = {}
-        for role in job.score:
+        for role in score:
             result = self.fitness[role].evaluate(trace, robots[role])
             fitness[role] = (result.primary, dict(result.terms))
         timings["fitness"] = perf_counter() - started

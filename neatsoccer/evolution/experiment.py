@@ -226,6 +226,12 @@ class ExperimentConfig:
     """Goalie modes to mix within each generation: trial t of every genome (and of every
     champion re-judging) plays against ``goalie_modes[t % len]``. Empty: every trial uses the
     ``goalie`` setting. Not together with a curriculum."""
+    more_worlds: tuple[str, ...] = ()
+    """Worlds (ids or paths) mixed in with ``world`` within each generation: trial t of every
+    genome (and of every champion re-judging) plays in the t mod n-th of ``[world,
+    *more_worlds]``. A role whose robot a world lacks (the defender, in a phase-1 world) sits
+    out that world's trials; the rest keep their robot, encoder and network. ``world`` must
+    hold every evolved role's robot."""
     camera: CameraSpec = dc_field(default_factory=CameraSpec)
     pairing: PairingConfig = dc_field(default_factory=PairingConfig)
     backend: BackendConfig = dc_field(default_factory=BackendConfig)
@@ -266,6 +272,10 @@ class ExperimentConfig:
                 raise FieldCheckError(f"curriculum[{i}].goalie_modes", list(stage.goalie_modes),
                                       f"more modes than trials ({self.trials}): some would "
                                       "never be played")
+        if len(self.more_worlds) + 1 > self.trials:
+            raise FieldCheckError("more_worlds", list(self.more_worlds),
+                                  f"more worlds than trials ({self.trials}): some would never "
+                                  "be played")
         if self.pairing.scheme == "rotation" and "defender" not in self.roles:
             object.__setattr__(self, "pairing",
                                dataclasses.replace(self.pairing, scheme="champion"))
@@ -291,6 +301,8 @@ class Experiment:
     fitness: dict[str, Fitness]
     """Role -> its fitness module with weights resolved (the role's default module if the
     config names none)."""
+    more_worlds: tuple[WorldSpec, ...] = ()
+    """The config's ``more_worlds``, loaded."""
     start_states: dict[str, dict[str, Any]] = dc_field(default_factory=dict)
     """Role -> the population state its ``start_from`` checkpoint holds (roles that start
     from a random population are absent)."""
@@ -312,11 +324,9 @@ def load_experiment(path: str | Path) -> Experiment:
     else:
         data = read_toml(path)
     config = load_dataclass(ExperimentConfig, data, path)
-    try:
-        world = load_world(config.world if not config.world.endswith(".toml")
-                           else relative_path(path, config.world))
-    except SpecError as exc:
-        raise SpecError(path, "world", config.world, f"cannot load the world ({exc})") from None
+    world = _load_world(path, "world", config.world)
+    more_worlds = tuple(_load_world(path, f"more_worlds[{i}]", name)
+                        for i, name in enumerate(config.more_worlds))
     neat_configs, fitness, start_states = {}, {}, {}
     for role in config.evolved:
         role_config = config.roles[role]
@@ -329,6 +339,16 @@ def load_experiment(path: str | Path) -> Experiment:
         num_inputs = _num_inputs(world, role, role_config)
         check_neat_ini(ini, num_inputs, role_config.outputs.num_outputs,
                        role_config.recurrent, f"{key}.neat_config", path)
+        for i, other in enumerate(more_worlds):
+            found = [r for r in other.robots if r.role == role]
+            if role == "player" and not found:
+                raise SpecError(path, f"more_worlds[{i}]", config.more_worlds[i],
+                                f"world {other.id} has no player robot")
+            if found and _num_inputs(other, role, role_config) != num_inputs:
+                raise SpecError(path, f"more_worlds[{i}]", config.more_worlds[i],
+                                f"the {role}'s {role_config.encoder!r} encoder gives "
+                                f"{_num_inputs(other, role, role_config)} inputs in world "
+                                f"{other.id} and {num_inputs} in {world.id}")
         fitness[role] = fitness_from_config(
             role_config.fitness or {"module": DEFAULT_MODULES[role]}, path, f"{key}.fitness")
         if role_config.start_from:
@@ -336,7 +356,15 @@ def load_experiment(path: str | Path) -> Experiment:
             start_states[role] = _load_start(start, role, role_config, num_inputs, path,
                                              f"{key}.start_from", role_config.start_from)
     return Experiment(config=config, source=path, world=world, neat_configs=neat_configs,
-                      fitness=fitness, start_states=start_states)
+                      fitness=fitness, more_worlds=more_worlds, start_states=start_states)
+
+
+def _load_world(path: Path, key: str, name: str) -> WorldSpec:
+    """The world an experiment names at ``key`` (an id, or a file relative to it)."""
+    try:
+        return load_world(name if not name.endswith(".toml") else relative_path(path, name))
+    except SpecError as exc:
+        raise SpecError(path, key, name, f"cannot load the world ({exc})") from None
 
 
 def _load_start(start: Path, role: str, role_config: RoleConfig, num_inputs: int,

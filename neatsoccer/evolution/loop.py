@@ -106,10 +106,9 @@ class Coevolution:
                                   f"'neatsoccer resume {run_dir}' or choose another --run-dir")
         run_dir.mkdir(parents=True, exist_ok=True)
         resolved = experiment.config.resolved()
-        world_copy = run_dir / f"{experiment.world.id}.toml"
-        world_source = _world_path(experiment)
-        shutil.copyfile(world_source, world_copy)
-        resolved["world"] = world_copy.name
+        resolved["world"] = _copy_world(experiment, experiment.config.world, run_dir)
+        resolved["more_worlds"] = [_copy_world(experiment, world, run_dir)
+                                   for world in experiment.config.more_worlds]
         for role, ini in experiment.neat_configs.items():
             copy = run_dir / f"neat_{role}.ini"
             shutil.copyfile(ini, copy)
@@ -162,7 +161,7 @@ class Coevolution:
                                     self.experiment.fitness[role].to_config())
         return EvaluationContext(self.experiment.world, self.config.camera, roles,
                                  self.config.goalie, self.config.ticks,
-                                 self.config.stop_on_goal)
+                                 self.config.stop_on_goal, self.experiment.more_worlds)
 
     def run(self) -> RunState:
         """Evolve until the configured generations (or early stopping); checkpoint on the way
@@ -298,6 +297,8 @@ class Coevolution:
             ticks += result.ticks
             _add_timings(timings, result.timings)
             role = job.score[0]
+            if role not in result.fitness:  # a world without this role's robot
+                continue
             entrant = job.player if role == "player" else job.defender
             assert entrant is not None
             scored, conceded, _ = result.goals[role]
@@ -411,12 +412,14 @@ def _generation_of(snapshot: bytes) -> int:
     return int(pickle.loads(snapshot)["generation"])
 
 
-def _world_path(experiment: Experiment) -> Path:
-    from neatsoccer.world.loading import find_world
+def _copy_world(experiment: Experiment, world: str, run_dir: Path) -> str:
+    """Copy a world the experiment names (an id, or a file relative to the experiment) into
+    the run directory, as ``ID.toml``; the copy's name."""
+    from neatsoccer.world.loading import find_world, load_world
 
-    world = experiment.config.world
-    candidate = Path(world)
-    if world.endswith(".toml") and not candidate.is_absolute():
-        candidate = experiment.source.parent / candidate
-    return candidate if world.endswith(".toml") else find_world(world)
+    source = relative_path(experiment.source, world) if world.endswith(".toml") \
+        else find_world(world)
+    copy = run_dir / f"{load_world(source).id}.toml"
+    shutil.copyfile(source, copy)
+    return copy.name
 
