@@ -57,6 +57,7 @@ class Rejudging(NamedTuple):
     champions: dict[str, dict[str, Any]]
     """Role -> the crowned candidate's record over its extra matches, and the candidates."""
     evaluations: int
+    """Matches played (those of a candidate's role in a world without its robot are not)."""
     ticks: int
     timings: dict[str, float]
 
@@ -222,7 +223,8 @@ class Coevolution:
 
         line: dict[str, Any] = {"generation": generation,
                                 "goalie": "+".join(goalie_modes) if goalie_modes else self.goalie,
-                                "evaluations": len(jobs), "ticks": ticks, "roles": {}}
+                                "evaluations": sum(1 for r in results if r.ticks),
+                                "ticks": ticks, "roles": {}}
         fitness: dict[str, dict[int, float]] = {}
         for role, population in self.populations.items():
             fitness[role] = {}
@@ -315,7 +317,8 @@ class Coevolution:
                 role_records[k]["goals_for"] - role_records[k]["goals_against"],
                 role_records[k]["fitness"], -order.index(k)))
             found[role] = {"candidates": order, **role_records[crowned[role]]}
-        return crowned, Rejudging(found, len(jobs), ticks, timings)
+        return crowned, Rejudging(found, sum(r["matches"] for rs in records.values()
+                                             for r in rs.values()), ticks, timings)
 
     def _entrants(self, role: str) -> list[Entrant]:
         population = self.populations[role]

@@ -42,7 +42,8 @@ class ConsoleReporter:
             return
         config = run.config
         done = run.state.generation
-        print(f"neatsoccer: {config.name} in {run.run_dir} (world {run.experiment.world.id}, "
+        worlds = "+".join(w.id for w in (run.experiment.world, *run.experiment.more_worlds))
+        print(f"neatsoccer: {config.name} in {run.run_dir} (world {worlds}, "
               f"seed {config.seed}, {', '.join(config.evolved)}, backend "
               f"{run.backend_options['kind']}" + (f", resuming at generation {done}" if done
                                                   else "") + ")", file=self.stream)

@@ -76,3 +76,13 @@ def test_bad_more_worlds_are_one_line_and_exit_2(tiny_experiment, tmp_path, caps
         lines = capsys.readouterr().err.strip().splitlines()
         assert len(lines) == 1 and expected in lines[0], lines
     assert not (tmp_path / "run").exists()
+
+
+def test_matches_nobody_plays_are_not_counted(tiny_experiment, tmp_path, capsys):
+    exp = mixed(tiny_experiment, generations=1)
+    exp.write_text(exp.read_text() + '\n[pairing]\nscheme = "champion"\n')
+    assert main(["evolve", str(exp), "--run-dir", str(tmp_path / "run")]) == 0
+    assert "world phase2_v1+phase1_static_v1" in capsys.readouterr().err
+    line = stats_of(tmp_path / "run")[0]
+    # 6 players x 2 trials, and 6 defenders x 2 trials of which only trial 0 has a defender.
+    assert line["evaluations"] == 6 * 2 + 6
