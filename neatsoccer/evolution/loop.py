@@ -28,7 +28,7 @@ from neatsoccer.evolution.evaluate import EvaluationContext, RoleSetup
 from neatsoccer.evolution.experiment import Experiment, load_experiment, relative_path
 from neatsoccer.evolution.matches import Entrant, plan_matches, plan_rejudging
 from neatsoccer.evolution.population import RolePopulation
-from neatsoccer.evolution.start import copy_start
+from neatsoccer.evolution.start import save_start
 from neatsoccer.evolution.stats import role_statistics
 from neatsoccer.evolution.storage import latest_checkpoint, save_checkpoint
 
@@ -115,10 +115,9 @@ class Coevolution:
             shutil.copyfile(ini, copy)
             resolved["roles"][role]["neat_config"] = copy.name
             resolved["roles"][role]["fitness"] = experiment.fitness[role].to_config()
-            start = experiment.config.roles[role].start_from
-            if start:
-                resolved["roles"][role]["start_from"] = copy_start(
-                    relative_path(experiment.source, start), run_dir, role)
+            if role in experiment.start_states:
+                resolved["roles"][role]["start_from"] = save_start(
+                    experiment.start_states[role], run_dir, role)
         if experiment.source.suffix == ".toml":
             shutil.copyfile(experiment.source, run_dir / "experiment.toml")
         atomic_write_text(run_dir / RUN_CONFIG, json.dumps(resolved, indent=1) + "\n")

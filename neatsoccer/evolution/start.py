@@ -7,14 +7,13 @@ what belongs to the old task: the genomes' fitness, and each species' fitness hi
 stagnation clock, which restart at the new run's generation 0.
 
 A start is a checkpoint manifest (``checkpoints/gen-NNNNN.json``) or a run directory (its newest
-checkpoint). The new run copies the checkpoint into its own directory (``start/ROLE/``), so it
-resumes, and can be reproduced, without the source run.
+checkpoint). The new run saves the population it read into its own directory
+(``start/ROLE/``), so it resumes, and can be reproduced, without the source run.
 """
 
 from __future__ import annotations
 
 import json
-import shutil
 from pathlib import Path
 from typing import Any
 
@@ -23,6 +22,7 @@ from neatsoccer.evolution.storage import (
     checkpoint_paths,
     list_checkpoints,
     load_checkpoint,
+    save_checkpoint,
 )
 
 START_FOLDER = "start"
@@ -92,13 +92,12 @@ def _source_role(manifest: Path, role: str) -> dict[str, Any] | None:
     return found if isinstance(found, dict) else None
 
 
-def copy_start(path: Path, run_dir: Path, role: str) -> str:
-    """Copy the start checkpoint into ``run_dir/start/ROLE/``; the copy's manifest path,
-    relative to the run directory."""
-    manifest = start_manifest(path)
-    folder = run_dir / START_FOLDER / role
-    folder.mkdir(parents=True, exist_ok=True)
-    data = manifest.with_name(json.loads(manifest.read_text())["data"])
-    shutil.copyfile(data, folder / data.name)
-    shutil.copyfile(manifest, folder / manifest.name)
-    return str((folder / manifest.name).relative_to(run_dir))
+def save_start(state: dict[str, Any], run_dir: Path, role: str) -> str:
+    """Save the start population ``state`` (as loaded: a source that moves on since, such as
+    a running run's newest checkpoint, does not change it) as a checkpoint in
+    ``run_dir/start/ROLE/``; the manifest's path, relative to the run directory."""
+    generation = int(state["generation"])
+    manifest = save_checkpoint(run_dir / START_FOLDER / role, generation,
+                               {"generation": generation, "run": {"populations": {role: state}}},
+                               keep=1)
+    return str(manifest.relative_to(run_dir))

@@ -80,6 +80,13 @@ def test_same_start_same_run_and_resume_without_the_source(phase1_run, tiny_expe
     started = with_overrides(load_experiment(exp), player_from=str(checkpoint))
     Coevolution.start(started, tmp_path / "d")
     assert not (tmp_path / "d" / "checkpoints").exists()
+    # A start read from a run directory is the newest checkpoint when read, even if the run
+    # moves on before the new one starts.
+    newest = with_overrides(load_experiment(exp), player_from=str(phase1_run))
+    assert main(["resume", str(phase1_run), "--generations", "3", "--quiet"]) == 0
+    Coevolution.start(newest, tmp_path / "e")
+    assert sorted(p.name for p in (tmp_path / "e" / "start" / "player").iterdir()) == [
+        "gen-00002.json", "gen-00002.pkl"]
     shutil.rmtree(phase1_run)
     assert main(["resume", str(tmp_path / "d"), "--quiet"]) == 0
     assert stats_of(tmp_path / "d") == stats_of(tmp_path / "a")
