@@ -56,6 +56,9 @@ class EvaluationContext:
     """Worlds mixed in with ``world``: trial t plays in ``worlds[t % len]`` (see
     :attr:`worlds`)."""
 
+    opponents: dict[str, tuple[str, int]] = field(default_factory=dict)
+    """Role -> (controller name, act_every) of its fixed opponent (roles not evolved)."""
+
     @property
     def worlds(self) -> tuple[WorldSpec, ...]:
         """``world`` and then ``more_worlds``."""
@@ -76,9 +79,10 @@ class MatchResult:
 
 class _WorldSetup:
     """What a worker keeps per world of its context: each present role's robot and encoder,
-    the goalie's robot and its controllers by name."""
+    the goalie's robot and its controllers by name, and the fixed opponents."""
 
-    def __init__(self, spec: WorldSpec, roles: dict[str, RoleSetup], main: bool) -> None:
+    def __init__(self, spec: WorldSpec, roles: dict[str, RoleSetup], main: bool,
+                 opponents: dict[str, tuple[str, int]]) -> None:
         self.spec = spec
         self.robots: dict[str, str] = {}
         for role, setup in roles.items():
@@ -90,6 +94,11 @@ class _WorldSetup:
         goalies = [r.name for r in spec.robots if r.role == "goalie"]
         self.goalie_robot = goalies[0] if goalies else None
         self.goalies: dict[str, Controller] = {}
+        self.opponents: dict[str, tuple[Controller, int]] = {
+            robot.name: (resolve_controller(opponents[robot.role][0], spec, robot.name,
+                                            f"opponents.{robot.role}"), opponents[robot.role][1])
+            for robot in spec.robots if robot.role in opponents}
+        """Robot -> (its fixed opponent's controller, act_every)."""
 
 
 class MatchWorker:
@@ -98,7 +107,7 @@ class MatchWorker:
     def __init__(self, context: EvaluationContext) -> None:
         self.context = context
         self._rigs: dict[tuple[str, ...], CameraRig] = {}
-        self._worlds = [_WorldSetup(spec, context.roles, main=i == 0)
+        self._worlds = [_WorldSetup(spec, context.roles, i == 0, context.opponents)
                         for i, spec in enumerate(context.worlds)]
         self.fitness: dict[str, Fitness] = {
             role: fitness_from_config(setup.fitness, None, f"roles.{role}.fitness")
@@ -151,11 +160,15 @@ class MatchWorker:
             for role, entrant in playing.items()}
         if world.goalie_robot is not None:
             controllers[world.goalie_robot] = self._goalie(world, job.goalie_mode)
+        act_every = {robots[r]: context.roles[r].act_every for r in playing}
+        for robot, (controller, every) in world.opponents.items():
+            controllers[robot] = controller
+            act_every[robot] = every
         options = TrialOptions(ticks=context.ticks, stop_on_goal=context.stop_on_goal,
-                               act_every={robots[r]: context.roles[r].act_every
-                                          for r in playing})
+                               act_every=act_every)
+        # Opponents see through cameras too, after the evolved robots (as in `evaluate`).
         trace = run_trial(world.spec, job.seed, controllers,
-                          self._rig(tuple(robots.values())), options, timings)
+                          self._rig((*robots.values(), *world.opponents)), options, timings)
         started = perf_counter()
         fitness = {}
         for role in score:

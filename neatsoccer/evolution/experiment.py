@@ -19,7 +19,7 @@ from typing import Any, Literal
 from neatsoccer.control.encoders import ENCODERS, make_encoder
 from neatsoccer.control.goalie import GOALIE_MODES
 from neatsoccer.control.neat_controller import OutputMap
-from neatsoccer.errors import SpecError, missing
+from neatsoccer.errors import NeatsoccerError, SpecError, missing
 from neatsoccer.evolution.start import StartError, load_start
 from neatsoccer.fitness.registry import DEFAULT_MODULES, Fitness, fitness_from_config
 from neatsoccer.strict_toml import FieldCheckError, load_dataclass, read_toml, to_plain
@@ -66,6 +66,22 @@ class RoleConfig:
     @property
     def outputs(self) -> OutputMap:
         return OutputMap(kick=self.kick, kick_threshold=self.kick_threshold)
+
+
+@dataclass(frozen=True)
+class OpponentConfig:
+    """A fixed controller for a robot role the experiment does not evolve (the defender, in a
+    player-only experiment in a phase-2 world): a script or a saved genome."""
+
+    controller: str
+    """``chase``, ``striker``, ``stop``, a genome file (``.json``, relative to the experiment
+    file) or ``package.module:Class``."""
+    act_every: int = 1
+    """It acts every k-th control tick (the shipped defender was evolved acting every 4th)."""
+
+    def __post_init__(self) -> None:
+        if self.act_every < 1:
+            raise FieldCheckError("act_every", self.act_every, "must be >= 1")
 
 
 @dataclass(frozen=True)
@@ -232,6 +248,9 @@ class ExperimentConfig:
     *more_worlds]``. A role whose robot a world lacks (the defender, in a phase-1 world) sits
     out that world's trials; the rest keep their robot, encoder and network. ``world`` must
     hold every evolved role's robot."""
+    opponents: dict[str, OpponentConfig] = dc_field(default_factory=dict)
+    """Fixed controllers for robot roles not evolved here (``[opponents.defender]``). A robot
+    with neither an evolved role nor an opponent stands still (the goalie has ``goalie``)."""
     camera: CameraSpec = dc_field(default_factory=CameraSpec)
     pairing: PairingConfig = dc_field(default_factory=PairingConfig)
     backend: BackendConfig = dc_field(default_factory=BackendConfig)
@@ -253,6 +272,12 @@ class ExperimentConfig:
             if role not in EVOLVED_ROLES:
                 raise FieldCheckError(f"roles.{role}", role,
                                       f"unknown role; evolved roles: {', '.join(EVOLVED_ROLES)}")
+        for role in self.opponents:
+            if role not in EVOLVED_ROLES or role in self.roles:
+                raise FieldCheckError(f"opponents.{role}", role,
+                                      "an opponent is for a role not evolved here: "
+                                      + ", ".join(r for r in EVOLVED_ROLES
+                                                  if r not in self.roles))
         if self.goalie != "goalie" and self.goalie.removeprefix("goalie:") not in GOALIE_MODES:
             raise FieldCheckError("goalie", self.goalie,
                                   "must be 'goalie' or goalie:" + "|".join(GOALIE_MODES))
@@ -303,6 +328,8 @@ class Experiment:
     config names none)."""
     more_worlds: tuple[WorldSpec, ...] = ()
     """The config's ``more_worlds``, loaded."""
+    opponents: dict[str, str] = dc_field(default_factory=dict)
+    """Role -> its opponent's controller name, a genome file's path made absolute."""
     start_states: dict[str, dict[str, Any]] = dc_field(default_factory=dict)
     """Role -> the population state its ``start_from`` checkpoint holds (roles that start
     from a random population are absent)."""
@@ -355,8 +382,32 @@ def load_experiment(path: str | Path) -> Experiment:
             start = relative_path(path, role_config.start_from)
             start_states[role] = _load_start(start, role, role_config, num_inputs, path,
                                              f"{key}.start_from", role_config.start_from)
+    opponents = {role: _check_opponent(path, role, opponent.controller, (world, *more_worlds))
+                 for role, opponent in config.opponents.items()}
     return Experiment(config=config, source=path, world=world, neat_configs=neat_configs,
-                      fitness=fitness, more_worlds=more_worlds, start_states=start_states)
+                      fitness=fitness, more_worlds=more_worlds, opponents=opponents,
+                      start_states=start_states)
+
+
+def _check_opponent(path: Path, role: str, name: str, worlds: tuple[WorldSpec, ...]) -> str:
+    """The opponent's controller name (a genome file's path made absolute), built once in
+    every world with a robot of its role to check it."""
+    from neatsoccer.control.resolve import resolve_controller
+
+    key = f"opponents.{role}.controller"
+    resolved = str(relative_path(path, name)) if name.endswith(".json") else name
+    found = [(spec, r.name) for spec in worlds for r in spec.robots if r.role == role]
+    if not found:
+        raise SpecError(path, f"opponents.{role}", role,
+                        f"no world of the experiment has a {role} robot")
+    for spec, robot in found:
+        try:
+            resolve_controller(resolved, spec, robot, key)
+        except NeatsoccerError as exc:
+            reason = exc.expected if isinstance(exc, SpecError) else str(exc)
+            raise SpecError(path, key, name, f"not a controller for the {role} in world "
+                            f"{spec.id}: {reason}") from None
+    return resolved
 
 
 def _load_world(path: Path, key: str, name: str) -> WorldSpec:

@@ -110,6 +110,11 @@ class Coevolution:
         resolved["world"] = _copy_world(experiment, experiment.config.world, run_dir)
         resolved["more_worlds"] = [_copy_world(experiment, world, run_dir)
                                    for world in experiment.config.more_worlds]
+        for role, controller in experiment.opponents.items():
+            if controller.endswith(".json"):  # a genome file: the run keeps its own copy
+                copy = run_dir / f"opponent_{role}.json"
+                shutil.copyfile(controller, copy)
+                resolved["opponents"][role]["controller"] = copy.name
         for role, ini in experiment.neat_configs.items():
             copy = run_dir / f"neat_{role}.ini"
             shutil.copyfile(ini, copy)
@@ -161,7 +166,9 @@ class Coevolution:
                                     self.experiment.fitness[role].to_config())
         return EvaluationContext(self.experiment.world, self.config.camera, roles,
                                  self.config.goalie, self.config.ticks,
-                                 self.config.stop_on_goal, self.experiment.more_worlds)
+                                 self.config.stop_on_goal, self.experiment.more_worlds,
+                                 {role: (name, self.config.opponents[role].act_every)
+                                  for role, name in self.experiment.opponents.items()})
 
     def run(self) -> RunState:
         """Evolve until the configured generations (or early stopping); checkpoint on the way
