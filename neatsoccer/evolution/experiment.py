@@ -371,11 +371,12 @@ def load_experiment(path: str | Path) -> Experiment:
             if role == "player" and not found:
                 raise SpecError(path, f"more_worlds[{i}]", config.more_worlds[i],
                                 f"world {other.id} has no player robot")
-            if found and _num_inputs(other, role, role_config) != num_inputs:
+            other_inputs = _num_inputs(other, role, role_config) if found else num_inputs
+            if other_inputs != num_inputs:
                 raise SpecError(path, f"more_worlds[{i}]", config.more_worlds[i],
                                 f"the {role}'s {role_config.encoder!r} encoder gives "
-                                f"{_num_inputs(other, role, role_config)} inputs in world "
-                                f"{other.id} and {num_inputs} in {world.id}")
+                                f"{other_inputs} inputs in world {other.id} and {num_inputs} "
+                                f"in {world.id}")
         fitness[role] = fitness_from_config(
             role_config.fitness or {"module": DEFAULT_MODULES[role]}, path, f"{key}.fitness")
         if role_config.start_from:

@@ -31,6 +31,7 @@ from neatsoccer.evolution.population import RolePopulation
 from neatsoccer.evolution.start import save_start
 from neatsoccer.evolution.stats import role_statistics
 from neatsoccer.evolution.storage import latest_checkpoint, save_checkpoint
+from neatsoccer.world.spec import WorldSpec
 
 RUN_CONFIG = "experiment.json"
 STATS_FILE = "statistics.jsonl"
@@ -107,9 +108,12 @@ class Coevolution:
                                   f"'neatsoccer resume {run_dir}' or choose another --run-dir")
         run_dir.mkdir(parents=True, exist_ok=True)
         resolved = experiment.config.resolved()
-        resolved["world"] = _copy_world(experiment, experiment.config.world, run_dir)
-        resolved["more_worlds"] = [_copy_world(experiment, world, run_dir)
-                                   for world in experiment.config.more_worlds]
+        resolved["world"] = _copy_world(experiment, experiment.config.world,
+                                        experiment.world, run_dir)
+        resolved["more_worlds"] = [
+            _copy_world(experiment, name, spec, run_dir)
+            for name, spec in zip(experiment.config.more_worlds, experiment.more_worlds,
+                                  strict=True)]
         for role, controller in experiment.opponents.items():
             if controller.endswith(".json"):  # a genome file: the run keeps its own copy
                 copy = run_dir / f"opponent_{role}.json"
@@ -421,14 +425,14 @@ def _generation_of(snapshot: bytes) -> int:
     return int(pickle.loads(snapshot)["generation"])
 
 
-def _copy_world(experiment: Experiment, world: str, run_dir: Path) -> str:
-    """Copy a world the experiment names (an id, or a file relative to the experiment) into
-    the run directory, as ``ID.toml``; the copy's name."""
-    from neatsoccer.world.loading import find_world, load_world
+def _copy_world(experiment: Experiment, world: str, spec: WorldSpec, run_dir: Path) -> str:
+    """Copy the world the experiment names ``world`` (an id, or a file relative to the
+    experiment) and loaded as ``spec`` into the run directory, as ``ID.toml``; the copy's
+    name."""
+    from neatsoccer.world.loading import find_world
 
     source = relative_path(experiment.source, world) if world.endswith(".toml") \
         else find_world(world)
-    copy = run_dir / f"{load_world(source).id}.toml"
+    copy = run_dir / f"{spec.id}.toml"
     shutil.copyfile(source, copy)
     return copy.name
-

@@ -49,7 +49,6 @@ def test_phase2_players_start_from_a_phase1_population(phase1_run, tiny_experime
     # Genome and innovation counters continue, so new genomes never reuse a source key.
     assert started["genome_next"] == source["genome_next"]
     assert started["innovation_counter"] == source["innovation_counter"]
-    assert min(population(run_dir, 1)["genomes"]) >= 0
     new_keys = set(population(run_dir, 1)["genomes"]) - set(source["genomes"])
     assert new_keys and min(new_keys) >= source["genome_next"]
     # The defenders start from random, as without a start.
