@@ -20,6 +20,7 @@ from neatsoccer.control.encoders import ENCODERS, make_encoder
 from neatsoccer.control.goalie import GOALIE_MODES
 from neatsoccer.control.neat_controller import OutputMap
 from neatsoccer.errors import NeatsoccerError, SpecError, missing
+from neatsoccer.evolution.matches import COMBINE_TRIALS
 from neatsoccer.evolution.start import StartError, load_start
 from neatsoccer.fitness.registry import DEFAULT_MODULES, Fitness, fitness_from_config
 from neatsoccer.strict_toml import FieldCheckError, load_dataclass, read_toml, to_plain
@@ -248,6 +249,15 @@ class ExperimentConfig:
     *more_worlds]``. A role whose robot a world lacks (the defender, in a phase-1 world) sits
     out that world's trials; the rest keep their robot, encoder and network. ``world`` must
     hold every evolved role's robot."""
+    combine_trials: str = "sum"
+    """How a genome's matches make its fitness, and how re-judging crowns a champion.
+    ``sum``: the sum of the matches' fitness (the study's), and the most net goals.
+    ``worst_condition``: the matches are grouped by condition, a (world, goalie mode) pair of
+    the mix (``more_worlds``, ``goalie_modes`` or the curriculum stage's), and the fitness is
+    ``trials`` times the lowest condition mean; re-judging crowns the most net goals per match
+    in the candidate's worst condition. A player good against every goalie then outranks one
+    that is better on average but fails one; with no mix there is one condition, and the two
+    agree."""
     opponents: dict[str, OpponentConfig] = dc_field(default_factory=dict)
     """Fixed controllers for robot roles not evolved here (``[opponents.defender]``). A robot
     with neither an evolved role nor an opponent stands still (the goalie has ``goalie``)."""
@@ -297,6 +307,9 @@ class ExperimentConfig:
                 raise FieldCheckError(f"curriculum[{i}].goalie_modes", list(stage.goalie_modes),
                                       f"more modes than trials ({self.trials}): some would "
                                       "never be played")
+        if self.combine_trials not in COMBINE_TRIALS:
+            raise FieldCheckError("combine_trials", self.combine_trials,
+                                  f"must be one of {', '.join(COMBINE_TRIALS)}")
         if len(self.more_worlds) + 1 > self.trials:
             raise FieldCheckError("more_worlds", list(self.more_worlds),
                                   f"more worlds than trials ({self.trials}): some would never "

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import math
 import pickle
 import shutil
 from collections.abc import Sequence
@@ -26,7 +25,13 @@ from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evolution.backends import Backend, make_backend
 from neatsoccer.evolution.evaluate import EvaluationContext, RoleSetup
 from neatsoccer.evolution.experiment import Experiment, load_experiment, relative_path
-from neatsoccer.evolution.matches import Entrant, plan_matches, plan_rejudging
+from neatsoccer.evolution.matches import (
+    Entrant,
+    combine,
+    condition_of,
+    plan_matches,
+    plan_rejudging,
+)
 from neatsoccer.evolution.population import RolePopulation
 from neatsoccer.evolution.start import save_start
 from neatsoccer.evolution.stats import role_statistics
@@ -214,7 +219,9 @@ class Coevolution:
                             state.hall_of_fame, goalie_modes)
         results = backend.evaluate(jobs)
 
-        primaries: dict[str, dict[int, list[float]]] = {r: {} for r in self.populations}
+        worlds = 1 + len(self.config.more_worlds)
+        primaries: dict[str, dict[int, list[tuple[Any, float]]]] = {
+            r: {} for r in self.populations}
         terms: dict[str, dict[int, dict[str, float]]] = {r: {} for r in self.populations}
         goals: dict[str, dict[int, list[int]]] = {r: {} for r in self.populations}
         timings: dict[str, float] = {}
@@ -225,7 +232,8 @@ class Coevolution:
             for role, (primary, role_terms) in result.fitness.items():
                 entrant = job.player if role == "player" else job.defender
                 assert entrant is not None
-                primaries[role].setdefault(entrant.key, []).append(primary)
+                primaries[role].setdefault(entrant.key, []).append(
+                    (condition_of(job, worlds), primary))
                 bucket = terms[role].setdefault(entrant.key, {})
                 for name, value in role_terms.items():
                     bucket[name] = bucket.get(name, 0.0) + value
@@ -242,10 +250,10 @@ class Coevolution:
                 played = primaries[role].get(key, [])
                 if not played:
                     raise RuntimeError(f"{role} genome {key} played no match")
-                # The sum over its matches, rescaled to `trials` matches where a scheme gave
-                # a genome more or fewer (the study summed over its 3 trials).
+                # On the scale of `trials` matches, where a scheme gave a genome more or
+                # fewer (the study summed over its 3 trials); the terms are sums.
+                fitness[role][key] = combine(played, config.trials, config.combine_trials)
                 scale = config.trials / len(played)
-                fitness[role][key] = math.fsum(played) * scale
                 terms[role][key] = {n: v * scale for n, v in terms[role][key].items()}
             population.set_fitness(fitness[role])
 
@@ -303,6 +311,9 @@ class Coevolution:
         jobs = plan_rejudging(generation, self.config.seed, rule.trials, candidates, opponents,
                               goalie_modes)
         records: dict[str, dict[int, dict[str, float]]] = {r: {} for r in candidates}
+        # Net goals per condition, for crowning by the worst one.
+        nets: dict[str, dict[int, list[tuple[Any, float]]]] = {r: {} for r in candidates}
+        worlds = 1 + len(self.config.more_worlds)
         timings: dict[str, float] = {}
         ticks = 0
         for job, result in zip(jobs, backend.evaluate(jobs), strict=True):
@@ -320,12 +331,18 @@ class Coevolution:
             record["goals_for"] += scored
             record["goals_against"] += conceded
             record["fitness"] += result.fitness[role][0]
+            nets[role].setdefault(entrant.key, []).append(
+                (condition_of(job, worlds), float(scored - conceded)))
         crowned, found = {}, {}
+        combine_trials = self.config.combine_trials
         for role, role_records in records.items():
             order = [e.key for e in candidates[role]]
+            # By the most net goals (for worst_condition: its matches' count times the mean
+            # in its worst condition), then fitness, then rank.
             crowned[role] = max(order, key=lambda k: (
-                role_records[k]["goals_for"] - role_records[k]["goals_against"],
-                role_records[k]["fitness"], -order.index(k)))
+                combine(nets[role][k], len(nets[role][k]), combine_trials),
+                role_records[k]["fitness"],
+                -order.index(k)))
             found[role] = {"candidates": order, **role_records[crowned[role]]}
         return crowned, Rejudging(found, sum(r["matches"] for rs in records.values()
                                              for r in rs.values()), ticks, timings)

@@ -7,7 +7,8 @@ scheme decides the opponent of each match; a match that pairs two current genome
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import math
+from collections.abc import Hashable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -41,6 +42,34 @@ class MatchJob:
     score: tuple[str, ...]
     goalie_mode: str | None
     """The goalie's mode for this match; None: the experiment's ``goalie`` setting."""
+
+
+COMBINE_TRIALS = ("sum", "worst_condition")
+"""The ways a genome's matches make its fitness (``combine_trials``; see :func:`combine`)."""
+
+
+def condition_of(job: MatchJob, worlds: int) -> tuple[int, str | None]:
+    """The condition a match plays under: its world's index in ``[world, *more_worlds]``
+    (``worlds`` of them) and its goalie mode (None: the experiment's ``goalie``)."""
+    return job.trial % worlds, job.goalie_mode
+
+
+def combine(played: Sequence[tuple[Hashable, float]], trials: int, rule: str) -> float:
+    """A genome's fitness from its matches' (condition, fitness) pairs, on the scale of
+    ``trials`` matches. ``sum``: the sum, rescaled to ``trials`` matches where a pairing gave
+    the genome more or fewer. ``worst_condition``: ``trials`` times the lowest of the
+    conditions' mean fitness."""
+    if not played:
+        raise ValueError("no matches to combine")
+    if rule == "sum":
+        scale = trials / len(played)
+        return math.fsum(value for _, value in played) * scale
+    if rule != "worst_condition":
+        raise ValueError(f"combine_trials = {rule!r}: must be one of {', '.join(COMBINE_TRIALS)}")
+    groups: dict[Hashable, list[float]] = {}
+    for condition, value in played:
+        groups.setdefault(condition, []).append(value)
+    return trials * min(math.fsum(values) / len(values) for values in groups.values())
 
 
 def scenario_seed(run_seed: int, generation: int, trial: int,

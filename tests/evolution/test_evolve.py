@@ -153,6 +153,36 @@ def test_goalie_modes_mix_within_a_generation(tiny_experiment, tmp_path):
     assert run("static", '["static"]')[1] != default[1]
 
 
+def test_worst_condition_fitness(tiny_experiment, tmp_path):
+    """With one condition, worst_condition is the sum; in a mix, fitness is `trials` times the
+    lowest condition mean, so never above the sum's, and below it for some genome."""
+    def run(name, modes, combine_trials):
+        exp = tiny_experiment(phase=1, generations=2)
+        mix = f"goalie_modes = {modes}\n" if modes else ""
+        exp.write_text(exp.read_text().replace(
+            "trials = 2", f'trials = 4\n{mix}combine_trials = "{combine_trials}"'))
+        assert evolve(exp, "--run-dir", tmp_path / name) == 0
+        return [line["roles"]["player"]["fitness"] for line in stats_of(tmp_path / name)]
+
+    assert run("one_worst", None, "worst_condition") == run("one_sum", None, "sum")
+    summed = run("mix_sum", '["static", "track"]', "sum")[0]
+    worst = run("mix_worst", '["static", "track"]', "worst_condition")[0]
+    # Generation 0 is the same population on the same scenarios under either rule.
+    assert worst["best"] <= summed["best"] and worst["mean"] < summed["mean"]
+
+
+def test_combine():
+    from neatsoccer.evolution.matches import combine
+
+    played = [("a", 1.0), ("b", 4.0), ("a", 3.0), ("b", 0.0)]
+    assert combine(played, 4, "sum") == 8.0
+    assert combine(played, 2, "sum") == 4.0  # rescaled to 2 matches
+    assert combine(played, 4, "worst_condition") == 4 * 2.0  # a: 2, b: 2
+    assert combine([("a", 1.0), ("b", 4.0), ("b", 6.0)], 3, "worst_condition") == 3.0
+    with pytest.raises(ValueError, match="median"):
+        combine(played, 4, "median")
+
+
 def test_goalie_modes_cycle_per_trial():
     from neatsoccer.evolution.matches import plan_matches
 
@@ -189,33 +219,54 @@ def test_rejudging_crowns_a_candidate_on_extra_matches(tiny_experiment, tmp_path
     assert f"rejudged {judged['goals_for']}/4" in generation_summary(line, 2)
 
 
-def test_rejudging_picks_the_best_goal_difference(monkeypatch):
-    """The crown goes to the candidate with the best goal difference, not the fittest."""
+class _Ranked:
+    def __init__(self, keys):
+        self.keys = keys
+
+    def ranked(self):
+        return [type("G", (), {"key": k})() for k in self.keys]
+
+
+def _crown(goals_of, trials, candidates, goalie_modes=(), combine_trials="sum"):
+    """Coevolution._crown on a fake backend: ``goals_of(job)`` is the player's goals in a
+    re-judging match, every match's fitness 1."""
     from neatsoccer.evolution import loop as loop_module
     from neatsoccer.evolution.evaluate import MatchResult
 
     class Backend:
         def evaluate(self, jobs):
-            # candidate 2 (the second fittest) scores in every match, the others never.
             return [MatchResult(j.index, {"player": (1.0, {})},
-                                {"player": (1 if j.player.key == 2 else 0, 0, None)}, 10)
-                    for j in jobs]
-
-    class Population:
-        def __init__(self, keys):
-            self.keys = keys
-
-        def ranked(self):
-            return [type("G", (), {"key": k})() for k in self.keys]
+                                {"player": (goals_of(j), 0, None)}, 10) for j in jobs]
 
     run = object.__new__(loop_module.Coevolution)
-    run.config = type("C", (), {"champion": type("R", (), {"trials": 3, "candidates": 2})(),
-                                "seed": 1})()
-    run.populations = {"player": Population([1, 2, 3])}
+    run.config = type("C", (), {
+        "champion": type("R", (), {"trials": trials, "candidates": candidates})(),
+        "seed": 1, "more_worlds": (), "combine_trials": combine_trials})()
+    run.populations = {"player": _Ranked([1, 2, 3])}
     entrants = {"player": [Entrant("player", k, None, 0) for k in (1, 2, 3)]}
-    crowned, found = run._crown(Backend(), 0, entrants, ())
+    return run._crown(Backend(), 0, entrants, goalie_modes)
+
+
+def test_rejudging_picks_the_best_goal_difference():
+    """The crown goes to the candidate with the best goal difference, not the fittest."""
+    # candidate 2 (the second fittest) scores in every match, the others never.
+    crowned, found = _crown(lambda job: 1 if job.player.key == 2 else 0, 3, 2)
     assert crowned == {"player": 2}
     assert found.champions["player"]["goals_for"] == 3 and found.evaluations == 6
+
+
+@pytest.mark.parametrize("combine_trials, champion", [("sum", 1), ("worst_condition", 2)])
+def test_rejudging_by_the_worst_condition(combine_trials, champion):
+    """Candidate 1 scores in all 3 matches against the static goalie and none against the
+    tracking one, candidate 2 in one of each: the sum crowns 1, the worst condition 2."""
+    def goals_of(job):
+        if job.player.key == 1:
+            return 1 if job.goalie_mode == "static" else 0
+        return 1 if job.trial in (0, 1) else 0
+
+    crowned, found = _crown(goals_of, 6, 2, ("static", "track"), combine_trials)
+    assert crowned == {"player": champion}
+    assert found.champions["player"]["goals_for"] == (3 if champion == 1 else 2)
 
 
 @pytest.mark.parametrize("scheme", ["champion", "hall_of_fame"])
