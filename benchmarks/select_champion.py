@@ -3,13 +3,14 @@
     .venv/bin/python benchmarks/select_champion.py RUN_DIR [RUN_DIR ...] [--every 10]
         [--trials 50] [--seed 1] [--workers 2] [--wall-goals]
         [--by mean|targets|static|track|active|defender] [--top K] [--top-trials 200]
-        [--out PATH]
+        [--defender chase|GENOME.json] [--out PATH]
 
 A run keeps every generation's player champion (``champions/player-genNNNN.json``), each
 crowned on a dozen matches, so the last one is not reliably the best. This judges every
 ``--every``-th (and the last) on ``--trials`` held-out scenarios per condition of the
-learning curve (each goalie mode alone, and the active goalie with the scripted ``chase``
-defender), with evaluation seed ``--seed``, and picks the one with the highest mean scoring
+learning curve (each goalie mode alone, and the active goalie with a defender: the scripted
+``chase``, or ``--defender``'s controller, acting every 4th tick), with evaluation seed
+``--seed``, and picks the one with the highest mean scoring
 rate over those conditions, or with ``--by static|track|active|defender`` the highest rate in
 that one condition, or with ``--by targets`` the largest worst margin over issue 8's targets
 (:data:`TARGETS`: the rate minus the target, in the condition where that is least; ties: the
@@ -33,9 +34,11 @@ import shutil
 import sys
 from pathlib import Path
 
+from neatsoccer.control.resolve import resolve_controller
 from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evaluation.benchmark import evaluate
 from neatsoccer.evolution.experiment import load_experiment
+from neatsoccer.world.loading import load_world
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from learning_curve import CONDITIONS, WALL_CONDITIONS  # noqa: E402
@@ -111,12 +114,24 @@ def main() -> None:
                         "those (default 0: pick on the first judging)")
     parser.add_argument("--top-trials", type=int, default=200,
                         help="scenarios per condition for the --top judging")
+    parser.add_argument("--defender", default="chase",
+                        help="the defender condition's defender: chase (default), a genome "
+                        "file, or any controller name evaluate takes")
     args = parser.parse_args()
     if args.top < 0:
         parser.error(f"--top {args.top}: must be >= 0")
     for name in ("every", "trials", "workers", "top_trials"):
         if getattr(args, name) < 1:
             parser.error(f"--{name.replace('_', '-')} {getattr(args, name)}: must be >= 1")
+    condition = next(c for c in (WALL_CONDITIONS if args.wall_goals else CONDITIONS)
+                     if c.defender)
+    spec = load_world(condition.world)
+    try:
+        robot = next(r.name for r in spec.robots if r.role == "defender")
+        resolve_controller(args.defender, spec, robot, "--defender")
+    except NeatsoccerError as error:
+        print(f"select_champion: {error}", file=sys.stderr)
+        raise SystemExit(2) from None
     runs = []
     for run_dir in args.run_dirs:  # every directory checked before any candidate plays
         experiment_file = run_dir / "experiment.json"
@@ -142,7 +157,7 @@ def main() -> None:
         args.out.parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(chosen["genome"], args.out)
     print(json.dumps({"runs": [str(r) for r in args.run_dirs], "trials": args.trials,
-                      "seed": args.seed,
+                      "seed": args.seed, "defender": args.defender,
                       "every": args.every, "wall_goals": args.wall_goals, "by": args.by,
                       "candidates": rows, "top": args.top, "top_trials": args.top_trials,
                       "finalists": finalists, "pick": chosen["genome"]}, indent=1))
@@ -151,8 +166,8 @@ def main() -> None:
 def judge(path: Path, run_dir: Path, config, trials: int, args: argparse.Namespace) -> dict:
     """One candidate's rates on ``trials`` validation scenarios per condition."""
     results = evaluate(str(path), WALL_CONDITIONS if args.wall_goals else CONDITIONS, trials,
-                       args.seed, camera=config.camera, ticks=config.ticks,
-                       workers=args.workers)
+                       args.seed, defender=args.defender, camera=config.camera,
+                       ticks=config.ticks, workers=args.workers)
     rates = {r.condition.label: r.rate for r in results}
     row = {"genome": str(path), "run": str(run_dir), "trials": trials,
            "generation": int(path.stem.removeprefix("player-gen")), "rates": rates,

@@ -49,3 +49,16 @@ def test_the_top_k_in_their_order_later_on_ties():
     assert [r["generation"] for r in select_champion.best(rows, "static", 1)] == [10]
     assert [r["generation"] for r in select_champion.best(rows, "track", 3)] == [0, 5, 10]
     assert select_champion.best(rows, "mean", 9) == rows
+
+
+def test_a_bad_defender_is_one_line_and_exit_2(monkeypatch, capsys, tmp_path):
+    monkeypatch.setattr(sys, "argv", ["select_champion.py", str(tmp_path), "--defender",
+                                      str(tmp_path / "nope.json")])
+    try:
+        select_champion.main()
+    except SystemExit as stop:
+        assert stop.code == 2
+    else:
+        raise AssertionError("no exit")
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "nope.json" in err, err
