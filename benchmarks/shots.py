@@ -1,11 +1,12 @@
 """How do players score, and how do they miss? Shots on ``evaluate``'s held-out scenarios.
 
-    .venv/bin/python benchmarks/shots.py PLAYER [PLAYER ...] [--goalie track] [--trials 200]
-        [--seed 0] [--wall-goals] [--fitness EXPERIMENT] [--out PATH]
+    .venv/bin/python benchmarks/shots.py PLAYER [PLAYER ...] [--goalie MODE] [--trials 200]
+        [--seed 0] [--wall-goals] [--defender CONTROLLER] [--fitness EXPERIMENT] [--out PATH]
 
 Each player (a genome file or a scripted controller name, as for ``neatsoccer evaluate``)
-plays the held-out scenarios of one goalie condition without a defender, the very trials
-``evaluate`` plays. For every trial it reads the Trace: how the trial's first goal came (the
+plays the held-out scenarios of one goalie condition (``--goalie``, default ``track``) without
+a defender, or with ``--defender`` that goalie (default ``active``) and that defender (acting
+every 4th tick), the very trials ``evaluate`` plays. For every trial it reads the Trace: how the trial's first goal came (the
 player's own kick, or the ball pushed or deflected in without one), how far from the goal
 line the ball was at the player's last kick before it, how many kicks hit the ball, whether
 the goalie touched the ball, and whether the player ever reached it (touched it or hit it
@@ -47,6 +48,9 @@ def trial_shots(trace: Trace, player: str) -> dict:
     kicks = [e for e in trace.events_of("kick", player) if e.hit and e.tick <= end]
     goalie = trace.robot_of_role("goalie") if trace.has_role("goalie") else None
     blocked = goalie is not None and any(e.tick <= end for e in trace.events_of("touch", goalie))
+    defender = trace.robot_of_role("defender") if trace.has_role("defender") else None
+    defended = defender is not None and any(
+        e.tick <= end for e in trace.events_of("touch", defender))
     # Touched or hit with the kicker (a kick needs no contact: the ball is in the kick zone).
     touched = bool(kicks) or any(e.tick <= end for e in trace.events_of("touch", player))
     goal = trace.geometry.goal(attacks)
@@ -75,6 +79,7 @@ def trial_shots(trace: Trace, player: str) -> dict:
     outcome = ("none" if first is None else "scored" if first.goal == attacks
                else "own" if first.goal == defends else "none")
     return {"outcome": outcome, "kicks": len(kicks), "goalie_touched": blocked,
+            "defender_touched": defended,
             "player_touched": touched,
             "closest_m": float(trace.ball_distance(player).min()),
             "last_kick_m": distances[-1] if distances else None,
@@ -102,6 +107,7 @@ def summary(rows: list[dict]) -> dict:
         "kicks_per_trial": sum(r["kicks"] for r in rows) / len(rows),
         "kick_m_median": median(every_kick),
         "missed_with_goalie_touch": sum(r["goalie_touched"] for r in missed),
+        "missed_with_defender_touch": sum(r["defender_touched"] for r in missed),
         "missed_without_a_kick": sum(r["kicks"] == 0 for r in missed),
         "missed_without_a_touch": len(untouched),
         "untouched_closest_m_median": median([r["closest_m"] for r in untouched]),
@@ -123,6 +129,7 @@ COLUMNS = (
     ("scoring kick, m from the line (median)", "scoring_kick_m_median"),
     ("hitting kicks per trial", "kicks_per_trial"),
     ("misses the goalie touched", "missed_with_goalie_touch"),
+    ("misses the defender touched", "missed_with_defender_touch"),
     ("misses without a kick", "missed_without_a_kick"),
     ("misses, ball never touched", "missed_without_a_touch"),
     ("closest approach in those misses, centre to centre, m (median)",
@@ -143,18 +150,24 @@ FITNESS_COLUMNS = (
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("players", nargs="+")
-    parser.add_argument("--goalie", default="track", choices=("static", "track", "active"))
+    parser.add_argument("--goalie", choices=("static", "track", "active"),
+                        help="the goalie's mode (default: track, or active with --defender)")
+    parser.add_argument("--defender", help="play with this defender (chase, a genome file, "
+                        "...) in the phase-2 world")
     parser.add_argument("--fitness", metavar="EXPERIMENT",
                         help="score every trial with this experiment's player fitness")
     held_out.add_arguments(parser)
     args = parser.parse_args()
     conditions = held_out.conditions(parser, args)
+    goalie = args.goalie or ("active" if args.defender else "track")
     index, condition = next((i, c) for i, c in enumerate(conditions)
-                            if c.goalie == args.goalie and not c.defender)
+                            if c.goalie == goalie and c.defender == bool(args.defender))
+    defender = args.defender or "chase"
     started = time.perf_counter()
     try:
-        held_out.check(condition.world, ((p, "player", "PLAYER") for p in args.players),
-                       args.out)
+        held_out.check(condition.world, [*((p, "player", "PLAYER") for p in args.players),
+                                         *([(defender, "defender", "--defender")]
+                                           if args.defender else [])], args.out)
         fitness = load_experiment(args.fitness).fitness["player"] if args.fitness else None
     except NeatsoccerError as error:
         print(f"shots: {error}", file=sys.stderr)
@@ -164,7 +177,7 @@ def main() -> int:
     print("| player | " + " | ".join(header for header, _ in columns) + " |")
     print("|---|" + "---|" * len(columns))
     for player in args.players:
-        job = EvaluationJob(player, "chase", CameraSpec(), 250, 4, args.seed)
+        job = EvaluationJob(player, defender, CameraSpec(), 250, 4, args.seed)
         rows = []
         for t in range(args.trials):
             trace, robot = held_out_trial(job, index, condition, t)
@@ -178,6 +191,7 @@ def main() -> int:
     if args.out:
         Path(args.out).write_text(json.dumps({
             "condition": condition.label, "world": condition.world, "trials": args.trials,
+            "defender": args.defender,
             "seed": args.seed, "fitness": args.fitness, "results": results,
             "seconds": time.perf_counter() - started}, indent=1) + "\n")
     return 0
