@@ -6,15 +6,16 @@
 Each player (a genome file or a scripted controller name, as for ``neatsoccer evaluate``)
 plays the held-out scenarios of one goalie condition (``--goalie``, default ``track``) without
 a defender, or with ``--defender`` that goalie (default ``active``) and that defender (acting
-every 4th tick), the very trials ``evaluate`` plays. For every trial it reads the Trace: how the trial's first goal came (the
-player's own kick, or the ball pushed or deflected in without one), how far from the goal
-line the ball was at the player's last kick before it, how many kicks hit the ball, whether
-the goalie touched the ball, and whether the player ever reached it (touched it or hit it
-with the kicker), and how near it came. ``--fitness EXPERIMENT`` also scores every trial
-with that experiment's player fitness, to show what the fitness pays for a goal and for a
-miss (the trials stop at their first goal, as ``evaluate``'s do; training trials may not).
-Prints a Markdown table and writes JSON. A yardstick for what separates a striker that scores
-from an evolved player that does not.
+every 4th tick), the very trials ``evaluate`` plays. For every trial it reads the Trace: how
+the trial's first goal came (the player's own kick, or the ball pushed or deflected in
+without one), how far from the goal line the ball was at the player's last kick before it,
+how many kicks hit the ball, whether the goalie (and the defender) touched the ball, and
+whether the player ever reached it (touched it or hit it with the kicker), and how near it
+came. ``--fitness EXPERIMENT`` also scores every trial with that experiment's player
+fitness, to show what the fitness pays for a goal and for a miss (the trials stop at their
+first goal, as ``evaluate``'s do; training trials may not). Prints a Markdown table and
+writes JSON. A yardstick for what separates a striker that scores from an evolved player
+that does not.
 """
 
 from __future__ import annotations
