@@ -3,7 +3,7 @@
     .venv/bin/python benchmarks/select_champion.py RUN_DIR [RUN_DIR ...] [--every 10]
         [--trials 50] [--seed 1] [--workers 2] [--wall-goals]
         [--by mean|targets|static|track|active|defender] [--top K] [--top-trials 200]
-        [--defender chase|GENOME.json] [--out PATH]
+        [--defender chase|GENOME.json] [--population] [--out PATH]
 
 A run keeps every generation's player champion (``champions/player-genNNNN.json``), each
 crowned on a dozen matches, so the last one is not reliably the best. This judges every
@@ -24,6 +24,14 @@ figures are not the ones it was picked on. The champions play with their run's c
 trial length. ``--wall-goals`` judges in the wall worlds instead. Prints JSON (every candidate's
 rates, and the pick); ``--out`` also copies the picked genome file there. A bad argument is
 one line on stderr and exit status 2.
+
+``--population`` judges every genome of the player population that entered each judged
+generation (its checkpoint, ``checkpoints/gen-NNNNN``), not only the one re-judging crowned:
+a run's champions swing from one generation to the next, and its population may hold better
+players than the one crowned. The genomes are written as genome files to
+``RUN_DIR/population/`` (``player-genNNNN-keyK.json``), so that the pick can be evaluated and
+replayed like any champion. It judges some fifty times as many candidates: use fewer
+``--trials`` and a ``--top``.
 """
 
 from __future__ import annotations
@@ -38,6 +46,8 @@ from neatsoccer.control.resolve import resolve_controller
 from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evaluation.benchmark import evaluate
 from neatsoccer.evolution.experiment import load_experiment
+from neatsoccer.evolution.export import export_population
+from neatsoccer.evolution.storage import list_checkpoints
 from neatsoccer.world.loading import load_world
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -52,10 +62,35 @@ def candidates(run_dir: Path, every: int) -> list[Path]:
         print(f"select_champion: {run_dir}: no champions/player-genNNNN.json files",
               file=sys.stderr)
         raise SystemExit(2)
-    chosen = [f for f in files if int(f.stem.removeprefix("player-gen")) % every == 0]
+    chosen = [f for f in files if generation_of(f) % every == 0]
     if files[-1] not in chosen:
         chosen.append(files[-1])
     return chosen
+
+
+def population_candidates(run_dir: Path, every: int) -> list[Path]:
+    """Every genome of the player population at every ``every``-th checkpoint of a run (and
+    the last), exported to ``run_dir/population``."""
+    generations = list_checkpoints(run_dir / "checkpoints")
+    if not generations:
+        print(f"select_champion: {run_dir}: no checkpoints/gen-NNNNN.json files",
+              file=sys.stderr)
+        raise SystemExit(2)
+    chosen = [g for g in generations if g % every == 0]
+    if generations[-1] not in chosen:
+        chosen.append(generations[-1])
+    try:
+        return [path for g in chosen
+                for path in export_population(run_dir, g, "player", run_dir / "population")]
+    except NeatsoccerError as error:
+        print(f"select_champion: {error}", file=sys.stderr)
+        raise SystemExit(2) from None
+
+
+def generation_of(path: Path) -> int:
+    """The generation in a champion's (``player-genNNNN``) or a population genome's
+    (``player-genNNNN-keyK``) file name."""
+    return int(path.stem.split("-")[1].removeprefix("gen"))
 
 
 BY = {"static": "static goalie", "track": "track goalie", "active": "active goalie",
@@ -114,6 +149,9 @@ def main() -> None:
                         "those (default 0: pick on the first judging)")
     parser.add_argument("--top-trials", type=int, default=200,
                         help="scenarios per condition for the --top judging")
+    parser.add_argument("--population", action="store_true",
+                        help="judge every genome of the player population at each judged "
+                        "generation's checkpoint, not only its champion")
     parser.add_argument("--defender", default="chase",
                         help="the defender condition's defender: chase (default), a genome "
                         "file, or any controller name evaluate takes")
@@ -132,7 +170,7 @@ def main() -> None:
     except NeatsoccerError as error:
         print(f"select_champion: {error}", file=sys.stderr)
         raise SystemExit(2) from None
-    runs = []
+    checked = []
     for run_dir in args.run_dirs:  # every directory checked before any candidate plays
         experiment_file = run_dir / "experiment.json"
         if not experiment_file.is_file():
@@ -144,7 +182,9 @@ def main() -> None:
         except NeatsoccerError as error:
             print(f"select_champion: {error}", file=sys.stderr)
             raise SystemExit(2) from None
-        runs.append((run_dir, config, candidates(run_dir, args.every)))
+        checked.append((run_dir, config))
+    listed = population_candidates if args.population else candidates
+    runs = [(run_dir, config, listed(run_dir, args.every)) for run_dir, config in checked]
     rows = [judge(path, run_dir, config, args.trials, args)
             for run_dir, config, paths in runs for path in paths]
     finalists = []
@@ -158,6 +198,7 @@ def main() -> None:
         shutil.copyfile(chosen["genome"], args.out)
     print(json.dumps({"runs": [str(r) for r in args.run_dirs], "trials": args.trials,
                       "seed": args.seed, "defender": args.defender,
+                      "population": args.population,
                       "every": args.every, "wall_goals": args.wall_goals, "by": args.by,
                       "candidates": rows, "top": args.top, "top_trials": args.top_trials,
                       "finalists": finalists, "pick": chosen["genome"]}, indent=1))
@@ -170,7 +211,7 @@ def judge(path: Path, run_dir: Path, config, trials: int, args: argparse.Namespa
                        ticks=config.ticks, workers=args.workers)
     rates = {r.condition.label: r.rate for r in results}
     row = {"genome": str(path), "run": str(run_dir), "trials": trials,
-           "generation": int(path.stem.removeprefix("player-gen")), "rates": rates,
+           "generation": generation_of(path), "rates": rates,
            "mean": sum(rates.values()) / len(rates)}
     print(f"{path} ({trials} trials): mean {row['mean']:.1%} "
           + ", ".join(f"{k} {v:.0%}" for k, v in rates.items()), file=sys.stderr)

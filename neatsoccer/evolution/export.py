@@ -1,4 +1,5 @@
-"""Exporting a run's final champions as genome files with their provenance."""
+"""Exporting genome files with their provenance: a run's final champions, or a whole
+population from one of its checkpoints."""
 
 from __future__ import annotations
 
@@ -6,7 +7,13 @@ import dataclasses
 from pathlib import Path
 from typing import Any
 
-from neatsoccer.control.genome_file import load_genome_file, save_genome_file
+from neatsoccer.control.genome_file import (
+    GenomeRecord,
+    genome_genes,
+    load_genome_file,
+    save_genome_file,
+)
+from neatsoccer.errors import NeatsoccerError
 
 
 def export_champions(run: Any, folder: str | Path, command: str = "",
@@ -25,4 +32,43 @@ def export_champions(run: Any, folder: str | Path, command: str = "",
         record = dataclasses.replace(record, provenance=provenance)
         name = f"{run.config.name}-seed{run.config.seed}-{role}.json"
         paths.append(save_genome_file(record, folder / name))
+    return paths
+
+
+def export_population(run_dir: str | Path, generation: int, role: str,
+                      folder: str | Path) -> list[Path]:
+    """Every genome of a run's ``role`` population as it entered ``generation`` (the checkpoint
+    ``checkpoints/gen-NNNNN``), as genome files ``ROLE-genNNNN-keyK.json`` in ``folder``, so
+    that any of them, not only the crowned champion, can be evaluated, replayed or picked.
+    Their fitness is the one they carried in (None for genomes new that generation)."""
+    from neatsoccer.evolution.experiment import load_experiment
+    from neatsoccer.evolution.loop import RUN_CONFIG, Coevolution, RunState
+    from neatsoccer.evolution.storage import CheckpointError, checkpoint_paths, load_checkpoint
+
+    run_dir, folder = Path(run_dir), Path(folder)
+    experiment = load_experiment(run_dir / RUN_CONFIG)
+    if role not in experiment.config.evolved:
+        raise NeatsoccerError(f"{run_dir}: its run evolves no {role} (it evolves "
+                              f"{', '.join(experiment.config.evolved)})")
+    manifest = checkpoint_paths(run_dir / "checkpoints", generation)[1]
+    try:
+        saved = load_checkpoint(manifest)
+    except CheckpointError as error:
+        raise NeatsoccerError(f"{manifest}: {error}") from None
+    run = Coevolution(experiment, run_dir, RunState(**saved["run"]))
+    population = run.populations[role]
+    paths = []
+    for entrant in run._entrants(role):
+        genome = population.genomes[entrant.key]
+        record = GenomeRecord(
+            role=role, robot=run.robots[role], world=experiment.world.id,
+            encoder=experiment.config.roles[role].encoder,
+            outputs=experiment.config.roles[role].outputs, network=entrant.network,
+            genes=genome_genes(genome), neat_config=experiment.neat_configs[role].read_text(),
+            fitness={"primary": genome.fitness}, generation=generation,
+            seed=experiment.config.seed,
+            provenance={"experiment": experiment.config.name, "run_dir": str(run_dir),
+                        "checkpoint": manifest.name})
+        paths.append(save_genome_file(
+            record, folder / f"{role}-gen{generation:04d}-key{entrant.key}.json"))
     return paths
