@@ -7,13 +7,11 @@ import dataclasses
 from pathlib import Path
 from typing import Any
 
-from neatsoccer.control.genome_file import (
-    GenomeRecord,
-    genome_genes,
-    load_genome_file,
-    save_genome_file,
-)
+from neatsoccer.control.genome_file import load_genome_file, save_genome_file
 from neatsoccer.errors import NeatsoccerError
+from neatsoccer.evolution.experiment import load_experiment
+from neatsoccer.evolution.loop import RUN_CONFIG, Coevolution, RunState
+from neatsoccer.evolution.storage import CheckpointError, checkpoint_paths, load_checkpoint
 
 
 def export_champions(run: Any, folder: str | Path, command: str = "",
@@ -41,10 +39,6 @@ def export_population(run_dir: str | Path, generation: int, role: str,
     ``checkpoints/gen-NNNNN``), as genome files ``ROLE-genNNNN-keyK.json`` in ``folder``, so
     that any of them, not only the crowned champion, can be evaluated, replayed or picked.
     Their fitness is the one they carried in (None for genomes new that generation)."""
-    from neatsoccer.evolution.experiment import load_experiment
-    from neatsoccer.evolution.loop import RUN_CONFIG, Coevolution, RunState
-    from neatsoccer.evolution.storage import CheckpointError, checkpoint_paths, load_checkpoint
-
     run_dir, folder = Path(run_dir), Path(folder)
     experiment = load_experiment(run_dir / RUN_CONFIG)
     if role not in experiment.config.evolved:
@@ -56,19 +50,10 @@ def export_population(run_dir: str | Path, generation: int, role: str,
     except CheckpointError as error:
         raise NeatsoccerError(f"{manifest}: {error}") from None
     run = Coevolution(experiment, run_dir, RunState(**saved["run"]))
-    population = run.populations[role]
-    paths = []
-    for entrant in run._entrants(role):
-        genome = population.genomes[entrant.key]
-        record = GenomeRecord(
-            role=role, robot=run.robots[role], world=experiment.world.id,
-            encoder=experiment.config.roles[role].encoder,
-            outputs=experiment.config.roles[role].outputs, network=entrant.network,
-            genes=genome_genes(genome), neat_config=experiment.neat_configs[role].read_text(),
-            fitness={"primary": genome.fitness}, generation=generation,
-            seed=experiment.config.seed,
-            provenance={"experiment": experiment.config.name, "run_dir": str(run_dir),
-                        "checkpoint": manifest.name})
-        paths.append(save_genome_file(
-            record, folder / f"{role}-gen{generation:04d}-key{entrant.key}.json"))
-    return paths
+    genomes = run.populations[role].genomes
+    return [save_genome_file(
+        run.genome_record(role, genomes[entrant.key], entrant,
+                          {"primary": genomes[entrant.key].fitness},
+                          {"checkpoint": manifest.name}),
+        folder / f"{role}-gen{generation:04d}-key{entrant.key}.json")
+        for entrant in run._entrants(role)]

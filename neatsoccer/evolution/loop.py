@@ -393,19 +393,24 @@ class Coevolution:
 
     def champion_record(self, role: str, genome: Any, entrant: Entrant,
                         stats: dict[str, Any]) -> GenomeRecord:
+        champion = stats["champion"]
+        return self.genome_record(role, genome, entrant, {
+            "primary": champion["fitness"], "goals": champion["goals"],
+            "matches": champion["matches"],
+            **({"rejudged": champion["rejudged"]} if "rejudged" in champion else {})})
+
+    def genome_record(self, role: str, genome: Any, entrant: Entrant, fitness: dict[str, Any],
+                      provenance: dict[str, Any] | None = None) -> GenomeRecord:
+        """A genome file's contents for one of this run's genomes (``entrant``: its network)."""
         role_config = self.config.roles[role]
         return GenomeRecord(
             role=role, robot=self.robots[role], world=self.experiment.world.id,
             encoder=role_config.encoder, outputs=role_config.outputs, network=entrant.network,
             genes=genome_genes(genome),
             neat_config=self.experiment.neat_configs[role].read_text(),
-            fitness={"primary": stats["champion"]["fitness"],
-                     "goals": stats["champion"]["goals"],
-                     "matches": stats["champion"]["matches"],
-                     **({"rejudged": stats["champion"]["rejudged"]}
-                        if "rejudged" in stats["champion"] else {})},
-            generation=entrant.generation, seed=self.config.seed,
-            provenance={"experiment": self.config.name, "run_dir": str(self.run_dir)})
+            fitness=fitness, generation=entrant.generation, seed=self.config.seed,
+            provenance={"experiment": self.config.name, "run_dir": str(self.run_dir),
+                        **(provenance or {})})
 
     def _write_stats(self) -> None:
         text = "".join(json.dumps(line) + "\n" for line in self.state.stats)
