@@ -29,9 +29,11 @@ term                          condition at tick ``t``                           
                               line clear of every opponent by ``shot_clearance``
 ``wild_kicks``                minus one per kick that hit the ball and did not send  0    -
                               it at the target mouth
+``first_to_ball``             one if the robot reached the ball before any other     0    -
+                              robot (not per tick)
 ============================  ====================================================  ==== ====
 
-The last five terms are not in Fig. 3 and are off by default. The goal terms reward the goal
+The last six terms are not in Fig. 3 and are off by default. The goal terms reward the goal
 itself (the study scored only behaviour on the way to one). ``ball_farther_from_goal`` closes a
 loophole of Fig. 3: ``ball_closer_to_goal`` pays for every tick the ball moves toward the goal
 and charges nothing for ticks it moves away, so a robot that rocks the ball to and fro in front
@@ -43,7 +45,10 @@ than its outcome (:func:`~neatsoccer.fitness.signals.clear_shots`): a goalie tha
 with the ball is beaten by kicking early past its side, which a goal term rewards only when it
 comes off. ``wild_kicks`` (player only) charges for the other kicks, wide, sideways or back
 (:func:`~neatsoccer.fitness.signals.wild_kicks`): an evolved player's missed trials mostly end
-with such a kick (``benchmarks/shots.py``).
+with such a kick (``benchmarks/shots.py``). ``first_to_ball`` (player only) pays for reaching
+the ball before any other robot (:func:`~neatsoccer.fitness.signals.first_to_ball`): players
+that beat the tracking goalie lose the ball to the defender on the wider phase-2 field, most
+without ever touching it (``benchmarks/shots.py --defender``).
 
 The *target goal* is the goal the robot attacks (``trace.attacks``): blue for the player,
 purple for the defender. Camera terms read the robot's own blobs (``trace.blobs[robot]``); a
@@ -94,6 +99,7 @@ from neatsoccer.fitness.signals import (
     camera_rows,
     clear_shots,
     decreased,
+    first_to_ball,
     increased,
     normalised_proximity,
     require_robot,
@@ -117,12 +123,14 @@ PLAYER_WEIGHTS: dict[str, float] = {
     "ball_farther_from_goal": 0.0,
     "clear_shots": 0.0,
     "wild_kicks": 0.0,
+    "first_to_ball": 0.0,
 }
-"""Fig. 3a's multipliers, per tick; then five terms that Fig. 3 does not have (0 by default):
+"""Fig. 3a's multipliers, per tick; then six terms that Fig. 3 does not have (0 by default):
 ``goals_scored`` per goal in the goal the robot attacks, ``goals_conceded`` (a penalty) per goal
 in the one it defends, ``ball_farther_from_goal`` (a penalty) per tick the ball moved away from
 the goal the robot attacks, ``clear_shots`` per kick at the mouth clear of the opponents, and
-``wild_kicks`` (a penalty) per kick that hit the ball but not at the mouth."""
+``wild_kicks`` (a penalty) per kick that hit the ball but not at the mouth, and
+``first_to_ball`` once if the robot reached the ball before any other robot."""
 
 DEFENDER_WEIGHTS: dict[str, float] = {
     "ball_middle": 2.0,
@@ -178,6 +186,7 @@ def _player(trace: Trace, robot: str, params: Mapping[str, float]) -> FitnessRes
     counts["goal_area_small"] = float(small.sum())
     counts["clear_shots"] = float(clear_shots(trace, robot, params["shot_clearance"]))
     counts["wild_kicks"] = -float(wild_kicks(trace, robot))
+    counts["first_to_ball"] = 1.0 if first_to_ball(trace) == robot else 0.0
     return _weigh(counts, params, PLAYER_WEIGHTS)
 
 
@@ -263,7 +272,7 @@ def _check_common(params: Mapping[str, float], where: ConfigLocation) -> None:
 
 def _check_player(params: Mapping[str, float], where: ConfigLocation) -> None:
     _check_common(params, where)
-    for name in ("clear_shots", "shot_clearance"):
+    for name in ("clear_shots", "shot_clearance", "first_to_ball"):
         if params[name] < 0:
             raise where.error(name, params[name], "must be >= 0")
     if params["wild_kicks"] < 0:

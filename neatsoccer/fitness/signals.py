@@ -252,3 +252,12 @@ def wild_kicks(trace: Trace, robot: str) -> int:
     attacks (:func:`shot_line` is None): shots wide, sideways or back toward its own goal."""
     goal = trace.geometry.goal(trace.attacks[robot])
     return sum(shot_line(trace, e, goal) is None for e in _hits(trace, robot))
+
+
+def first_to_ball(trace: Trace) -> str | None:
+    """The robot that reached the ball first in the trial: the first touch, or kick that hit
+    the ball, in event order (None if no robot did)."""
+    for event in trace.events:
+        if event.kind == "touch" or (event.kind == "kick" and event.hit):
+            return event.robot
+    return None

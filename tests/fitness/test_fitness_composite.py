@@ -280,7 +280,7 @@ def test_default_weights_are_fig_3():
                               "ball_closer_to_goal": 6, "goal_area_large": 4,
                               "goal_area_small": 2, "goals_scored": 0, "goals_conceded": 0,
                               "ball_farther_from_goal": 0, "clear_shots": 0,
-                              "wild_kicks": 0}
+                              "wild_kicks": 0, "first_to_ball": 0}
     assert DEFENDER_WEIGHTS == {"ball_middle": 2, "ball_left": 1, "ball_right": 1,
                                 "closer_to_ball": 3, "ball_closer_to_goal": 6,
                                 "ball_in_gripper": 4, "goal_in_sight": 6, "closer_to_goal": 3,
@@ -415,3 +415,29 @@ def test_wild_kicks_charge_the_kicks_that_miss_the_mouth():
         assert player_terms(builder, weights)["wild_kicks"] == 0
     with pytest.raises(SpecError, match="wild_kicks"):
         make_fitness("player_composite", weights={"wild_kicks": -1})
+
+
+def test_first_to_ball_pays_the_robot_that_reached_the_ball_first():
+    weights = {"first_to_ball": 500}
+
+    def touches(*events):
+        b = TraceBuilder(ticks=T)
+        for event in events:
+            b = b.event(event)
+        return b
+
+    first = touches(Event("touch", 2, robot="player"), Event("touch", 3, robot="defender"))
+    assert player_terms(first, weights)["first_to_ball"] == 500
+    assert player_terms(first)["first_to_ball"] == 0  # off by default
+    # A hitting kick reaches the ball too; one that missed does not.
+    kicked = touches(Event("kick", 1, robot="player", hit=True),
+                     Event("touch", 2, robot="defender"))
+    assert player_terms(kicked, weights)["first_to_ball"] == 500
+    for builder in (touches(Event("touch", 2, robot="defender"),
+                            Event("touch", 3, robot="player")),
+                    touches(Event("kick", 1, robot="player", hit=False),
+                            Event("touch", 2, robot="goalie")),
+                    touches()):
+        assert player_terms(builder, weights)["first_to_ball"] == 0
+    with pytest.raises(SpecError, match="first_to_ball"):
+        make_fitness("player_composite", weights={"first_to_ball": -1})
