@@ -42,15 +42,14 @@ import shutil
 import sys
 from pathlib import Path
 
-from neatsoccer.control.resolve import resolve_controller
 from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evaluation.benchmark import evaluate
 from neatsoccer.evolution.experiment import load_experiment
 from neatsoccer.evolution.export import export_population
 from neatsoccer.evolution.storage import list_checkpoints
-from neatsoccer.world.loading import load_world
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import held_out  # noqa: E402
 from learning_curve import CONDITIONS, WALL_CONDITIONS  # noqa: E402
 
 
@@ -163,10 +162,8 @@ def main() -> None:
             parser.error(f"--{name.replace('_', '-')} {getattr(args, name)}: must be >= 1")
     condition = next(c for c in (WALL_CONDITIONS if args.wall_goals else CONDITIONS)
                      if c.defender)
-    spec = load_world(condition.world)
     try:
-        robot = next(r.name for r in spec.robots if r.role == "defender")
-        resolve_controller(args.defender, spec, robot, "--defender")
+        held_out.check(condition.world, [(args.defender, "defender", "--defender")], None)
     except NeatsoccerError as error:
         print(f"select_champion: {error}", file=sys.stderr)
         raise SystemExit(2) from None

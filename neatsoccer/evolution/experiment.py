@@ -19,6 +19,7 @@ from typing import Any, Literal
 from neatsoccer.control.encoders import ENCODERS, make_encoder
 from neatsoccer.control.goalie import GOALIE_MODES
 from neatsoccer.control.neat_controller import OutputMap
+from neatsoccer.control.resolve import resolve_controller
 from neatsoccer.errors import NeatsoccerError, SpecError, missing
 from neatsoccer.evolution.matches import COMBINE_TRIALS
 from neatsoccer.evolution.start import StartError, load_start
@@ -406,8 +407,6 @@ def load_experiment(path: str | Path) -> Experiment:
 def _check_opponent(path: Path, role: str, name: str, worlds: tuple[WorldSpec, ...]) -> str:
     """The opponent's controller name (a genome file's path made absolute), built once in
     every world with a robot of its role to check it."""
-    from neatsoccer.control.resolve import resolve_controller
-
     key = f"opponents.{role}.controller"
     resolved = str(relative_path(path, name)) if name.endswith(".json") else name
     found = [(spec, r.name) for spec in worlds for r in spec.robots if r.role == role]
