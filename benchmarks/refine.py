@@ -1,0 +1,119 @@
+"""Refine a player genome: a local search on its weights, judged on paired held-out scenarios.
+
+    .venv/bin/python benchmarks/refine.py GENOME.json --out FOLDER [--rounds 40]
+        [--candidates 6] [--trials 50] [--sigma 0.2] [--fraction 0.25] [--seed 1000]
+        [--wall-goals] [--defender chase|GENOME.json] [--defender-target 0.67]
+        [--workers 2] [--resume]
+
+Each round makes ``--candidates`` copies of the incumbent with Gaussian steps (``--sigma``) on
+a random ``--fraction`` of its weights and biases, and plays the incumbent and the copies on the
+same ``--trials`` scenarios per condition of the learning curve (each goalie mode alone, and the
+active goalie with ``--defender``). The copy with the smallest summed shortfall from issue 8's
+targets (then the highest mean rate) is kept only if it beats the incumbent there and again on a
+second fresh batch. See :mod:`neatsoccer.evolution.refine`. The defender target is
+``--defender-target`` (default 0.67: about where the lower end of a 200-trial Wilson interval
+reaches the issue's 0.6).
+
+The scenarios are ``evaluate``'s held-out ones with evaluation seeds ``--seed + 2r`` and
+``--seed + 2r + 1`` in round ``r`` (``--seed`` >= 2), never those of seed 1 (validation, as
+``select_champion.py`` picks) or seed 0 (the report): judge the result with ``neatsoccer
+evaluate FOLDER/incumbent.json --seed 0``. Each round prints a JSON line; ``FOLDER/refine.jsonl``
+logs them, and ``--resume`` continues a stopped search with the same results. A bad argument is
+one line on stderr and exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import multiprocessing
+import sys
+import time
+from pathlib import Path
+
+from neatsoccer.errors import NeatsoccerError
+from neatsoccer.evaluation.benchmark import rates_on_same_scenarios
+from neatsoccer.evolution.refine import Refiner, RefineSettings
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import held_out  # noqa: E402
+from learning_curve import CONDITIONS, WALL_CONDITIONS  # noqa: E402
+from select_champion import TARGETS  # noqa: E402
+
+DEFENDER_LABEL = "active goalie + defender"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("genome", type=Path, help="the player genome file to start from")
+    parser.add_argument("--out", type=Path, required=True, help="the refinement's folder")
+    parser.add_argument("--rounds", type=int, default=40)
+    parser.add_argument("--candidates", type=int, default=6, help="copies per round")
+    parser.add_argument("--trials", type=int, default=50,
+                        help="scenarios per condition in each batch")
+    parser.add_argument("--sigma", type=float, default=0.2, help="step standard deviation")
+    parser.add_argument("--fraction", type=float, default=0.25,
+                        help="share of the weights and biases each copy moves")
+    parser.add_argument("--seed", type=int, default=1000,
+                        help="first evaluation seed of the batches (>= 2)")
+    parser.add_argument("--wall-goals", action="store_true",
+                        help="in the study's geometry: the *_wall_v1 worlds")
+    parser.add_argument("--defender", default="chase",
+                        help="the defender condition's defender: chase (default), a genome "
+                        "file, or any controller name evaluate takes")
+    parser.add_argument("--defender-target", type=float, default=0.67)
+    parser.add_argument("--workers", type=int, default=2, help="worker processes")
+    parser.add_argument("--resume", action="store_true", help="continue the search in --out")
+    args = parser.parse_args()
+    for name in ("rounds", "trials", "workers"):
+        if getattr(args, name) < 1:
+            parser.error(f"--{name} {getattr(args, name)}: must be >= 1")
+    if not 0 < args.defender_target <= 1:
+        parser.error(f"--defender-target {args.defender_target}: must be in (0, 1]")
+    conditions = WALL_CONDITIONS if args.wall_goals else CONDITIONS
+    targets = {**TARGETS, DEFENDER_LABEL: args.defender_target}
+    try:
+        settings = RefineSettings(targets=targets, candidates=args.candidates,
+                                  sigma=args.sigma, fraction=args.fraction, seed=args.seed)
+    except ValueError as error:
+        parser.error(str(error))
+    try:
+        for condition in conditions:
+            robots = [(str(args.genome), "player", "GENOME")]
+            if condition.defender:
+                robots.append((args.defender, "defender", "--defender"))
+            held_out.check(condition.world, robots, None)
+    except NeatsoccerError as error:
+        print(f"refine: {error}", file=sys.stderr)
+        raise SystemExit(2) from None
+
+    pool = multiprocessing.get_context("spawn").Pool(args.workers) if args.workers > 1 else None
+    started = time.perf_counter()
+
+    def judge(paths, seed):
+        return rates_on_same_scenarios([str(p) for p in paths], conditions, args.trials, seed,
+                                       defender=args.defender, pool=pool)
+
+    def progress(row):
+        print(json.dumps({**row, "elapsed_s": round(time.perf_counter() - started, 1)}),
+              flush=True)
+
+    refiner = Refiner(args.genome, args.out, settings, judge)
+    try:
+        refiner.prepare(args.resume)
+        rows = refiner.run(args.rounds, progress)
+    except NeatsoccerError as error:
+        print(f"refine: {error}", file=sys.stderr)
+        raise SystemExit(2) from None
+    finally:
+        if pool is not None:
+            pool.close()
+            pool.join()
+    kept = [row["kept"] for row in rows if row.get("kept")]
+    print(json.dumps({"benchmark": "refine", "rounds": len(rows), "kept": kept,
+                      "incumbent": str(refiner.incumbent_path),
+                      "seconds": round(time.perf_counter() - started, 1)}))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,263 @@
+"""Refining a champion: a local search on its weights, judged on paired scenarios.
+
+Evolution crowns its champions on a dozen matches, so a run's best genome is found by noise
+as much as by merit, and a good one is soon lost again. Refining starts from one genome file
+and keeps its topology: each round it makes ``candidates`` copies with Gaussian steps on a
+random share of the weights and biases (:func:`perturb`), plays the incumbent and every copy on
+the same fresh scenarios (so that their difference is not drowned by the scenarios' own spread),
+and keeps the best copy only if it beats the incumbent there and again on a second fresh batch
+(the best of several on one batch is flattered by its luck). :class:`Refiner` runs the rounds;
+how a genome is played is handed to it, so the search itself is tested without physics.
+
+Every round's seeds, rates and verdict are a line of ``refine.jsonl`` in the output folder, and
+every kept copy a genome file there (``accepted-roundNNNN.json``; ``incumbent.json`` is the
+latest, ``start.json`` the genome it started from). A stopped search resumes where it stopped
+with the same results as one that never stopped: round ``r``'s steps and scenarios depend on
+the seed and ``r`` alone, and its incumbent is the last copy the log says was kept.
+"""
+
+from __future__ import annotations
+
+import configparser
+import dataclasses
+import json
+import math
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from neatsoccer.atomic import atomic_write_text
+from neatsoccer.control.genome_file import GenomeRecord, load_genome_file, save_genome_file
+from neatsoccer.control.network import NetworkSpec
+from neatsoccer.errors import NeatsoccerError
+
+Rates = dict[str, float]
+Judge = Callable[[Sequence[Path], int], list[Rates]]
+"""How genomes are played: (genome files, batch seed) -> each file's scoring rate per
+condition label, all on the same scenarios of that seed."""
+
+LOG = "refine.jsonl"
+INCUMBENT = "incumbent.json"
+START = "start.json"
+
+
+def weight_bounds(neat_config: str) -> tuple[float, float, float, float]:
+    """(weight min, weight max, bias min, bias max) of a NEAT INI's genome section; neat's
+    defaults (+-30) where the INI is empty or silent."""
+    parser = configparser.ConfigParser()
+    try:
+        parser.read_string(neat_config)
+    except configparser.Error:
+        parser = configparser.ConfigParser()
+    section = parser["DefaultGenome"] if parser.has_section("DefaultGenome") else {}
+
+    def read(key: str, default: float) -> float:
+        try:
+            return float(section.get(key, default))
+        except ValueError:
+            return default
+
+    return (read("weight_min_value", -30.0), read("weight_max_value", 30.0),
+            read("bias_min_value", -30.0), read("bias_max_value", 30.0))
+
+
+def parameters(network: NetworkSpec) -> list[tuple[int, int | None]]:
+    """The network's tunable numbers, in a fixed order: ``(node, None)`` for each evaluated
+    node's bias, ``(node, k)`` for its k-th link's weight."""
+    found: list[tuple[int, int | None]] = []
+    for node in network.nodes:
+        found.append((node.node, None))
+        found.extend((node.node, k) for k in range(len(node.links)))
+    return found
+
+
+def perturb(record: GenomeRecord, rng: np.random.Generator, sigma: float,
+            fraction: float) -> GenomeRecord:
+    """A copy of ``record`` whose biases and link weights each move, with probability
+    ``fraction`` (at least one moves), by a Gaussian step of standard deviation ``sigma``, kept
+    within the INI's bounds. The network and the genes move together, so the file stays
+    consistent; its topology, encoder and outputs do not change."""
+    if sigma <= 0 or not 0 < fraction <= 1:
+        raise ValueError(f"sigma = {sigma}, fraction = {fraction}: need sigma > 0 and "
+                         f"0 < fraction <= 1")
+    network = record.network
+    tunable = parameters(network)
+    if not tunable:
+        raise ValueError(f"{record.source or 'genome'}: its network has nothing to tune")
+    chosen = rng.random(len(tunable)) < fraction
+    if not chosen.any():
+        chosen[int(rng.integers(len(tunable)))] = True
+    steps = rng.standard_normal(len(tunable)) * sigma
+    w_low, w_high, b_low, b_high = weight_bounds(record.neat_config)
+    moved = {key: step for key, step, on in zip(tunable, steps, chosen, strict=True) if on}
+
+    nodes, biases, weights = [], {}, {}
+    for node in network.nodes:
+        bias = node.bias
+        if (node.node, None) in moved:
+            bias = min(b_high, max(b_low, bias + moved[(node.node, None)]))
+            biases[node.node] = bias
+        links = []
+        for k, (source, weight) in enumerate(node.links):
+            if (node.node, k) in moved:
+                weight = min(w_high, max(w_low, weight + moved[(node.node, k)]))
+                weights[(source, node.node)] = weight
+            links.append((source, weight))
+        nodes.append(dataclasses.replace(node, bias=bias, links=tuple(links)))
+    return dataclasses.replace(record, network=dataclasses.replace(network, nodes=tuple(nodes)),
+                               genes=_moved_genes(record.genes, biases, weights), source="")
+
+
+def _moved_genes(genes: Mapping[str, Any], biases: Mapping[int, float],
+                 weights: Mapping[tuple[int, int], float]) -> dict[str, Any]:
+    """The genes with these node biases and connection weights (a connection by its
+    (input, output) key)."""
+    if not genes:
+        return {}
+    nodes = [{**n, "bias": biases.get(n["key"], n["bias"])} for n in genes.get("nodes", [])]
+    connections = [{**c, "weight": weights.get(tuple(c["key"]), c["weight"])}
+                   for c in genes.get("connections", [])]
+    return {**genes, "nodes": nodes, "connections": connections}
+
+
+def _provenance(record: GenomeRecord) -> dict[str, Any]:
+    """A record's provenance without its creation time (a copy gets its own)."""
+    return {k: v for k, v in record.provenance.items() if k != "created"}
+
+
+def shortfall(rates: Mapping[str, float], targets: Mapping[str, float]) -> float:
+    """How far the rates fall short of the targets, summed over conditions (0 when all are
+    met)."""
+    return math.fsum(max(0.0, target - rates[label]) for label, target in targets.items())
+
+
+def objective(rates: Mapping[str, float], targets: Mapping[str, float]) -> tuple[float, float]:
+    """What a round compares, larger is better: minus the :func:`shortfall`, then the mean
+    rate over the target conditions (which decides once every target is met)."""
+    return (-shortfall(rates, targets),
+            math.fsum(rates[label] for label in targets) / len(targets))
+
+
+@dataclasses.dataclass(frozen=True)
+class RefineSettings:
+    """What a refinement searches with. ``seed`` >= 2: batch seeds are ``seed + 2 r`` and
+    ``seed + 2 r + 1`` in round ``r``, never the report's (0) or validation's (1) seed."""
+
+    targets: dict[str, float]
+    candidates: int = 6
+    sigma: float = 0.2
+    fraction: float = 0.25
+    seed: int = 1000
+
+    def __post_init__(self) -> None:
+        if self.seed < 2:
+            raise ValueError(f"seed = {self.seed}: must be >= 2 (evaluation seeds 0 and 1 are "
+                             f"the report's and validation's)")
+        if self.candidates < 1:
+            raise ValueError(f"candidates = {self.candidates}: must be >= 1")
+        if self.sigma <= 0 or not 0 < self.fraction <= 1:
+            raise ValueError(f"sigma = {self.sigma}, fraction = {self.fraction}: need "
+                             f"sigma > 0 and 0 < fraction <= 1")
+        if not self.targets:
+            raise ValueError("targets: name at least one condition")
+
+    def to_json(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+
+class Refiner:
+    """Rounds of :func:`perturb` and paired judging, logged to ``folder`` (see module)."""
+
+    def __init__(self, start: Path, folder: Path, settings: RefineSettings,
+                 judge: Judge) -> None:
+        self.start = Path(start)
+        self.folder = Path(folder)
+        self.settings = settings
+        self.judge = judge
+        self.log = self.folder / LOG
+        self.incumbent_path = self.folder / INCUMBENT
+        self.rows: list[dict[str, Any]] = []
+
+    def prepare(self, resume: bool) -> None:
+        """Start a fresh search (the folder must hold none) or, with ``resume``, read the one
+        there, which must have been started from the same genome with the same settings."""
+        if not resume:
+            if self.log.exists():
+                raise NeatsoccerError(f"{self.log}: a refinement is already here; resume it "
+                                      f"(--resume) or choose another folder")
+            self.folder.mkdir(parents=True, exist_ok=True)
+            (self.folder / "candidates").mkdir(exist_ok=True)
+            record = load_genome_file(self.start)
+            record = dataclasses.replace(record, provenance={
+                **_provenance(record), "refined_from": str(self.start)})
+            save_genome_file(record, self.folder / START)
+            save_genome_file(record, self.incumbent_path)
+            self._append({"start": str(self.start), "settings": self.settings.to_json()})
+            return
+        if not self.log.exists():
+            raise NeatsoccerError(f"{self.log}: no refinement to resume here")
+        lines = [json.loads(line) for line in self.log.read_text().splitlines() if line]
+        header = lines[0] if lines else {}
+        if header.get("start") != str(self.start) or \
+                header.get("settings") != self.settings.to_json():
+            raise NeatsoccerError(f"{self.log}: started from {header.get('start')} with "
+                                  f"settings {header.get('settings')}; resume it with those")
+        self.rows = [line for line in lines[1:] if "round" in line]
+        (self.folder / "candidates").mkdir(exist_ok=True)
+
+    def current(self) -> Path:
+        """The incumbent's file: the copy kept last, by the log, or the start."""
+        kept = [row["kept"] for row in self.rows if row.get("kept")]
+        return self.folder / (kept[-1] if kept else START)
+
+    def _append(self, row: dict[str, Any]) -> None:
+        text = self.log.read_text() if self.log.exists() else ""
+        atomic_write_text(self.log, text + json.dumps(row) + "\n")
+
+    def round(self, number: int) -> dict[str, Any]:
+        """Play round ``number``; keep its winner if it wins twice; log and return its row."""
+        settings = self.settings
+        rng = np.random.default_rng([settings.seed, number])
+        current = self.current()
+        incumbent = load_genome_file(current)
+        folder = self.folder / "candidates"
+        paths = []
+        for k in range(settings.candidates):
+            mutant = perturb(incumbent, rng, settings.sigma, settings.fraction)
+            mutant = dataclasses.replace(mutant, provenance={
+                **_provenance(incumbent), "refine_round": number, "refine_candidate": k})
+            paths.append(save_genome_file(mutant, folder / f"round{number:04d}-{k}.json"))
+        screen_seed = settings.seed + 2 * number
+        rates = self.judge([current, *paths], screen_seed)
+        scores = [objective(r, settings.targets) for r in rates]
+        best = max(range(1, len(rates)), key=lambda i: (scores[i], -i))
+        row: dict[str, Any] = {"round": number, "screen_seed": screen_seed,
+                               "incumbent": rates[0], "best": best - 1,
+                               "best_rates": rates[best], "kept": None}
+        if scores[best] > scores[0]:
+            confirm_seed = screen_seed + 1
+            again = self.judge([current, paths[best - 1]], confirm_seed)
+            row.update(confirm_seed=confirm_seed, confirm_incumbent=again[0],
+                       confirm_best=again[1])
+            if objective(again[1], settings.targets) > objective(again[0], settings.targets):
+                kept = f"accepted-round{number:04d}.json"
+                paths[best - 1].replace(self.folder / kept)
+                row["kept"] = kept
+        for path in paths:
+            path.unlink(missing_ok=True)
+        self._append(row)
+        self.rows.append(row)
+        if row["kept"]:
+            save_genome_file(load_genome_file(self.current()), self.incumbent_path)
+        return row
+
+    def run(self, rounds: int, progress: Callable[[dict[str, Any]], None] | None = None
+            ) -> list[dict[str, Any]]:
+        """Play the rounds not yet logged, up to ``rounds`` in all."""
+        for number in range(len(self.rows), rounds):
+            row = self.round(number)
+            if progress is not None:
+                progress(row)
+        return self.rows

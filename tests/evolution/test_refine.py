@@ -1,0 +1,218 @@
+"""Refining a champion: the weight steps, the objective, the rounds and their resume."""
+
+import dataclasses
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from neatsoccer.control.genome_file import load_genome_file, save_genome_file
+from neatsoccer.errors import NeatsoccerError
+from neatsoccer.evaluation.benchmark import (
+    WALL_CONDITIONS,
+    rates_on_same_scenarios,
+    scored_by_trial,
+)
+from neatsoccer.evolution.refine import (
+    Refiner,
+    RefineSettings,
+    objective,
+    parameters,
+    perturb,
+    shortfall,
+    weight_bounds,
+)
+
+ROOT = Path(__file__).resolve().parents[2]
+SHIPPED = ROOT / "genomes" / "phase2_wall_mixed_worlds_shipped-player.json"
+TARGETS = {"a": 0.9, "b": 0.8}
+
+
+def weights_of(record):
+    """Every bias and link weight of the network, and the same read from the genes."""
+    network = {}
+    for node in record.network.nodes:
+        network[("b", node.node)] = node.bias
+        for source, weight in node.links:
+            network[("w", source, node.node)] = weight
+    genes = {("b", n["key"]): n["bias"] for n in record.genes["nodes"]}
+    genes.update({("w", *c["key"]): c["weight"] for c in record.genes["connections"]})
+    return network, genes
+
+
+def test_a_step_moves_network_and_genes_together_and_keeps_the_topology():
+    record = load_genome_file(SHIPPED)
+    moved = perturb(record, np.random.default_rng(3), sigma=0.2, fraction=0.25)
+    before, _ = weights_of(record)
+    after, genes = weights_of(moved)
+    assert after.keys() == before.keys()
+    assert all(genes[key] == value for key, value in after.items())
+    changed = [key for key in before if before[key] != after[key]]
+    assert 1 <= len(changed) < len(before)
+    assert [(n.node, [s for s, _ in n.links]) for n in moved.network.nodes] == \
+        [(n.node, [s for s, _ in n.links]) for n in record.network.nodes]
+    assert moved.encoder == record.encoder and moved.outputs == record.outputs
+    # The same generator state gives the same steps.
+    again = perturb(record, np.random.default_rng(3), sigma=0.2, fraction=0.25)
+    assert again.network == moved.network and again.genes == moved.genes
+
+
+def test_every_parameter_moves_with_fraction_one_and_bounds_hold():
+    record = load_genome_file(SHIPPED)
+    assert weight_bounds(record.neat_config) == (-30.0, 30.0, -30.0, 30.0)
+    moved = perturb(record, np.random.default_rng(0), sigma=1e3, fraction=1.0)
+    before, _ = weights_of(record)
+    after, _ = weights_of(moved)
+    assert all(before[key] != after[key] for key in before)
+    assert all(abs(value) <= 30.0 for value in after.values())
+    # Steps of sd 1000 leave nearly every number at a bound.
+    assert sum(abs(value) == 30.0 for value in after.values()) >= 0.9 * len(after)
+    assert len(parameters(record.network)) == len(before)
+
+
+def test_at_least_one_parameter_moves_and_bad_steps_are_refused():
+    record = load_genome_file(SHIPPED)
+    moved = perturb(record, np.random.default_rng(1), sigma=0.1, fraction=1e-9)
+    before, _ = weights_of(record)
+    after, _ = weights_of(moved)
+    assert sum(before[key] != after[key] for key in before) == 1
+    for sigma, fraction in ((0.0, 0.5), (0.1, 0.0), (0.1, 1.5)):
+        with pytest.raises(ValueError):
+            perturb(record, np.random.default_rng(1), sigma, fraction)
+
+
+def test_the_moved_genome_saves_and_loads_as_written(tmp_path):
+    record = load_genome_file(SHIPPED)
+    moved = perturb(record, np.random.default_rng(5), sigma=0.3, fraction=0.5)
+    loaded = load_genome_file(save_genome_file(moved, tmp_path / "moved.json"))
+    assert loaded.network == moved.network and loaded.genes == moved.genes
+
+
+def test_shortfall_and_objective():
+    assert shortfall({"a": 0.95, "b": 0.85}, TARGETS) == 0.0
+    assert shortfall({"a": 0.8, "b": 0.85}, TARGETS) == pytest.approx(0.1)
+    assert shortfall({"a": 0.8, "b": 0.7}, TARGETS) == pytest.approx(0.2)
+    # Shortfall first: meeting more of the targets beats a higher mean.
+    assert objective({"a": 0.9, "b": 0.8}, TARGETS) > objective({"a": 1.0, "b": 0.75}, TARGETS)
+    # Once every target is met, the mean decides.
+    assert objective({"a": 0.95, "b": 0.85}, TARGETS) > objective({"a": 0.9, "b": 0.8}, TARGETS)
+
+
+def test_settings_refuse_the_report_and_validation_seeds():
+    for seed in (0, 1):
+        with pytest.raises(ValueError, match="seed"):
+            RefineSettings(targets=TARGETS, seed=seed)
+    with pytest.raises(ValueError):
+        RefineSettings(targets=TARGETS, candidates=0)
+    with pytest.raises(ValueError):
+        RefineSettings(targets={})
+
+
+def fake_judge(calls):
+    """Rates that rise with the first output node's bias (toward a 0.9 / 0.8 player at bias
+    +1.0), plus a noise set by the seed and the file; calls are recorded."""
+
+    def judge(paths, seed):
+        calls.append(([Path(p).name for p in paths], seed))
+        rates = []
+        for path in paths:
+            bias = load_genome_file(path).network.nodes[0].bias
+            noise = np.random.default_rng([seed, int(1e6 * abs(bias)) % 2**31]).normal(0, 0.01)
+            rate = max(0.0, min(1.0, 0.5 + 0.2 * bias + noise))
+            rates.append({"a": rate, "b": rate - 0.1})
+        return rates
+
+    return judge
+
+
+def test_rounds_keep_only_a_copy_that_wins_twice(tmp_path):
+    settings = RefineSettings(targets=TARGETS, candidates=3, sigma=0.3, fraction=1.0, seed=10)
+    calls = []
+    refiner = Refiner(SHIPPED, tmp_path / "r", settings, fake_judge(calls))
+    refiner.prepare(resume=False)
+    rows = refiner.run(6)
+    assert [row["round"] for row in rows] == list(range(6))
+    kept = [row for row in rows if row["kept"]]
+    assert kept, "the fake judge rewards a higher bias; some copy should win twice"
+    for row in rows:
+        assert row["screen_seed"] == 10 + 2 * row["round"]
+        if row["kept"]:
+            assert objective(row["confirm_best"], TARGETS) > objective(
+                row["confirm_incumbent"], TARGETS)
+            assert objective(row["best_rates"], TARGETS) > objective(row["incumbent"], TARGETS)
+        elif "confirm_seed" in row:
+            assert objective(row["confirm_best"], TARGETS) <= objective(
+                row["confirm_incumbent"], TARGETS)
+    # Screens play the incumbent and every copy; confirmations the incumbent and the best.
+    screens = [c for c in calls if c[1] % 2 == 0]
+    assert len(screens) == 6 and all(len(names) == 4 for names, _ in screens)
+    assert all(len(names) == 2 for names, seed in calls if seed % 2)
+    # The incumbent is the last kept copy; the start is kept beside it.
+    folder = tmp_path / "r"
+    assert load_genome_file(folder / "incumbent.json").network == load_genome_file(
+        folder / kept[-1]["kept"]).network
+    assert load_genome_file(folder / "start.json").network == load_genome_file(SHIPPED).network
+    assert load_genome_file(folder / "incumbent.json").provenance["refined_from"] == str(SHIPPED)
+    assert list((folder / "candidates").iterdir()) == []
+    log = [json.loads(line) for line in (folder / "refine.jsonl").read_text().splitlines()]
+    assert log[0]["settings"] == settings.to_json() and log[1:] == rows
+
+
+def test_a_resumed_search_gives_what_one_run_gives(tmp_path):
+    settings = RefineSettings(targets=TARGETS, candidates=3, sigma=0.3, fraction=1.0, seed=10)
+    whole = Refiner(SHIPPED, tmp_path / "whole", settings, fake_judge([]))
+    whole.prepare(resume=False)
+    whole.run(6)
+    part = Refiner(SHIPPED, tmp_path / "part", settings, fake_judge([]))
+    part.prepare(resume=False)
+    part.run(3)
+    again = Refiner(SHIPPED, tmp_path / "part", settings, fake_judge([]))
+    again.prepare(resume=True)
+    assert len(again.rows) == 3
+    again.run(6)
+    assert again.rows == whole.rows
+    assert load_genome_file(tmp_path / "part" / "incumbent.json").network == \
+        load_genome_file(tmp_path / "whole" / "incumbent.json").network
+
+
+def test_a_started_folder_needs_resume_and_the_same_settings(tmp_path):
+    settings = RefineSettings(targets=TARGETS, candidates=2, seed=10)
+    Refiner(SHIPPED, tmp_path, settings, fake_judge([])).prepare(resume=False)
+    with pytest.raises(NeatsoccerError, match="already"):
+        Refiner(SHIPPED, tmp_path, settings, fake_judge([])).prepare(resume=False)
+    other = dataclasses.replace(settings, sigma=0.5)
+    with pytest.raises(NeatsoccerError, match="resume it with those"):
+        Refiner(SHIPPED, tmp_path, other, fake_judge([])).prepare(resume=True)
+    with pytest.raises(NeatsoccerError, match="no refinement"):
+        Refiner(SHIPPED, tmp_path / "empty", settings, fake_judge([])).prepare(resume=True)
+
+
+def test_paired_rates_are_evaluates_own_outcomes():
+    """Every player plays evaluate's scenarios of the seed: the rates are scored_by_trial's."""
+    conditions = WALL_CONDITIONS[:2]
+    players = [str(SHIPPED), "chase"]
+    rates = rates_on_same_scenarios(players, conditions, 3, seed=7)
+    for player, found in zip(players, rates, strict=True):
+        scored = scored_by_trial(player, conditions, 3, seed=7)
+        assert found == {c.label: sum(scored[i]) / 3 for i, c in enumerate(conditions)}
+
+
+def test_the_command_refuses_bad_arguments_with_exit_2(monkeypatch, capsys, tmp_path):
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    import refine
+
+    for argv, expected in (
+            ([str(tmp_path / "nope.json")], "nope.json"),
+            ([str(SHIPPED), "--seed", "1"], "seed"),
+            ([str(SHIPPED), "--defender", "nobody"], "nobody"),
+            ([str(SHIPPED), "--trials", "0"], "--trials")):
+        monkeypatch.setattr(sys, "argv", ["refine.py", *argv, "--out", str(tmp_path / "o"),
+                                          "--workers", "1"])
+        with pytest.raises(SystemExit) as stop:
+            refine.main()
+        assert stop.value.code == 2
+        error = capsys.readouterr().err.strip().splitlines()
+        assert expected in error[-1]
+    assert not (tmp_path / "o").exists()
