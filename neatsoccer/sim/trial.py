@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from operator import itemgetter
 from time import perf_counter
 from typing import Any
 
@@ -19,11 +20,18 @@ import numpy as np
 from neatsoccer.control.neat_controller import NetworkController
 from neatsoccer.control.protocol import Controller, Observation
 from neatsoccer.fitness.trace import Trace
+from neatsoccer.frozen import frozen
 from neatsoccer.vision.camera import Camera, CameraRig
 from neatsoccer.world.scenario import draw_scenario
 from neatsoccer.world.spec import WorldSpec
-from neatsoccer.world.state import STOP, Action, Event, WorldView
+from neatsoccer.world.state import STOP, Action, BallState, Event, RobotState, WorldView
 from neatsoccer.world.world import World
+
+_POSE = itemgetter(*(RobotState._fields.index(f) for f in ("x", "y", "heading")))
+_BEAM = itemgetter(RobotState._fields.index("breakbeam"))
+_STALLED = itemgetter(RobotState._fields.index("stalled"))
+_BALL = itemgetter(*(BallState._fields.index(f) for f in ("x", "y", "vx", "vy")))
+"""What the trace records of each robot and the ball every tick, read from their NamedTuples."""
 
 
 def _no_clock() -> float:
@@ -73,8 +81,9 @@ def trial_streams(seed: int | Sequence[int],
 def observation(view: WorldView, name: str, blobs: Any = None) -> Observation:
     """The Observation a robot gets from a world view (and its camera's blobs, if any)."""
     me = view.robots[name]
-    return Observation(robot=name, tick=view.tick, blobs=blobs, breakbeam=me.breakbeam,
-                       touching_ball=me.touching_ball, stalled=me.stalled, view=view)
+    return frozen(Observation, {"robot": name, "tick": view.tick, "blobs": blobs,
+                                "breakbeam": me.breakbeam, "touching_ball": me.touching_ball,
+                                "stalled": me.stalled, "view": view})
 
 
 def run_trial(spec: WorldSpec, seed: int | Sequence[int],
@@ -125,12 +134,11 @@ def run_trial(spec: WorldSpec, seed: int | Sequence[int],
     events: list[Event] = []
 
     def record_state(view: WorldView) -> None:
-        robots = [view.robots[n] for n in names]
-        poses.append([(r.x, r.y, r.heading) for r in robots])
-        ball = view.ball
-        balls.append((ball.x, ball.y, ball.vx, ball.vy))
-        beams.append([r.breakbeam for r in robots])
-        stalls.append([r.stalled for r in robots])
+        robots = list(map(view.robots.__getitem__, names))
+        poses.append(list(map(_POSE, robots)))
+        balls.append(_BALL(view.ball))
+        beams.append(list(map(_BEAM, robots)))
+        stalls.append(list(map(_STALLED, robots)))
 
     clock = perf_counter if timings is not None else _no_clock
     spent = {"camera": 0.0, "controllers": 0.0, "simulation": 0.0}

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
+from neatsoccer.frozen import frozen
 from neatsoccer.layout import BLOB_FIELDS
 from neatsoccer.vision.colours import bgr
 
@@ -81,9 +82,9 @@ class Blobs(Mapping[str, Blob]):
         return self._colours
 
     def __getitem__(self, colour: str) -> Blob:
-        row = self._rows[self._row(colour)]
-        return Blob(bool(row[SEEN]), float(row[X]), float(row[Y]), float(row[WIDTH]),
-                    float(row[HEIGHT]), float(row[AREA]))
+        seen, x, y, width, height, area = self._rows[self._row(colour)].tolist()
+        return frozen(Blob, {"seen": bool(seen), "x": x, "y": y, "width": width,
+                             "height": height, "area": area})
 
     def _row(self, colour: str) -> int:
         try:

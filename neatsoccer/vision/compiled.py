@@ -81,19 +81,24 @@ class CompiledAnalytic:
         ``rng`` is given: what ``noisy_rows_from_boxes`` gives from the numpy path's boxes,
         with the same draws."""
         spec = self.spec
-        arguments = self._cast_arguments(view, robots)
+        work, positions, local = self.project(view, robots)
         prepared = self._prepared[robots]
-        class_layer, edges, chance = prepared.class_layer, prepared.edges, prepared.chance
-        jitter = float(spec.noise.blob_jitter_px) if rng is not None else 0.0
-        drop = float(spec.noise.drop_probability) if rng is not None else 0.0
+        ball = view.ball
+        if rng is None:
+            return frame_rows(local, *prepared.head, float(ball.x), float(ball.y),
+                              float(ball.radius), 2 * ball.radius <= spec.mount_height_m,
+                              *prepared.clean)
+        edges, chance = prepared.edges, prepared.chance
+        jitter, drop = prepared.jitter, prepared.drop
         if jitter > 0 or drop > 0:
             for camera in range(len(robots)):  # as noisy_rows_from_boxes draws them
                 if jitter > 0:
                     rng.standard_normal(out=edges[camera])
                 if drop > 0:
                     rng.random(out=chance[camera])
-        return frame_rows(*arguments, class_layer, self._class_colour, edges, chance, jitter,
-                          drop, spec.min_blob_px)
+        return frame_rows(local, *prepared.head, float(ball.x), float(ball.y),
+                          float(ball.radius), 2 * ball.radius <= spec.mount_height_m,
+                          *prepared.noisy)
 
     def project(self, view: WorldView, robots: tuple[str, ...]
                 ) -> tuple[_Workspace, np.ndarray, np.ndarray]:
@@ -107,9 +112,13 @@ class CompiledAnalytic:
         prepared = self._prepared.get(robots)
         if prepared is None or prepared.work is not work:
             prepared = self._prepared[robots] = _Prepared(self, work, view, robots)
-        state, cos, sin = prepared.state, math.cos, math.sin
-        state[:] = [(r.x, r.y, cos(r.heading), sin(r.heading)) for r in view.robots.values()]
-        prepare(state, prepared.cameras, prepared.half_lengths, work.robot_slots, caster.u,
+        cos, sin = math.cos, math.sin
+        values: list[float] = []
+        for robot in view.robots.values():
+            heading = robot.heading
+            values += (robot.x, robot.y, cos(heading), sin(heading))
+        prepared.flat_state[:] = values
+        prepare(prepared.state, prepared.cameras, prepared.half_lengths, work.robot_slots, caster.u,
                 work.constants, work.trig, work.rays, prepared.positions)
         positions = prepared.positions
         local = work.frame @ positions
@@ -119,21 +128,18 @@ class CompiledAnalytic:
     def _cast_arguments(self, view: WorldView, robots: tuple[str, ...]) -> tuple:
         """:func:`cast_layers`' arguments for ``view``; prepares what a new workspace (a new
         world or set of cameras) needs."""
-        caster, spec = self._caster, self.spec
         work, positions, local = self.project(view, robots)
         ball = view.ball
-        return (local, work.offset, work.inverse_3d, work.half_bounds,
-                caster.depth_limit_above, work.wall_colours, work.n_walls, work.trig,
-                positions, float(ball.x), float(ball.y), float(ball.radius),
-                2 * ball.radius <= spec.mount_height_m, caster.robots_look_down, caster.u,
-                caster.norm_sq, caster.inv_norm_sq, work.top_scales, work.bottom_scale,
-                caster.centre_row - 0.5, spec.height_px, NEAR_M)
+        prepared = self._prepared[robots]
+        return (local, *prepared.head, float(ball.x), float(ball.y), float(ball.radius),
+                2 * ball.radius <= self.spec.mount_height_m, *prepared.tail)
 
 
 class _Prepared:
     """What the compiled frame keeps for one workspace (a world and a set of cameras): the
     blob finder's class layers, scratch for the noise draws and the robots' poses, which robot
-    carries each camera, and the cameras' distances ahead of their robots' centres."""
+    carries each camera, and the cameras' distances ahead of their robots' centres; and the
+    kernels' arguments that stay the same from frame to frame (before and after the ball's)."""
 
     def __init__(self, compiled: CompiledAnalytic, work: _Workspace, view: WorldView,
                  robots: tuple[str, ...]) -> None:
@@ -142,9 +148,25 @@ class _Prepared:
         self.edges = np.zeros((len(robots), compiled._colours, 4))
         self.chance = np.zeros((len(robots), compiled._colours))
         self.state = np.zeros((len(work.names), 4))
+        self.flat_state = self.state.reshape(-1)
         self.cameras = np.array([work.names.index(name) for name in robots], dtype=np.int64)
         self.half_lengths = np.array([view.robots[name].length / 2 for name in robots])
         self.positions = np.zeros((2, len(robots)))
+        spec, caster = compiled.spec, compiled._caster
+        self.head = (work.offset, work.inverse_3d, work.half_bounds, caster.depth_limit_above,
+                     work.wall_colours, work.n_walls, work.trig, self.positions)
+        """:func:`cast_layers`' arguments between ``local`` and the ball's."""
+        self.tail = (caster.robots_look_down, caster.u, caster.norm_sq, caster.inv_norm_sq,
+                     work.top_scales, work.bottom_scale, caster.centre_row - 0.5,
+                     spec.height_px, NEAR_M)
+        """:func:`cast_layers`' arguments after the ball's."""
+        self.jitter = float(spec.noise.blob_jitter_px)
+        self.drop = float(spec.noise.drop_probability)
+        blobs = (self.class_layer, compiled._class_colour, self.edges, self.chance)
+        self.noisy = (*self.tail, *blobs, self.jitter, self.drop, spec.min_blob_px)
+        """:func:`frame_rows`' arguments after the ball's, with the spec's blob noise."""
+        self.clean = (*self.tail, *blobs, 0.0, 0.0, spec.min_blob_px)
+        """The same without noise."""
 
 
 @numba.njit(cache=True)

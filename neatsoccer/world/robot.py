@@ -32,6 +32,15 @@ STRAIGHT_RADIUS = 100.0
 less than a milliradian per control tick)."""
 
 
+_get_position, _set_position = cp.get_position, cp.set_position
+_get_velocity, _set_velocity = cp.get_velocity, cp.set_velocity
+_get_angle, _set_angle = cp.get_angle, cp.set_angle
+_get_rotation, _get_angular_velocity = cp.get_rotation, cp.get_angular_velocity
+_set_angular_velocity, _set_pivot_anchor_a = cp.set_angular_velocity, cp.set_pivot_anchor_a
+_cos, _sin = math.cos, math.sin
+_ORIGIN = (0.0, 0.0)
+
+
 def _clip(value: float) -> float:
     if value != value:  # NaN
         return 0.0
@@ -89,6 +98,11 @@ class Robot:
         """What the world's view reports of this robot that never changes: role, colour,
         length, width, the goal it attacks, and whether it has a kicker."""
         self.half_wheel_base = spec.wheel_base / 2
+        # What the per-tick methods read of the spec, kept at hand.
+        self._top = spec.max_wheel_speed
+        self._wheel_base = spec.wheel_base
+        self._recovery = spec.recovery if spec.recovery.enabled else None
+        self._stall = spec.stall
         self.left = 0.0
         self.right = 0.0
         self.kick_cooldown = 0
@@ -102,8 +116,8 @@ class Robot:
     def command(self, action: Action) -> bool:
         """Take this tick's wheel commands (through the stuck reflex); returns the kick flag."""
         left, right, kick = _clip(action.left), _clip(action.right), bool(action.kick)
-        recovery = self.spec.recovery
-        if recovery.enabled:
+        recovery = self._recovery
+        if recovery is not None:
             if self.recovery_left == 0 and self.stalled_ticks >= recovery.blocked_ticks:
                 self.recovery_left = recovery.backoff_ticks + recovery.turn_ticks
                 self.stalled_ticks = 0
@@ -117,26 +131,25 @@ class Robot:
 
     def _aim(self, left: float, right: float) -> None:
         """Set the control body up for this tick's arc (see the module docstring)."""
-        top = self.spec.max_wheel_speed
+        top = self._top
         forward = 0.5 * (left + right) * top
-        turn = (right - left) * top / self.spec.wheel_base
+        turn = (right - left) * top / self._wheel_base
         body, control = self._body, self._control
-        position = cp.get_position(body)
-        x, y = position.x, position.y
-        angle = cp.get_angle(body)
-        cos, sin = math.cos(angle), math.sin(angle)
-        cp.set_angle(control, angle)
+        position = _get_position(body)
+        angle = _get_angle(body)
+        cos, sin = _cos(angle), _sin(angle)
+        _set_angle(control, angle)
         if abs(forward) >= STRAIGHT_RADIUS * abs(turn):
-            cp.set_position(control, (x, y))
-            cp.set_velocity(control, (forward * cos, forward * sin))
-            cp.set_angular_velocity(control, 0.0)
-            cp.set_pivot_anchor_a(self._pivot, (0.0, 0.0))
+            _set_position(control, position)
+            _set_velocity(control, (forward * cos, forward * sin))
+            _set_angular_velocity(control, 0.0)
+            _set_pivot_anchor_a(self._pivot, _ORIGIN)
         else:
             radius = forward / turn  # > 0: the ICR lies to the robot's left
-            cp.set_position(control, (x - radius * sin, y + radius * cos))
-            cp.set_velocity(control, (0.0, 0.0))
-            cp.set_angular_velocity(control, turn)
-            cp.set_pivot_anchor_a(self._pivot, (0.0, -radius))
+            _set_position(control, (position.x - radius * sin, position.y + radius * cos))
+            _set_velocity(control, _ORIGIN)
+            _set_angular_velocity(control, turn)
+            _set_pivot_anchor_a(self._pivot, (0.0, -radius))
 
     # -- sensing --------------------------------------------------------------------------
 
@@ -164,16 +177,17 @@ class Robot:
 
     def update_stall(self) -> bool:
         """Update the stall flag at the end of a control tick; returns it."""
-        stall = self.spec.stall
+        stall = self._stall
         commanded = max(abs(self.left), abs(self.right))
         if commanded <= stall.min_command:
             self.stalled = False
         else:
-            rotation = cp.get_rotation(self._body)
-            velocity = cp.get_velocity(self._body)
+            body = self._body
+            rotation = _get_rotation(body)
+            velocity = _get_velocity(body)
             forward = velocity.x * rotation.x + velocity.y * rotation.y
-            spin = cp.get_angular_velocity(self._body) * self.half_wheel_base
-            achieved = max(abs(forward - spin), abs(forward + spin)) / self.spec.max_wheel_speed
+            spin = _get_angular_velocity(body) * self.half_wheel_base
+            achieved = max(abs(forward - spin), abs(forward + spin)) / self._top
             self.stalled = achieved < stall.speed_fraction * commanded
         self.stalled_ticks = self.stalled_ticks + 1 if self.stalled else 0
         return self.stalled

@@ -1,11 +1,15 @@
 """The trial runner: deterministic, handicaps the defender, records a consistent Trace."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
 from neatsoccer.control.goalie import Goalie
+from neatsoccer.control.protocol import Observation
 from neatsoccer.control.scripted import Chaser
-from neatsoccer.sim.trial import TrialOptions, run_trial, trial_streams
+from neatsoccer.sim.trial import TrialOptions, observation, run_trial, trial_streams
+from neatsoccer.world.world import World
 
 
 class Recorder:
@@ -96,3 +100,16 @@ def test_camera_rig_gives_the_same_trial_as_separate_cameras(phase2):
         assert np.array_equal(rig.blobs[name], separate.blobs[name])
         assert rig.blobs[name][:, :, 0].any()  # something was seen
     assert np.array_equal(rig.poses, separate.poses)
+
+
+def test_the_fast_observation_is_the_dataclass_own(phase2):
+    view = World.from_rng(phase2, np.random.default_rng(4)).view()
+    for name in view.robots:
+        made = observation(view, name, blobs={"x": 1})
+        me = view.robots[name]
+        assert made == Observation(robot=name, tick=view.tick, blobs={"x": 1},
+                                   breakbeam=me.breakbeam, touching_ball=me.touching_ball,
+                                   stalled=me.stalled, view=view)
+        assert set(vars(made)) == {f.name for f in dataclasses.fields(Observation)}
+        with pytest.raises(dataclasses.FrozenInstanceError):
+            made.tick = 5

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -128,3 +130,15 @@ def test_rows_from_boxes_follow_blob_fields():
     assert np.array_equal(rows[1], np.zeros(6))  # below the minimum: all zeros
     assert rows[2, BLOB_FIELDS.index("x")] == (20 + 3) / W - 1
     assert rows[2, BLOB_FIELDS.index("area")] == 5 / (W * H)
+
+
+def test_a_blob_read_from_the_rows_is_the_dataclass_own():
+    rows = np.array([[1.0, -0.25, 0.5, 0.125, 0.0625, 0.01], [0.0] * 6])
+    blobs = Blobs(("red", "blue"), rows)
+    red = blobs["red"]
+    assert red == Blob(True, -0.25, 0.5, 0.125, 0.0625, 0.01)
+    assert type(red.x) is float and red.seen is True
+    assert blobs["blue"] == Blob(False)
+    assert set(vars(red)) == {f.name for f in dataclasses.fields(Blob)}
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        red.x = 0.0
