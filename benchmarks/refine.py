@@ -3,14 +3,20 @@
     .venv/bin/python benchmarks/refine.py GENOME.json --out FOLDER [--rounds 40]
         [--candidates 6] [--trials 50] [--sigma 0.2] [--fraction 0.25] [--seed 1000]
         [--wall-goals] [--defender chase|GENOME.json] [--defender-target 0.67]
+        [--confirm-trials N] [--rule shortfall|paired_test] [--z 1.5] [--safe-weight 0.25]
         [--workers 2] [--resume]
 
 Each round makes ``--candidates`` copies of the incumbent with Gaussian steps (``--sigma``) on
 a random ``--fraction`` of its weights and biases, and plays the incumbent and the copies on the
 same ``--trials`` scenarios per condition of the learning curve (each goalie mode alone, and the
-active goalie with ``--defender``). The copy with the smallest summed shortfall from issue 8's
-targets (then the highest mean rate) is kept only if it beats the incumbent there and again on a
-second fresh batch. See :mod:`neatsoccer.evolution.refine`. The defender target is
+active goalie with ``--defender``). The copy that does best there against issue 8's targets is
+played again with the incumbent on a second fresh batch (``--confirm-trials`` scenarios per
+condition) and kept only if it wins there too: with ``--rule shortfall`` (the default) a
+smaller summed shortfall from the targets (then a higher mean rate) on both batches; with
+``--rule paired_test`` a higher weighted rate (1 for a condition the incumbent falls short in,
+``--safe-weight`` for one it meets with room to spare) that on the second batch exceeds
+``--z`` standard errors of the paired differences. See :mod:`neatsoccer.evolution.refine`.
+The defender target is
 ``--defender-target`` (default 0.67: about where the lower end of a 200-trial Wilson interval
 reaches the issue's 0.6).
 
@@ -32,7 +38,7 @@ import time
 from pathlib import Path
 
 from neatsoccer.errors import NeatsoccerError
-from neatsoccer.evaluation.benchmark import rates_on_same_scenarios
+from neatsoccer.evaluation.benchmark import scored_on_same_scenarios
 from neatsoccer.evolution.refine import Refiner, RefineSettings
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -62,6 +68,14 @@ def main() -> None:
                         help="the defender condition's defender: chase (default), a genome "
                         "file, or any controller name evaluate takes")
     parser.add_argument("--defender-target", type=float, default=0.67)
+    parser.add_argument("--confirm-trials", type=int, default=0,
+                        help="scenarios per condition in the second batch (default: --trials)")
+    parser.add_argument("--rule", default="shortfall", choices=("shortfall", "paired_test"),
+                        help="what winning a batch is (see neatsoccer.evolution.refine)")
+    parser.add_argument("--z", type=float, default=1.5,
+                        help="paired_test: standard errors the second batch's gain must exceed")
+    parser.add_argument("--safe-weight", type=float, default=0.25,
+                        help="paired_test: the weight of a condition met with room to spare")
     parser.add_argument("--workers", type=int, default=2, help="worker processes")
     parser.add_argument("--resume", action="store_true", help="continue the search in --out")
     args = parser.parse_args()
@@ -74,7 +88,9 @@ def main() -> None:
     targets = {**TARGETS, DEFENDER_LABEL: args.defender_target}
     try:
         settings = RefineSettings(targets=targets, candidates=args.candidates,
-                                  sigma=args.sigma, fraction=args.fraction, seed=args.seed)
+                                  sigma=args.sigma, fraction=args.fraction, seed=args.seed,
+                                  trials=args.trials, confirm_trials=args.confirm_trials,
+                                  rule=args.rule, z=args.z, safe_weight=args.safe_weight)
     except ValueError as error:
         parser.error(str(error))
     try:
@@ -90,9 +106,9 @@ def main() -> None:
     pool = multiprocessing.get_context("spawn").Pool(args.workers) if args.workers > 1 else None
     started = time.perf_counter()
 
-    def judge(paths, seed):
-        return rates_on_same_scenarios([str(p) for p in paths], conditions, args.trials, seed,
-                                       defender=args.defender, pool=pool)
+    def judge(paths, seed, trials):
+        return scored_on_same_scenarios([str(p) for p in paths], conditions, trials, seed,
+                                        defender=args.defender, pool=pool)
 
     def progress(row):
         print(json.dumps({**row, "elapsed_s": round(time.perf_counter() - started, 1)}),

@@ -199,14 +199,15 @@ def scored_by_trial(player: str, conditions: Sequence[Condition], trials: int, s
     return found
 
 
-def rates_on_same_scenarios(players: Sequence[str], conditions: Sequence[Condition], trials: int,
-                            seed: int, defender: str = "chase", camera: CameraSpec | None = None,
-                            ticks: int = 250, defender_every: int = 4,
-                            pool: Any = None) -> list[dict[str, float]]:
-    """Each player's scoring rate per condition label, every player on the same held-out
-    scenarios (the ones :func:`evaluate` plays with ``seed``), so their differences are paired.
-    ``pool``, if given, is a process pool (``spawn`` context) that plays the trials of all the
-    players in one map; without it they are played here."""
+def scored_on_same_scenarios(players: Sequence[str], conditions: Sequence[Condition],
+                             trials: int, seed: int, defender: str = "chase",
+                             camera: CameraSpec | None = None, ticks: int = 250,
+                             defender_every: int = 4, pool: Any = None
+                             ) -> list[dict[str, list[bool]]]:
+    """Whether each player scored in each held-out trial, by condition label: every player on
+    the same scenarios (the ones :func:`evaluate` plays with ``seed``), so that their
+    differences are paired. ``pool``, if given, is a process pool (``spawn`` context) that plays
+    the trials of all the players in one map; without it they are played here."""
     jobs = [EvaluationJob(str(p), defender, camera or CameraSpec(), ticks, defender_every, seed)
             for p in players]
     tasks = [(k, job, i, condition, t) for k, job in enumerate(jobs)
@@ -216,11 +217,10 @@ def rates_on_same_scenarios(players: Sequence[str], conditions: Sequence[Conditi
             _setup(job, condition)
     outcomes = pool.map(_play_numbered, tasks, chunksize=max(1, len(tasks) // 32)) \
         if pool is not None else [_play_numbered(task) for task in tasks]
-    scored = [[0] * len(conditions) for _ in jobs]
-    for k, index, goals_for in outcomes:
-        scored[k][index] += goals_for > 0
-    return [{c.label: scored[k][i] / trials for i, c in enumerate(conditions)}
-            for k in range(len(jobs))]
+    scored: list[dict[str, list[bool]]] = [{c.label: [] for c in conditions} for _ in jobs]
+    for k, index, goals_for in outcomes:  # in task order: trial by trial
+        scored[k][conditions[index].label].append(goals_for > 0)
+    return scored
 
 
 def _play_numbered(args: tuple[int, EvaluationJob, int, Condition, int]) -> tuple[int, int, int]:

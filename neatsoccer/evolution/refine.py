@@ -3,11 +3,21 @@
 Evolution crowns its champions on a dozen matches, so a run's best genome is found by noise
 as much as by merit, and a good one is soon lost again. Refining starts from one genome file
 and keeps its topology: each round it makes ``candidates`` copies with Gaussian steps on a
-random share of the weights and biases (:func:`perturb`), plays the incumbent and every copy on
-the same fresh scenarios (so that their difference is not drowned by the scenarios' own spread),
-and keeps the best copy only if it beats the incumbent there and again on a second fresh batch
-(the best of several on one batch is flattered by its luck). :class:`Refiner` runs the rounds;
-how a genome is played is handed to it, so the search itself is tested without physics.
+random share of the weights and biases (:func:`perturb`), and plays the incumbent and every copy
+on the same fresh scenarios (pairing removes the part of the spread that the scenarios cause).
+The copy that does best there is played again against the incumbent on a second fresh batch
+(the best of several on one batch is flattered by its luck) and kept only if it wins there
+too. Two rules say what winning is (``RefineSettings.rule``):
+
+- ``shortfall``: a smaller summed shortfall from the targets (then a higher mean rate), on
+  both batches.
+- ``paired_test``: a higher weighted rate, where a condition below its target (by the
+  incumbent's rates on all the fresh batches it has played since it was kept) weighs 1 and one
+  above it ``safe_weight``; on the second batch the gain must exceed ``z`` standard errors of
+  the paired per-scenario differences.
+
+:class:`Refiner` runs the rounds; how a genome is played is handed to it, so the search itself
+is tested without physics.
 
 Every round's seeds, rates and verdict are a line of ``refine.jsonl`` in the output folder, and
 every kept copy a genome file there (``accepted-roundNNNN.json``; ``incumbent.json`` is the
@@ -34,9 +44,15 @@ from neatsoccer.control.network import NetworkSpec
 from neatsoccer.errors import NeatsoccerError
 
 Rates = dict[str, float]
-Judge = Callable[[Sequence[Path], int], list[Rates]]
-"""How genomes are played: (genome files, batch seed) -> each file's scoring rate per
-condition label, all on the same scenarios of that seed."""
+Outcomes = dict[str, list[bool]]
+"""Condition label -> whether the player scored, scenario by scenario."""
+Judge = Callable[[Sequence[Path], int, int], list[Outcomes]]
+"""How genomes are played: (genome files, batch seed, scenarios per condition) -> each file's
+outcomes, all on the same scenarios of that seed."""
+RULES = ("shortfall", "paired_test")
+SAFE_MARGIN = 0.02
+"""A condition counts as safe (``paired_test``) when the incumbent's rate there is at least
+this far above its target."""
 
 LOG = "refine.jsonl"
 INCUMBENT = "incumbent.json"
@@ -127,6 +143,35 @@ def _provenance(record: GenomeRecord) -> dict[str, Any]:
     return {k: v for k, v in record.provenance.items() if k != "created"}
 
 
+def rates_of(outcomes: Mapping[str, Sequence[bool]]) -> Rates:
+    """The scoring rate per condition of per-scenario outcomes."""
+    return {label: sum(scored) / len(scored) for label, scored in outcomes.items()}
+
+
+def weights(rates: Mapping[str, float], targets: Mapping[str, float],
+            safe_weight: float) -> dict[str, float]:
+    """``paired_test``'s weight per target condition: 1 where the rate is short of the target
+    (or above it by less than :data:`SAFE_MARGIN`), ``safe_weight`` elsewhere."""
+    return {label: 1.0 if rates[label] < target + SAFE_MARGIN else safe_weight
+            for label, target in targets.items()}
+
+
+def paired_gain(candidate: Mapping[str, Sequence[bool]], incumbent: Mapping[str, Sequence[bool]],
+                weights: Mapping[str, float]) -> tuple[float, float]:
+    """The candidate's weighted gain in scoring rate over the incumbent on the same
+    scenarios, and its standard error: ``sum_c w_c mean(d_c)``, with ``d_c`` the per-scenario
+    differences (-1, 0 or 1) in condition ``c``, and ``sqrt(sum_c w_c^2 var(d_c) / n_c)``."""
+    gain, variance = 0.0, 0.0
+    for label, weight in weights.items():
+        if len(candidate[label]) != len(incumbent[label]) or not incumbent[label]:
+            raise ValueError(f"condition {label!r}: the two played different scenarios")
+        d = np.asarray(candidate[label], dtype=float) - np.asarray(incumbent[label], dtype=float)
+        gain += weight * float(d.mean())
+        if len(d) > 1:
+            variance += weight * weight * float(d.var(ddof=1)) / len(d)
+    return gain, math.sqrt(variance)
+
+
 def shortfall(rates: Mapping[str, float], targets: Mapping[str, float]) -> float:
     """How far the rates fall short of the targets, summed over conditions (0 when all are
     met)."""
@@ -150,6 +195,15 @@ class RefineSettings:
     sigma: float = 0.2
     fraction: float = 0.25
     seed: int = 1000
+    trials: int = 50
+    """Scenarios per condition in the first batch of a round."""
+    confirm_trials: int = 0
+    """Scenarios per condition in the second batch (0: as many as the first)."""
+    rule: str = "shortfall"
+    z: float = 1.5
+    """``paired_test``: standard errors the second batch's gain must exceed."""
+    safe_weight: float = 0.25
+    """``paired_test``: the weight of a condition the incumbent meets with room to spare."""
 
     def __post_init__(self) -> None:
         if self.seed < 2:
@@ -162,6 +216,14 @@ class RefineSettings:
                              f"sigma > 0 and 0 < fraction <= 1")
         if not self.targets:
             raise ValueError("targets: name at least one condition")
+        if self.trials < 1 or self.confirm_trials < 0:
+            raise ValueError(f"trials = {self.trials}, confirm_trials = "
+                             f"{self.confirm_trials}: need trials >= 1, confirm_trials >= 0")
+        if self.rule not in RULES:
+            raise ValueError(f"rule = {self.rule!r}: must be one of {', '.join(RULES)}")
+        if self.z < 0 or not 0 <= self.safe_weight <= 1:
+            raise ValueError(f"z = {self.z}, safe_weight = {self.safe_weight}: need z >= 0 "
+                             f"and 0 <= safe_weight <= 1")
 
     def to_json(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
@@ -230,18 +292,36 @@ class Refiner:
                 **_provenance(incumbent), "refine_round": number, "refine_candidate": k})
             paths.append(save_genome_file(mutant, folder / f"round{number:04d}-{k}.json"))
         screen_seed = settings.seed + 2 * number
-        rates = self.judge([current, *paths], screen_seed)
-        scores = [objective(r, settings.targets) for r in rates]
-        best = max(range(1, len(rates)), key=lambda i: (scores[i], -i))
+        played = self.judge([current, *paths], screen_seed, settings.trials)
+        rates = [rates_of(o) for o in played]
         row: dict[str, Any] = {"round": number, "screen_seed": screen_seed,
-                               "incumbent": rates[0], "best": best - 1,
-                               "best_rates": rates[best], "kept": None}
-        if scores[best] > scores[0]:
+                               "incumbent": rates[0]}
+        if settings.rule == "shortfall":
+            scores = [objective(r, settings.targets) for r in rates]
+            best = max(range(1, len(rates)), key=lambda i: (scores[i], -i))
+            promising = scores[best] > scores[0]
+        else:
+            weighted = weights(self._pooled(rates[0]), settings.targets, settings.safe_weight)
+            gains = [paired_gain(o, played[0], weighted)[0] for o in played]
+            best = max(range(1, len(rates)), key=lambda i: (gains[i], -i))
+            promising = gains[best] > 0
+            row.update(weights=weighted, gains=gains[1:])
+        row.update(best=best - 1, best_rates=rates[best], kept=None)
+        if promising:
             confirm_seed = screen_seed + 1
-            again = self.judge([current, paths[best - 1]], confirm_seed)
-            row.update(confirm_seed=confirm_seed, confirm_incumbent=again[0],
-                       confirm_best=again[1])
-            if objective(again[1], settings.targets) > objective(again[0], settings.targets):
+            again = self.judge([current, paths[best - 1]], confirm_seed,
+                               settings.confirm_trials or settings.trials)
+            confirm = [rates_of(o) for o in again]
+            row.update(confirm_seed=confirm_seed, confirm_incumbent=confirm[0],
+                       confirm_best=confirm[1])
+            if settings.rule == "shortfall":
+                wins = objective(confirm[1], settings.targets) > objective(confirm[0],
+                                                                            settings.targets)
+            else:
+                gain, error = paired_gain(again[1], again[0], row["weights"])
+                row.update(confirm_gain=gain, confirm_se=error)
+                wins = gain > 0 and gain > settings.z * error
+            if wins:
                 kept = f"accepted-round{number:04d}.json"
                 paths[best - 1].replace(self.folder / kept)
                 row["kept"] = kept
@@ -252,6 +332,17 @@ class Refiner:
         if row["kept"]:
             save_genome_file(load_genome_file(self.current()), self.incumbent_path)
         return row
+
+    def _pooled(self, screen: Rates) -> Rates:
+        """The incumbent's rates over every first batch it has played since it was kept
+        (this round's ``screen`` included): batches it was not chosen on."""
+        since = []
+        for row in reversed(self.rows):
+            if row.get("kept"):
+                break
+            since.append(row["incumbent"])
+        batches = [screen, *since]
+        return {label: math.fsum(b[label] for b in batches) / len(batches) for label in screen}
 
     def run(self, rounds: int, progress: Callable[[dict[str, Any]], None] | None = None
             ) -> list[dict[str, Any]]:

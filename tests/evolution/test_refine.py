@@ -2,6 +2,7 @@
 
 import dataclasses
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -12,17 +13,19 @@ from neatsoccer.control.genome_file import load_genome_file, save_genome_file
 from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evaluation.benchmark import (
     WALL_CONDITIONS,
-    rates_on_same_scenarios,
     scored_by_trial,
+    scored_on_same_scenarios,
 )
 from neatsoccer.evolution.refine import (
     Refiner,
     RefineSettings,
     objective,
+    paired_gain,
     parameters,
     perturb,
     shortfall,
     weight_bounds,
+    weights,
 )
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -108,21 +111,26 @@ def test_settings_refuse_the_report_and_validation_seeds():
         RefineSettings(targets=TARGETS, candidates=0)
     with pytest.raises(ValueError):
         RefineSettings(targets={})
+    for bad in ({"rule": "best"}, {"z": -1.0}, {"safe_weight": 2.0}, {"trials": 0},
+                {"confirm_trials": -1}):
+        with pytest.raises(ValueError):
+            RefineSettings(targets=TARGETS, **bad)
 
 
 def fake_judge(calls):
-    """Rates that rise with the first output node's bias (toward a 0.9 / 0.8 player at bias
-    +1.0), plus a noise set by the seed and the file; calls are recorded."""
+    """Outcomes whose rate rises with the first output node's bias (toward a 0.9 / 0.8 player
+    at bias +1.0): scenario i of a batch is scored when the batch's i-th uniform draw is below
+    the rate, so every player meets the same scenarios. Calls are recorded."""
 
-    def judge(paths, seed):
-        calls.append(([Path(p).name for p in paths], seed))
-        rates = []
+    def judge(paths, seed, trials):
+        calls.append(([Path(p).name for p in paths], seed, trials))
+        played = []
         for path in paths:
             bias = load_genome_file(path).network.nodes[0].bias
-            noise = np.random.default_rng([seed, int(1e6 * abs(bias)) % 2**31]).normal(0, 0.01)
-            rate = max(0.0, min(1.0, 0.5 + 0.2 * bias + noise))
-            rates.append({"a": rate, "b": rate - 0.1})
-        return rates
+            rate = max(0.0, min(1.0, 0.5 + 0.2 * bias))
+            draws = np.random.default_rng(seed).random((2, trials))
+            played.append({"a": list(draws[0] < rate), "b": list(draws[1] < rate - 0.1)})
+        return played
 
     return judge
 
@@ -147,8 +155,8 @@ def test_rounds_keep_only_a_copy_that_wins_twice(tmp_path):
                 row["confirm_incumbent"], TARGETS)
     # Screens play the incumbent and every copy; confirmations the incumbent and the best.
     screens = [c for c in calls if c[1] % 2 == 0]
-    assert len(screens) == 6 and all(len(names) == 4 for names, _ in screens)
-    assert all(len(names) == 2 for names, seed in calls if seed % 2)
+    assert len(screens) == 6 and all(len(names) == 4 for names, _, _ in screens)
+    assert all(len(names) == 2 for names, seed, _ in calls if seed % 2)
     # The incumbent is the last kept copy; the start is kept beside it.
     folder = tmp_path / "r"
     assert load_genome_file(folder / "incumbent.json").network == load_genome_file(
@@ -189,14 +197,53 @@ def test_a_started_folder_needs_resume_and_the_same_settings(tmp_path):
         Refiner(SHIPPED, tmp_path / "empty", settings, fake_judge([])).prepare(resume=True)
 
 
-def test_paired_rates_are_evaluates_own_outcomes():
-    """Every player plays evaluate's scenarios of the seed: the rates are scored_by_trial's."""
+def test_paired_outcomes_are_evaluates_own():
+    """Every player plays evaluate's scenarios of the seed: the outcomes are scored_by_trial's,
+    trial by trial."""
     conditions = WALL_CONDITIONS[:2]
     players = [str(SHIPPED), "chase"]
-    rates = rates_on_same_scenarios(players, conditions, 3, seed=7)
-    for player, found in zip(players, rates, strict=True):
+    found = scored_on_same_scenarios(players, conditions, 3, seed=7)
+    for player, outcomes in zip(players, found, strict=True):
         scored = scored_by_trial(player, conditions, 3, seed=7)
-        assert found == {c.label: sum(scored[i]) / 3 for i, c in enumerate(conditions)}
+        assert outcomes == {c.label: scored[i] for i, c in enumerate(conditions)}
+
+
+def test_weights_and_the_paired_gain():
+    assert weights({"a": 0.95, "b": 0.7}, TARGETS, 0.25) == {"a": 0.25, "b": 1.0}
+    assert weights({"a": 0.91, "b": 0.85}, TARGETS, 0.25) == {"a": 1.0, "b": 0.25}
+    incumbent = {"a": [True, False, False, True], "b": [False, False, True, True]}
+    candidate = {"a": [True, True, False, True], "b": [False, False, True, False]}
+    gain, error = paired_gain(candidate, incumbent, {"a": 1.0, "b": 0.5})
+    assert gain == pytest.approx(0.25 - 0.5 * 0.25)
+    # var of d_a = (0, 1, 0, 0) is 0.25, of d_b = (0, 0, 0, -1) 0.25; n = 4 each.
+    assert error == pytest.approx(math.sqrt(0.25 / 4 + 0.25 * 0.25 / 4))
+    assert paired_gain(incumbent, incumbent, {"a": 1.0, "b": 1.0}) == (0.0, 0.0)
+    with pytest.raises(ValueError, match="different scenarios"):
+        paired_gain({"a": [True]}, {"a": [True, False]}, {"a": 1.0})
+
+
+def test_the_paired_test_keeps_only_a_significant_gain(tmp_path):
+    settings = RefineSettings(targets=TARGETS, candidates=3, sigma=0.3, fraction=1.0, seed=10,
+                              trials=40, confirm_trials=200, rule="paired_test", z=1.5)
+    calls = []
+    refiner = Refiner(SHIPPED, tmp_path / "r", settings, fake_judge(calls))
+    refiner.prepare(resume=False)
+    rows = refiner.run(8)
+    assert any(row["kept"] for row in rows)
+    for row in rows:
+        assert len(row["gains"]) == 3 and row["best"] == row["gains"].index(max(row["gains"]))
+        if "confirm_gain" in row:
+            assert max(row["gains"]) > 0
+            assert bool(row["kept"]) == (row["confirm_gain"] > 1.5 * row["confirm_se"] > 0)
+        else:
+            assert max(row["gains"]) <= 0 and not row["kept"]
+    assert {trials for _, seed, trials in calls if seed % 2} == {200}
+    assert {trials for _, seed, trials in calls if seed % 2 == 0} == {40}
+    # A kept copy is better: the fake judge's rate rises with the first node's bias.
+    biases = [load_genome_file(tmp_path / "r" / row["kept"]).network.nodes[0].bias
+              for row in rows if row["kept"]]
+    start = load_genome_file(SHIPPED).network.nodes[0].bias
+    assert biases[0] > start and biases == sorted(biases)
 
 
 def test_the_command_refuses_bad_arguments_with_exit_2(monkeypatch, capsys, tmp_path):
