@@ -5,6 +5,8 @@
         [--wall-goals] [--defender chase|GENOME.json] [--defender-target 0.67]
         [--confirm-trials N] [--rule shortfall|paired_test] [--z 1.5] [--safe-weight 0.25]
         [--workers 2] [--resume]
+    .venv/bin/python benchmarks/refine.py GENOME.json --out FOLDER --pick [--trials 200]
+        [--pick-seed 1] [--wall-goals] [--defender ...]
 
 Each round makes ``--candidates`` copies of the incumbent with Gaussian steps (``--sigma``) on
 a random ``--fraction`` of its weights and biases, and plays the incumbent and the copies on the
@@ -24,8 +26,11 @@ The scenarios are ``evaluate``'s held-out ones with evaluation seeds ``--seed + 
 ``--seed + 2r + 1`` in round ``r`` (``--seed`` >= 2), never those of seed 1 (validation, as
 ``select_champion.py`` picks) or seed 0 (the report): judge the result with ``neatsoccer
 evaluate FOLDER/incumbent.json --seed 0``. Each round prints a JSON line; ``FOLDER/refine.jsonl``
-logs them, and ``--resume`` continues a stopped search with the same results. A bad argument is
-one line on stderr and exit status 2.
+logs them, and ``--resume`` continues a stopped search with the same results. The log's rates
+flatter the copies it kept (each was kept for winning), so pick with ``--pick``: the start and
+every kept copy play the same ``--trials`` scenarios of evaluation seed ``--pick-seed`` (1,
+validation), and the best by the same targets is copied to ``FOLDER/pick.json``; report that
+one on seed 0. A bad argument is one line on stderr and exit status 2.
 """
 
 from __future__ import annotations
@@ -33,13 +38,22 @@ from __future__ import annotations
 import argparse
 import json
 import multiprocessing
+import shutil
 import sys
 import time
 from pathlib import Path
 
 from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evaluation.benchmark import scored_on_same_scenarios
-from neatsoccer.evolution.refine import Refiner, RefineSettings
+from neatsoccer.evolution.refine import (
+    LOG,
+    START,
+    Refiner,
+    RefineSettings,
+    best_of,
+    rates_of,
+    shortfall,
+)
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import held_out  # noqa: E402
@@ -78,6 +92,11 @@ def main() -> None:
                         help="paired_test: the weight of a condition met with room to spare")
     parser.add_argument("--workers", type=int, default=2, help="worker processes")
     parser.add_argument("--resume", action="store_true", help="continue the search in --out")
+    parser.add_argument("--pick", action="store_true",
+                        help="search no more: judge the start and every kept copy in --out on "
+                        "the same --trials validation scenarios and pick one")
+    parser.add_argument("--pick-seed", type=int, default=1,
+                        help="--pick: the evaluation seed of the validation scenarios")
     args = parser.parse_args()
     for name in ("rounds", "trials", "workers"):
         if getattr(args, name) < 1:
@@ -103,8 +122,19 @@ def main() -> None:
         print(f"refine: {error}", file=sys.stderr)
         raise SystemExit(2) from None
 
+    if args.pick and not (args.out / LOG).is_file():
+        print(f"refine: {args.out / LOG}: no refinement to pick from", file=sys.stderr)
+        raise SystemExit(2)
     pool = multiprocessing.get_context("spawn").Pool(args.workers) if args.workers > 1 else None
     started = time.perf_counter()
+    if args.pick:
+        try:
+            pick(args, conditions, targets, pool, started)
+        finally:
+            if pool is not None:
+                pool.close()
+                pool.join()
+        return
 
     def judge(paths, seed, trials):
         return scored_on_same_scenarios([str(p) for p in paths], conditions, trials, seed,
@@ -128,6 +158,25 @@ def main() -> None:
     kept = [row["kept"] for row in rows if row.get("kept")]
     print(json.dumps({"benchmark": "refine", "rounds": len(rows), "kept": kept,
                       "incumbent": str(refiner.incumbent_path),
+                      "seconds": round(time.perf_counter() - started, 1)}))
+
+
+def pick(args, conditions, targets, pool, started) -> None:
+    """``--pick``: the start and every kept copy on the same validation scenarios; the one of
+    best :func:`~neatsoccer.evolution.refine.objective` (ties: the later) is copied to
+    ``--out``/pick.json."""
+    files = [args.out / START, *sorted(args.out.glob("accepted-round*.json"))]
+    played = scored_on_same_scenarios([str(f) for f in files], conditions, args.trials,
+                                      args.pick_seed, defender=args.defender, pool=pool)
+    rows = [{"genome": str(f), "rates": rates_of(o), "shortfall": shortfall(rates_of(o), targets)}
+            for f, o in zip(files, played, strict=True)]
+    for row in rows:
+        print(json.dumps(row), flush=True)
+    chosen = best_of([row["rates"] for row in rows], targets)
+    shutil.copyfile(files[chosen], args.out / "pick.json")
+    print(json.dumps({"benchmark": "refine", "pick": rows[chosen], "judged": len(rows),
+                      "trials": args.trials, "seed": args.pick_seed,
+                      "copied_to": str(args.out / "pick.json"),
                       "seconds": round(time.perf_counter() - started, 1)}))
 
 

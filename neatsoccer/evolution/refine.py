@@ -185,6 +185,11 @@ def objective(rates: Mapping[str, float], targets: Mapping[str, float]) -> tuple
             math.fsum(rates[label] for label in targets) / len(targets))
 
 
+def best_of(rates: Sequence[Mapping[str, float]], targets: Mapping[str, float]) -> int:
+    """The index of the rates of best :func:`objective`; on a tie, the later."""
+    return max(reversed(range(len(rates))), key=lambda i: objective(rates[i], targets))
+
+
 @dataclasses.dataclass(frozen=True)
 class RefineSettings:
     """What a refinement searches with. ``seed`` >= 2: batch seeds are ``seed + 2 r`` and

@@ -19,6 +19,7 @@ from neatsoccer.evaluation.benchmark import (
 from neatsoccer.evolution.refine import (
     Refiner,
     RefineSettings,
+    best_of,
     objective,
     paired_gain,
     parameters,
@@ -263,3 +264,30 @@ def test_the_command_refuses_bad_arguments_with_exit_2(monkeypatch, capsys, tmp_
         error = capsys.readouterr().err.strip().splitlines()
         assert expected in error[-1]
     assert not (tmp_path / "o").exists()
+
+
+def test_best_of_takes_the_best_objective_and_the_later_on_ties():
+    rates = [{"a": 0.9, "b": 0.7}, {"a": 0.95, "b": 0.85}, {"a": 0.91, "b": 0.85},
+             {"a": 0.95, "b": 0.85}]
+    assert best_of(rates, TARGETS) == 3
+    assert best_of(rates[:3], TARGETS) == 1
+    assert best_of(rates[:1], TARGETS) == 0
+
+
+def test_the_command_picks_among_the_kept_copies(monkeypatch, capsys, tmp_path):
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    import refine
+
+    folder = tmp_path / "r"
+    settings = RefineSettings(targets=TARGETS, candidates=2, sigma=0.3, fraction=1.0, seed=10)
+    searched = Refiner(SHIPPED, folder, settings, fake_judge([]))
+    searched.prepare(resume=False)
+    kept = [row["kept"] for row in searched.run(4) if row["kept"]]
+    monkeypatch.setattr(sys, "argv", ["refine.py", str(SHIPPED), "--out", str(folder), "--pick",
+                                      "--trials", "1", "--wall-goals", "--workers", "1"])
+    refine.main()
+    lines = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    assert [Path(line["genome"]).name for line in lines[:-1]] == ["start.json", *kept]
+    summary = lines[-1]
+    assert summary["judged"] == len(kept) + 1 and summary["seed"] == 1
+    assert (folder / "pick.json").read_bytes() == Path(summary["pick"]["genome"]).read_bytes()
