@@ -7,6 +7,7 @@
         [--workers 2] [--resume]
     .venv/bin/python benchmarks/refine.py GENOME.json --out FOLDER --pick [--trials 200]
         [--pick-seed 1] [--wall-goals] [--defender ...]
+    .venv/bin/python benchmarks/refine.py GENOME.json --out FOLDER --summary
 
 Each round makes ``--candidates`` copies of the incumbent with Gaussian steps (``--sigma``) on
 a random ``--fraction`` of its weights and biases, and plays the incumbent and the copies on the
@@ -30,7 +31,9 @@ logs them, and ``--resume`` continues a stopped search with the same results. Th
 flatter the copies it kept (each was kept for winning), so pick with ``--pick``: the start and
 every kept copy play the same ``--trials`` scenarios of evaluation seed ``--pick-seed`` (1,
 validation), and the best by the same targets is copied to ``FOLDER/pick.json``; report that
-one on seed 0. A bad argument is one line on stderr and exit status 2.
+one on seed 0. ``--summary`` plays nothing: it lists each incumbent of the search in turn with
+its mean rates on the first batches of the rounds it was the incumbent in, which it was never
+chosen on. A bad argument is one line on stderr and exit status 2.
 """
 
 from __future__ import annotations
@@ -53,6 +56,7 @@ from neatsoccer.evolution.refine import (
     best_of,
     rates_of,
     shortfall,
+    tenures,
 )
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -97,7 +101,13 @@ def main() -> None:
                         "the same --trials validation scenarios and pick one")
     parser.add_argument("--pick-seed", type=int, default=1,
                         help="--pick: the evaluation seed of the validation scenarios")
+    parser.add_argument("--summary", action="store_true",
+                        help="play nothing: each incumbent of the search in --out in turn, with "
+                        "its mean rates on the batches of the rounds it was the incumbent in")
     args = parser.parse_args()
+    if args.summary:
+        summary(args.out)
+        return
     for name in ("rounds", "trials", "workers"):
         if getattr(args, name) < 1:
             parser.error(f"--{name} {getattr(args, name)}: must be >= 1")
@@ -123,7 +133,7 @@ def main() -> None:
         raise SystemExit(2) from None
 
     if args.pick and not (args.out / LOG).is_file():
-        print(f"refine: {args.out / LOG}: no refinement to pick from", file=sys.stderr)
+        print(f"refine: {args.out / LOG}: no refinement here", file=sys.stderr)
         raise SystemExit(2)
     pool = multiprocessing.get_context("spawn").Pool(args.workers) if args.workers > 1 else None
     started = time.perf_counter()
@@ -159,6 +169,16 @@ def main() -> None:
     print(json.dumps({"benchmark": "refine", "rounds": len(rows), "kept": kept,
                       "incumbent": str(refiner.incumbent_path),
                       "seconds": round(time.perf_counter() - started, 1)}))
+
+
+def summary(folder: Path) -> None:
+    """``--summary``: each incumbent of the search in ``folder``, a JSON line each."""
+    if not (folder / LOG).is_file():
+        print(f"refine: {folder / LOG}: no refinement here", file=sys.stderr)
+        raise SystemExit(2)
+    lines = [json.loads(line) for line in (folder / LOG).read_text().splitlines() if line]
+    for tenure in tenures([line for line in lines if "round" in line]):
+        print(json.dumps(tenure))
 
 
 def pick(args, conditions, targets, pool, started) -> None:

@@ -185,6 +185,26 @@ def objective(rates: Mapping[str, float], targets: Mapping[str, float]) -> tuple
             math.fsum(rates[label] for label in targets) / len(targets))
 
 
+def tenures(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """Each incumbent of a logged search in turn (the start, then every kept copy): the rounds
+    it was the incumbent in, and its mean rates on their first batches. It was never chosen on
+    those batches, so the mean is a fair estimate of it (the rates it was kept on are not)."""
+    found: list[dict[str, Any]] = []
+    current: dict[str, Any] = {"genome": START, "rounds": [], "batches": []}
+    for row in rows:
+        current["rounds"].append(row["round"])
+        current["batches"].append(row["incumbent"])
+        if row.get("kept"):
+            found.append(current)
+            current = {"genome": row["kept"], "rounds": [], "batches": []}
+    found.append(current)
+    for tenure in found:
+        batches = tenure.pop("batches")
+        tenure["rates"] = {label: math.fsum(b[label] for b in batches) / len(batches)
+                           for label in batches[0]} if batches else {}
+    return found
+
+
 def best_of(rates: Sequence[Mapping[str, float]], targets: Mapping[str, float]) -> int:
     """The index of the rates of best :func:`objective`; on a tie, the later."""
     return max(reversed(range(len(rates))), key=lambda i: objective(rates[i], targets))

@@ -25,6 +25,7 @@ from neatsoccer.evolution.refine import (
     parameters,
     perturb,
     shortfall,
+    tenures,
     weight_bounds,
     weights,
 )
@@ -291,3 +292,22 @@ def test_the_command_picks_among_the_kept_copies(monkeypatch, capsys, tmp_path):
     summary = lines[-1]
     assert summary["judged"] == len(kept) + 1 and summary["seed"] == 1
     assert (folder / "pick.json").read_bytes() == Path(summary["pick"]["genome"]).read_bytes()
+    monkeypatch.setattr(sys, "argv", ["refine.py", "unused", "--out", str(folder), "--summary"])
+    refine.main()
+    listed = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    assert listed == json.loads(json.dumps(tenures(searched.rows)))
+    assert [t["genome"] for t in listed] == ["start.json", *kept]
+
+
+def test_tenures_follow_the_incumbents():
+    rows = [{"round": 0, "incumbent": {"a": 0.5}, "kept": None},
+            {"round": 1, "incumbent": {"a": 0.7}, "kept": "accepted-round0001.json"},
+            {"round": 2, "incumbent": {"a": 0.8}, "kept": None},
+            {"round": 3, "incumbent": {"a": 0.9}, "kept": None}]
+    assert tenures(rows) == [
+        {"genome": "start.json", "rounds": [0, 1], "rates": {"a": pytest.approx(0.6)}},
+        {"genome": "accepted-round0001.json", "rounds": [2, 3],
+         "rates": {"a": pytest.approx(0.85)}}]
+    kept_last = [*rows[:2]]
+    assert tenures(kept_last)[-1] == {"genome": "accepted-round0001.json", "rounds": [],
+                                      "rates": {}}
