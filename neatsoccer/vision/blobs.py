@@ -82,6 +82,7 @@ class Blobs(Mapping[str, Blob]):
         return self._colours
 
     def __getitem__(self, colour: str) -> Blob:
+        # A row is in BLOB_FIELDS order; tolist() gives Python floats, as float() would.
         seen, x, y, width, height, area = self._rows[self._row(colour)].tolist()
         return frozen(Blob, {"seen": bool(seen), "x": x, "y": y, "width": width,
                              "height": height, "area": area})

@@ -81,7 +81,7 @@ class CompiledAnalytic:
         ``rng`` is given: what ``noisy_rows_from_boxes`` gives from the numpy path's boxes,
         with the same draws."""
         spec = self.spec
-        work, positions, local = self.project(view, robots)
+        local = self.project(view, robots)[2]
         prepared = self._prepared[robots]
         ball = view.ball
         if rng is None:
@@ -118,8 +118,8 @@ class CompiledAnalytic:
             heading = robot.heading
             values += (robot.x, robot.y, cos(heading), sin(heading))
         prepared.flat_state[:] = values
-        prepare(prepared.state, prepared.cameras, prepared.half_lengths, work.robot_slots, caster.u,
-                work.constants, work.trig, work.rays, prepared.positions)
+        prepare(prepared.state, prepared.cameras, prepared.half_lengths, work.robot_slots,
+                caster.u, work.constants, work.trig, work.rays, prepared.positions)
         positions = prepared.positions
         local = work.frame @ positions
         np.matmul(work.frame, work.rays_flat, out=work.inverse)
@@ -128,7 +128,7 @@ class CompiledAnalytic:
     def _cast_arguments(self, view: WorldView, robots: tuple[str, ...]) -> tuple:
         """:func:`cast_layers`' arguments for ``view``; prepares what a new workspace (a new
         world or set of cameras) needs."""
-        work, positions, local = self.project(view, robots)
+        local = self.project(view, robots)[2]
         ball = view.ball
         prepared = self._prepared[robots]
         return (local, *prepared.head, float(ball.x), float(ball.y), float(ball.radius),
