@@ -23,6 +23,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", default=None, help="JSON file (default: print only)")
 
 
+def add_defender(parser: argparse.ArgumentParser) -> None:
+    """``--defender``: the defender of the condition that has one (default ``chase``)."""
+    parser.add_argument("--defender", default="chase",
+                        help="the defender condition's defender: chase (default), a genome "
+                        "file, or any controller name evaluate takes")
+
+
 def conditions(parser: argparse.ArgumentParser, args: argparse.Namespace
                ) -> tuple[Condition, ...]:
     """``evaluate``'s default conditions, or their wall twins; a bad ``--trials`` is a usage

@@ -49,12 +49,12 @@ from pathlib import Path
 from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evaluation.benchmark import scored_on_same_scenarios
 from neatsoccer.evolution.refine import (
-    LOG,
     START,
     Refiner,
     RefineSettings,
     best_of,
     rates_of,
+    read_log,
     shortfall,
     tenures,
 )
@@ -82,9 +82,7 @@ def main() -> None:
                         help="first evaluation seed of the batches (>= 2)")
     parser.add_argument("--wall-goals", action="store_true",
                         help="in the study's geometry: the *_wall_v1 worlds")
-    parser.add_argument("--defender", default="chase",
-                        help="the defender condition's defender: chase (default), a genome "
-                        "file, or any controller name evaluate takes")
+    held_out.add_defender(parser)
     parser.add_argument("--defender-target", type=float, default=0.67)
     parser.add_argument("--confirm-trials", type=int, default=0,
                         help="scenarios per condition in the second batch (default: --trials)")
@@ -132,19 +130,27 @@ def main() -> None:
         print(f"refine: {error}", file=sys.stderr)
         raise SystemExit(2) from None
 
-    if args.pick and not (args.out / LOG).is_file():
-        print(f"refine: {args.out / LOG}: no refinement here", file=sys.stderr)
-        raise SystemExit(2)
-    pool = multiprocessing.get_context("spawn").Pool(args.workers) if args.workers > 1 else None
-    started = time.perf_counter()
     if args.pick:
         try:
-            pick(args, conditions, targets, pool, started)
-        finally:
-            if pool is not None:
-                pool.close()
-                pool.join()
-        return
+            kept = [row["kept"] for row in read_log(args.out)[1] if row.get("kept")]
+        except NeatsoccerError as error:
+            print(f"refine: {error}", file=sys.stderr)
+            raise SystemExit(2) from None
+    pool = multiprocessing.get_context("spawn").Pool(args.workers) if args.workers > 1 else None
+    started = time.perf_counter()
+    try:
+        if args.pick:
+            pick(args, kept, conditions, targets, pool, started)
+        else:
+            search(args, settings, conditions, pool, started)
+    finally:
+        if pool is not None:
+            pool.close()
+            pool.join()
+
+
+def search(args, settings, conditions, pool, started) -> None:
+    """The search: rounds of the refiner, a JSON line each, then a summary line."""
 
     def judge(paths, seed, trials):
         return scored_on_same_scenarios([str(p) for p in paths], conditions, trials, seed,
@@ -161,10 +167,6 @@ def main() -> None:
     except NeatsoccerError as error:
         print(f"refine: {error}", file=sys.stderr)
         raise SystemExit(2) from None
-    finally:
-        if pool is not None:
-            pool.close()
-            pool.join()
     kept = [row["kept"] for row in rows if row.get("kept")]
     print(json.dumps({"benchmark": "refine", "rounds": len(rows), "kept": kept,
                       "incumbent": str(refiner.incumbent_path),
@@ -173,19 +175,20 @@ def main() -> None:
 
 def summary(folder: Path) -> None:
     """``--summary``: each incumbent of the search in ``folder``, a JSON line each."""
-    if not (folder / LOG).is_file():
-        print(f"refine: {folder / LOG}: no refinement here", file=sys.stderr)
-        raise SystemExit(2)
-    lines = [json.loads(line) for line in (folder / LOG).read_text().splitlines() if line]
-    for tenure in tenures([line for line in lines if "round" in line]):
+    try:
+        rows = read_log(folder)[1]
+    except NeatsoccerError as error:
+        print(f"refine: {error}", file=sys.stderr)
+        raise SystemExit(2) from None
+    for tenure in tenures(rows):
         print(json.dumps(tenure))
 
 
-def pick(args, conditions, targets, pool, started) -> None:
-    """``--pick``: the start and every kept copy on the same validation scenarios; the one of
-    best :func:`~neatsoccer.evolution.refine.objective` (ties: the later) is copied to
-    ``--out``/pick.json."""
-    files = [args.out / START, *sorted(args.out.glob("accepted-round*.json"))]
+def pick(args, kept, conditions, targets, pool, started) -> None:
+    """``--pick``: the start and every copy the log says was kept (``kept``), on the same
+    validation scenarios; the one of best :func:`~neatsoccer.evolution.refine.objective`
+    (ties: the later) is copied to ``--out``/pick.json."""
+    files = [args.out / START, *(args.out / name for name in kept)]
     played = scored_on_same_scenarios([str(f) for f in files], conditions, args.trials,
                                       args.pick_seed, defender=args.defender, pool=pool)
     rows = [{"genome": str(f), "rates": rates_of(o), "shortfall": shortfall(rates_of(o), targets)}

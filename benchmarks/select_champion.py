@@ -151,9 +151,7 @@ def main() -> None:
     parser.add_argument("--population", action="store_true",
                         help="judge every genome of the player population at each judged "
                         "generation's checkpoint, not only its champion")
-    parser.add_argument("--defender", default="chase",
-                        help="the defender condition's defender: chase (default), a genome "
-                        "file, or any controller name evaluate takes")
+    held_out.add_defender(parser)
     args = parser.parse_args()
     if args.top < 0:
         parser.error(f"--top {args.top}: must be >= 0")

@@ -185,24 +185,40 @@ def objective(rates: Mapping[str, float], targets: Mapping[str, float]) -> tuple
             math.fsum(rates[label] for label in targets) / len(targets))
 
 
+def _tenures(rows: Sequence[Mapping[str, Any]]) -> list[tuple[str, list[int], list[Rates]]]:
+    """Each incumbent of a logged search in turn (the start, then every kept copy): its file
+    name, the rounds it was the incumbent in, and its rates on their first batches."""
+    found: list[tuple[str, list[int], list[Rates]]] = [(START, [], [])]
+    for row in rows:
+        found[-1][1].append(row["round"])
+        found[-1][2].append(row["incumbent"])
+        if row.get("kept"):
+            found.append((row["kept"], [], []))
+    return found
+
+
+def _mean(batches: Sequence[Rates]) -> Rates:
+    """Per condition, the mean rate of equal-sized batches."""
+    return {label: math.fsum(b[label] for b in batches) / len(batches)
+            for label in batches[0]} if batches else {}
+
+
 def tenures(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
     """Each incumbent of a logged search in turn (the start, then every kept copy): the rounds
     it was the incumbent in, and its mean rates on their first batches. It was never chosen on
     those batches, so the mean is a fair estimate of it (the rates it was kept on are not)."""
-    found: list[dict[str, Any]] = []
-    current: dict[str, Any] = {"genome": START, "rounds": [], "batches": []}
-    for row in rows:
-        current["rounds"].append(row["round"])
-        current["batches"].append(row["incumbent"])
-        if row.get("kept"):
-            found.append(current)
-            current = {"genome": row["kept"], "rounds": [], "batches": []}
-    found.append(current)
-    for tenure in found:
-        batches = tenure.pop("batches")
-        tenure["rates"] = {label: math.fsum(b[label] for b in batches) / len(batches)
-                           for label in batches[0]} if batches else {}
-    return found
+    return [{"genome": genome, "rounds": rounds, "rates": _mean(batches)}
+            for genome, rounds, batches in _tenures(rows)]
+
+
+def read_log(folder: Path) -> tuple[dict[str, Any], list[dict[str, Any]]]:
+    """A search's log: its header (start and settings) and its rounds' rows."""
+    log = Path(folder) / LOG
+    if not log.is_file():
+        raise NeatsoccerError(f"{log}: no refinement here")
+    lines = [json.loads(line) for line in log.read_text().splitlines() if line]
+    header = lines[0] if lines and "round" not in lines[0] else {}
+    return header, [line for line in lines if "round" in line]
 
 
 def best_of(rates: Sequence[Mapping[str, float]], targets: Mapping[str, float]) -> int:
@@ -285,19 +301,17 @@ class Refiner:
             return
         if not self.log.exists():
             raise NeatsoccerError(f"{self.log}: no refinement to resume here")
-        lines = [json.loads(line) for line in self.log.read_text().splitlines() if line]
-        header = lines[0] if lines else {}
+        header, rows = read_log(self.folder)
         if header.get("start") != str(self.start) or \
                 header.get("settings") != self.settings.to_json():
             raise NeatsoccerError(f"{self.log}: started from {header.get('start')} with "
                                   f"settings {header.get('settings')}; resume it with those")
-        self.rows = [line for line in lines[1:] if "round" in line]
+        self.rows = rows
         (self.folder / "candidates").mkdir(exist_ok=True)
 
     def current(self) -> Path:
         """The incumbent's file: the copy kept last, by the log, or the start."""
-        kept = [row["kept"] for row in self.rows if row.get("kept")]
-        return self.folder / (kept[-1] if kept else START)
+        return self.folder / _tenures(self.rows)[-1][0]
 
     def _append(self, row: dict[str, Any]) -> None:
         text = self.log.read_text() if self.log.exists() else ""
@@ -361,13 +375,7 @@ class Refiner:
     def _pooled(self, screen: Rates) -> Rates:
         """The incumbent's rates over every first batch it has played since it was kept
         (this round's ``screen`` included): batches it was not chosen on."""
-        since = []
-        for row in reversed(self.rows):
-            if row.get("kept"):
-                break
-            since.append(row["incumbent"])
-        batches = [screen, *since]
-        return {label: math.fsum(b[label] for b in batches) / len(batches) for label in screen}
+        return _mean([screen, *_tenures(self.rows)[-1][2]])
 
     def run(self, rounds: int, progress: Callable[[dict[str, Any]], None] | None = None
             ) -> list[dict[str, Any]]:
