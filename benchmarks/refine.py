@@ -4,7 +4,7 @@
         [--candidates 6] [--trials 50] [--sigma 0.2] [--fraction 0.25] [--seed 1000]
         [--wall-goals] [--defender chase|GENOME.json] [--defender-target 0.67]
         [--confirm-trials N] [--rule shortfall|paired_test] [--z 1.5] [--safe-weight 0.25]
-        [--workers 2] [--resume]
+        [--connect] [--workers 2] [--resume]
     .venv/bin/python benchmarks/refine.py GENOME.json --out FOLDER --pick [--trials 200]
         [--pick-seed 1] [--wall-goals] [--defender ...]
     .venv/bin/python benchmarks/refine.py GENOME.json --out FOLDER --summary
@@ -19,6 +19,9 @@ smaller summed shortfall from the targets (then a higher mean rate) on both batc
 ``--rule paired_test`` a higher weighted rate (1 for a condition the incumbent falls short in,
 ``--safe-weight`` for one it meets with room to spare) that on the second batch exceeds
 ``--z`` standard errors of the paired differences. See :mod:`neatsoccer.evolution.refine`.
+``--connect`` searches from a copy with every input linked to every output (the links the
+start lacks at weight 0, so the copy plays exactly as the start does), so the steps can also
+move the weights of links the start never had.
 The defender target is
 ``--defender-target`` (default 0.67: about where the lower end of a 200-trial Wilson interval
 reaches the issue's 0.6).
@@ -92,6 +95,9 @@ def main() -> None:
                         help="paired_test: standard errors the second batch's gain must exceed")
     parser.add_argument("--safe-weight", type=float, default=0.25,
                         help="paired_test: the weight of a condition met with room to spare")
+    parser.add_argument("--connect", action="store_true",
+                        help="search from a copy with every input linked to every output (the "
+                        "missing links at weight 0, so it plays as the start does)")
     parser.add_argument("--workers", type=int, default=2, help="worker processes")
     parser.add_argument("--resume", action="store_true", help="continue the search in --out")
     parser.add_argument("--pick", action="store_true",
@@ -117,7 +123,8 @@ def main() -> None:
         settings = RefineSettings(targets=targets, candidates=args.candidates,
                                   sigma=args.sigma, fraction=args.fraction, seed=args.seed,
                                   trials=args.trials, confirm_trials=args.confirm_trials,
-                                  rule=args.rule, z=args.z, safe_weight=args.safe_weight)
+                                  rule=args.rule, z=args.z, safe_weight=args.safe_weight,
+                                  connect=args.connect)
     except ValueError as error:
         parser.error(str(error))
     try:

@@ -7,7 +7,9 @@ random share of the weights and biases (:func:`perturb`), and plays the incumben
 on the same fresh scenarios (pairing removes the part of the spread that the scenarios cause).
 The copy that does best there is played again against the incumbent on a second fresh batch
 (the best of several on one batch is flattered by its luck) and kept only if it wins there
-too. Two rules say what winning is (``RefineSettings.rule``):
+too. With ``connect``, the search starts from :func:`connected`'s copy: the same player with
+every input linked to every output, the new links at weight 0. Two rules say what winning
+is (``RefineSettings.rule``):
 
 - ``shortfall``: a smaller summed shortfall from the targets (then a higher mean rate), on
   both batches.
@@ -124,6 +126,45 @@ def perturb(record: GenomeRecord, rng: np.random.Generator, sigma: float,
         nodes.append(dataclasses.replace(node, bias=bias, links=tuple(links)))
     return dataclasses.replace(record, network=dataclasses.replace(network, nodes=tuple(nodes)),
                                genes=_moved_genes(record.genes, biases, weights), source="")
+
+
+def connected(record: GenomeRecord) -> GenomeRecord:
+    """A copy of ``record`` with a link from every input to every output, the missing ones
+    (absent, or disabled in the genes) at weight 0, so it plays exactly as ``record`` does but
+    gives :func:`perturb` those weights to move too.
+
+    A new link comes last among its output node's links (an input-to-output link never makes a
+    cycle); a disabled gene is enabled at weight 0, and an absent one gets a new gene numbered
+    after the genome's highest innovation.
+    """
+    network = record.network
+    if network.recurrent:
+        raise ValueError(f"{record.source or 'genome'}: connecting a recurrent network is not "
+                         f"supported")
+    outputs = set(network.outputs)
+    added: dict[int, list[int]] = {}
+    nodes = []
+    for node in network.nodes:
+        if node.node in outputs:
+            linked = {source for source, _ in node.links}
+            added[node.node] = [i for i in network.inputs if i not in linked]
+            node = dataclasses.replace(node, links=node.links + tuple(
+                (i, 0.0) for i in added[node.node]))
+        nodes.append(node)
+    missing = {(i, o) for o, sources in added.items() for i in sources}
+    genes = record.genes
+    if genes:
+        connections = [{**c, "weight": 0.0, "enabled": True}
+                       if tuple(c["key"]) in missing else c for c in genes["connections"]]
+        have = {tuple(c["key"]) for c in connections}
+        innovation = max((c.get("innovation", 0) for c in connections), default=0)
+        for key in sorted(missing - have, key=lambda k: (k[1], -k[0])):
+            innovation += 1
+            connections.append({"innovation": innovation, "weight": 0.0, "enabled": True,
+                                "key": list(key)})
+        genes = {**genes, "connections": sorted(connections, key=lambda c: tuple(c["key"]))}
+    return dataclasses.replace(record, network=dataclasses.replace(network, nodes=tuple(nodes)),
+                               genes=genes, source="")
 
 
 def _moved_genes(genes: Mapping[str, Any], biases: Mapping[int, float],
@@ -245,6 +286,8 @@ class RefineSettings:
     """``paired_test``: standard errors the second batch's gain must exceed."""
     safe_weight: float = 0.25
     """``paired_test``: the weight of a condition the incumbent meets with room to spare."""
+    connect: bool = False
+    """Search from :func:`connected`'s copy of the start: every input linked to every output."""
 
     def __post_init__(self) -> None:
         if self.seed < 2:
@@ -267,7 +310,10 @@ class RefineSettings:
                              f"and 0 <= safe_weight <= 1")
 
     def to_json(self) -> dict[str, Any]:
-        return dataclasses.asdict(self)
+        settings = dataclasses.asdict(self)
+        if not self.connect:  # as the settings were logged before the option was there
+            del settings["connect"]
+        return settings
 
 
 class Refiner:
@@ -293,6 +339,11 @@ class Refiner:
             self.folder.mkdir(parents=True, exist_ok=True)
             (self.folder / "candidates").mkdir(exist_ok=True)
             record = load_genome_file(self.start)
+            if self.settings.connect:
+                try:
+                    record = connected(record)
+                except ValueError as error:
+                    raise NeatsoccerError(f"{self.start}: {error}") from None
             record = dataclasses.replace(record, provenance={
                 **_provenance(record), "refined_from": str(self.start)})
             save_genome_file(record, self.folder / START)

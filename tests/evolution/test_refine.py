@@ -20,6 +20,7 @@ from neatsoccer.evolution.refine import (
     Refiner,
     RefineSettings,
     best_of,
+    connected,
     objective,
     paired_gain,
     parameters,
@@ -93,6 +94,63 @@ def test_the_moved_genome_saves_and_loads_as_written(tmp_path):
     moved = perturb(record, np.random.default_rng(5), sigma=0.3, fraction=0.5)
     loaded = load_genome_file(save_genome_file(moved, tmp_path / "moved.json"))
     assert loaded.network == moved.network and loaded.genes == moved.genes
+
+
+def links_of(record):
+    """The network's links and the genes' enabled connections, each as {(input, output): w}."""
+    network = {(source, node.node): weight for node in record.network.nodes
+               for source, weight in node.links}
+    genes = {tuple(c["key"]): c["weight"] for c in record.genes["connections"] if c["enabled"]}
+    return network, genes
+
+
+def test_connected_links_every_input_to_every_output_and_plays_the_same(tmp_path):
+    record = load_genome_file(SHIPPED)
+    grown = connected(record)
+    network, genes = links_of(grown)
+    inputs, outputs = record.network.inputs, record.network.outputs
+    assert set(network) == {(i, o) for i in inputs for o in outputs} and genes == network
+    before, _ = links_of(record)
+    assert 0 < len(before) < len(network)
+    assert all(network[key] == weight for key, weight in before.items())
+    assert all(weight == 0.0 for key, weight in network.items() if key not in before)
+    # The old links keep their order; the new ones follow them.
+    for old, new in zip(record.network.nodes, grown.network.nodes, strict=True):
+        assert new.links[:len(old.links)] == old.links and new.bias == old.bias
+    innovations = [c["innovation"] for c in grown.genes["connections"]]
+    assert len(set(innovations)) == len(innovations)
+    assert len(grown.genes["connections"]) == len(network)
+    # It plays exactly as the start: the new links add zeros.
+    plain, full = record.network.compile(), grown.network.compile()
+    rng = np.random.default_rng(0)
+    for scale in (0.01, 1.0, 50.0):
+        for _ in range(500):
+            values = list(rng.normal(size=len(inputs)) * scale)
+            assert full.activate(values) == plain.activate(values)
+    # Connecting twice changes nothing more; the copy saves, loads, and steps like any other.
+    assert connected(grown).network == grown.network
+    loaded = load_genome_file(save_genome_file(grown, tmp_path / "grown.json"))
+    assert loaded.network == grown.network and loaded.genes == grown.genes
+    assert len(parameters(grown.network)) == len(parameters(record.network)) + \
+        len(network) - len(before)
+    with pytest.raises(ValueError, match="recurrent"):
+        connected(dataclasses.replace(record, network=dataclasses.replace(
+            record.network, recurrent=True)))
+
+
+def test_a_connected_search_starts_from_the_connected_copy(tmp_path):
+    plain = RefineSettings(targets=TARGETS, candidates=2, seed=10)
+    assert "connect" not in plain.to_json()  # the logs of searches before the option resume
+    settings = dataclasses.replace(plain, connect=True)
+    refiner = Refiner(SHIPPED, tmp_path / "r", settings, fake_judge([]))
+    refiner.prepare(resume=False)
+    refiner.run(2)
+    start = load_genome_file(tmp_path / "r" / "start.json")
+    assert start.network == connected(load_genome_file(SHIPPED)).network
+    header = json.loads((tmp_path / "r" / "refine.jsonl").read_text().splitlines()[0])
+    assert header["settings"]["connect"] is True
+    with pytest.raises(NeatsoccerError, match="resume it with those"):
+        Refiner(SHIPPED, tmp_path / "r", plain, fake_judge([])).prepare(resume=True)
 
 
 def test_shortfall_and_objective():
