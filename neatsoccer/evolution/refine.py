@@ -167,6 +167,46 @@ def connected(record: GenomeRecord) -> GenomeRecord:
                                genes=genes, source="")
 
 
+def soup(records: Sequence[GenomeRecord]) -> GenomeRecord:
+    """The uniform average of players' weights and biases (a "model soup"). Each record is
+    first :func:`connected`, so players that differ only in which input-to-output links they
+    have average link by link (a missing link counts as weight 0). Once connected they must
+    share encoder, outputs, nodes and links, in the same order; each average is
+    ``math.fsum`` over the players divided by their number, so the soup does not depend on
+    their order. It keeps the first record's role, robot, world and INI, no fitness, and names
+    its ingredients in its provenance (``soup_of``)."""
+    if not records:
+        raise ValueError("a soup needs at least one genome")
+    grown = [connected(record) for record in records]
+    base = grown[0]
+    name = [record.source or f"genome {k + 1}" for k, record in enumerate(records)]
+
+    def shape(record: GenomeRecord) -> tuple:
+        network = record.network
+        return (record.encoder, record.outputs, network.inputs, network.outputs,
+                [(n.node, n.activation, n.aggregation, n.response, [i for i, _ in n.links])
+                 for n in network.nodes])
+
+    for k, record in enumerate(grown[1:], start=1):
+        if shape(record) != shape(base):
+            raise ValueError(f"{name[k]}: not the same network as {name[0]} (encoder, outputs, "
+                             f"nodes or links differ), so their weights cannot be averaged")
+    count = len(grown)
+    nodes, biases, weights = [], {}, {}
+    for k, node in enumerate(base.network.nodes):
+        same = [record.network.nodes[k] for record in grown]
+        bias = math.fsum(n.bias for n in same) / count
+        links = tuple((source, math.fsum(n.links[j][1] for n in same) / count)
+                      for j, (source, _) in enumerate(node.links))
+        biases[node.node] = bias
+        weights.update({(source, node.node): weight for source, weight in links})
+        nodes.append(dataclasses.replace(node, bias=bias, links=links))
+    return dataclasses.replace(
+        base, network=dataclasses.replace(base.network, nodes=tuple(nodes)),
+        genes=_moved_genes(base.genes, biases, weights), fitness={}, generation=None,
+        seed=None, provenance={**_provenance(records[0]), "soup_of": name}, source="")
+
+
 def _moved_genes(genes: Mapping[str, Any], biases: Mapping[int, float],
                  weights: Mapping[tuple[int, int], float]) -> dict[str, Any]:
     """The genes with these node biases and connection weights (a connection by its

@@ -26,6 +26,7 @@ from neatsoccer.evolution.refine import (
     parameters,
     perturb,
     shortfall,
+    soup,
     tenures,
     weight_bounds,
     weights,
@@ -369,3 +370,70 @@ def test_tenures_follow_the_incumbents():
     kept_last = [*rows[:2]]
     assert tenures(kept_last)[-1] == {"genome": "accepted-round0001.json", "rounds": [],
                                       "rates": {}}
+
+
+def test_a_soup_averages_the_connected_players_in_any_order():
+    record = load_genome_file(SHIPPED)
+    a = perturb(record, np.random.default_rng(1), sigma=0.3, fraction=0.5)
+    b = perturb(record, np.random.default_rng(2), sigma=0.3, fraction=0.5)
+    c = connected(perturb(record, np.random.default_rng(3), sigma=0.3, fraction=0.5))
+    # One player, or the same player twice, is its connected self.
+    assert soup([record]).network == connected(record).network
+    assert soup([a, a]).network == connected(a).network
+    # Two players: link by link and bias by bias, the midpoint.
+    mixed = soup([a, b])
+    for node, left, right in zip(mixed.network.nodes, connected(a).network.nodes,
+                                 connected(b).network.nodes, strict=True):
+        assert node.bias == (left.bias + right.bias) / 2
+        assert node.links == tuple((s, (x + y) / 2) for (s, x), (_, y) in
+                                   zip(left.links, right.links, strict=True))
+    # The order of the players does not matter; the genes follow the network.
+    assert soup([a, b, c]).network == soup([c, a, b]).network
+    network, genes = links_of(soup([a, b, c]))
+    assert genes == network
+    made = soup([dataclasses.replace(a, source="a.json"), b])
+    assert made.provenance["soup_of"] == ["a.json", "genome 2"] and made.fitness == {}
+
+
+def test_a_soup_refuses_players_of_other_networks():
+    record = dataclasses.replace(load_genome_file(SHIPPED), source="first.json")
+    other = dataclasses.replace(record, encoder="blobs", source="other.json")
+    with pytest.raises(ValueError, match="other.json: not the same network as first.json"):
+        soup([record, other])
+    with pytest.raises(ValueError, match="at least one"):
+        soup([])
+
+
+def test_the_soup_command_writes_judges_and_refuses_bad_input(monkeypatch, capsys, tmp_path):
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    import soup as command
+
+    copy = tmp_path / "copy.json"
+    save_genome_file(perturb(load_genome_file(SHIPPED), np.random.default_rng(4), 0.3, 0.5),
+                     copy)
+    out = tmp_path / "soups" / "soup.json"
+    monkeypatch.setattr(sys, "argv", ["soup.py", str(SHIPPED), str(copy), "--out", str(out),
+                                      "--judge", "--against", str(SHIPPED), "--trials", "2",
+                                      "--wall-goals", "--workers", "1"])
+    command.main()
+    lines = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    assert load_genome_file(out).network == soup(
+        [load_genome_file(SHIPPED), load_genome_file(copy)]).network
+    assert [line.get("genome") for line in lines[1:3]] == [str(out), str(SHIPPED)]
+    paired = lines[3]["paired"]
+    assert lines[3]["soup_against"] == str(SHIPPED) and set(paired) == set(lines[1]["rates"])
+    assert all(p["trials"] == 2 for p in paired.values())
+    assert lines[-1]["judged"] == 2 and lines[-1]["seed"] == 1
+    before = out.read_bytes()
+    for argv, expected in (
+            ([str(tmp_path / "nope.json"), "--out", str(tmp_path / "s.json")], "nope.json"),
+            ([str(SHIPPED), "--out", str(SHIPPED)], "--out"),
+            ([str(SHIPPED), "--out", str(out), "--judge", "--defender", "nobody"], "nobody"),
+            ([str(SHIPPED), "--out", str(tmp_path / "s.json"), "--trials", "0"], "--trials")):
+        monkeypatch.setattr(sys, "argv", ["soup.py", *argv])
+        with pytest.raises(SystemExit) as stop:
+            command.main()
+        assert stop.value.code == 2
+        error = capsys.readouterr().err.strip().splitlines()
+        assert len(error) >= 1 and expected in error[-1]
+    assert out.read_bytes() == before and not (tmp_path / "s.json").exists()
