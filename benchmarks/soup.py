@@ -17,8 +17,8 @@ same ``--trials`` held-out scenarios per condition of the learning curve and ``r
 ``--seed`` (default 1, validation; report on seed 0 with ``neatsoccer evaluate``). Each file's
 rates are a JSON line, then the soup against each of the others per condition: the rate
 difference, the trials only the soup scored in and only the other scored in, and McNemar's
-exact two-sided p-value. A bad argument or genome
-file is one line on stderr and exit status 2.
+exact two-sided p-value. A bad argument or genome file is one line on stderr and exit
+status 2, before anything is written or played.
 """
 
 from __future__ import annotations

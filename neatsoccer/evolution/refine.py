@@ -155,7 +155,8 @@ def connected(record: GenomeRecord) -> GenomeRecord:
     genes = record.genes
     if genes:
         connections = [{**c, "weight": 0.0, "enabled": True}
-                       if tuple(c["key"]) in missing else c for c in genes["connections"]]
+                       if tuple(c["key"]) in missing else c
+                       for c in genes.get("connections", [])]
         have = {tuple(c["key"]) for c in connections}
         innovation = max((c.get("innovation", 0) for c in connections), default=0)
         for key in sorted(missing - have, key=lambda k: (k[1], -k[0])):
@@ -173,8 +174,9 @@ def soup(records: Sequence[GenomeRecord]) -> GenomeRecord:
     have average link by link (a missing link counts as weight 0). Once connected they must
     share encoder, outputs, nodes and links, in the same order; each average is
     ``math.fsum`` over the players divided by their number, so the soup does not depend on
-    their order. It keeps the first record's role, robot, world and INI, no fitness, and names
-    its ingredients in its provenance (``soup_of``)."""
+    their order. It keeps the first record's role, robot, world, INI and provenance (but not
+    what a refinement recorded there: ``refined_from``, ``refine_round``...), no fitness, and
+    names its ingredients in ``soup_of``."""
     if not records:
         raise ValueError("a soup needs at least one genome")
     grown = [connected(record) for record in records]
@@ -204,7 +206,8 @@ def soup(records: Sequence[GenomeRecord]) -> GenomeRecord:
     return dataclasses.replace(
         base, network=dataclasses.replace(base.network, nodes=tuple(nodes)),
         genes=_moved_genes(base.genes, biases, weights), fitness={}, generation=None,
-        seed=None, provenance={**_provenance(records[0]), "soup_of": name}, source="")
+        seed=None, provenance={**{k: v for k, v in _provenance(records[0]).items()
+                                  if not k.startswith("refine")}, "soup_of": name}, source="")
 
 
 def _moved_genes(genes: Mapping[str, Any], biases: Mapping[int, float],
@@ -376,14 +379,14 @@ class Refiner:
             if self.log.exists():
                 raise NeatsoccerError(f"{self.log}: a refinement is already here; resume it "
                                       f"(--resume) or choose another folder")
-            self.folder.mkdir(parents=True, exist_ok=True)
-            (self.folder / "candidates").mkdir(exist_ok=True)
             record = load_genome_file(self.start)
             if self.settings.connect:
                 try:
                     record = connected(record)
                 except ValueError as error:
                     raise NeatsoccerError(f"{self.start}: {error}") from None
+            self.folder.mkdir(parents=True, exist_ok=True)
+            (self.folder / "candidates").mkdir(exist_ok=True)
             record = dataclasses.replace(record, provenance={
                 **_provenance(record), "refined_from": str(self.start)})
             save_genome_file(record, self.folder / START)

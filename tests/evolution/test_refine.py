@@ -393,6 +393,10 @@ def test_a_soup_averages_the_connected_players_in_any_order():
     assert genes == network
     made = soup([dataclasses.replace(a, source="a.json"), b])
     assert made.provenance["soup_of"] == ["a.json", "genome 2"] and made.fitness == {}
+    refined = dataclasses.replace(a, provenance={"experiment": "x", "refined_from": "s.json",
+                                                 "refine_round": 3})
+    assert soup([refined, b]).provenance == {"experiment": "x", "soup_of": ["genome 1",
+                                                                            "genome 2"]}
 
 
 def test_a_soup_refuses_players_of_other_networks():
