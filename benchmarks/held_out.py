@@ -5,7 +5,9 @@ command-line arguments, and the checks made before any trial is played (so that 
 from __future__ import annotations
 
 import argparse
-from collections.abc import Iterable
+import contextlib
+import multiprocessing
+from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
 
 from neatsoccer.control.resolve import resolve_controller
@@ -50,3 +52,28 @@ def check(world: str, controllers: Iterable[tuple[str, str, str]], out: str | No
             Path(out).parent.mkdir(parents=True, exist_ok=True)
         except OSError as error:
             raise NeatsoccerError(f"--out {out}: {error.strerror}") from None
+
+
+def check_players(conditions: Sequence[Condition], players: Iterable[tuple[str, str]],
+                  defender: str) -> None:
+    """:func:`check` in every condition: each ``(name, option)`` player, and ``defender`` where
+    the condition has one."""
+    players = list(players)
+    for condition in conditions:
+        robots = [(name, "player", option) for name, option in players]
+        if condition.defender:
+            robots.append((defender, "defender", "--defender"))
+        check(condition.world, robots, None)
+
+
+@contextlib.contextmanager
+def process_pool(workers: int) -> Iterator[multiprocessing.pool.Pool | None]:
+    """A ``spawn`` pool of ``workers`` processes (None for one worker: play in this process),
+    closed and joined on the way out."""
+    pool = multiprocessing.get_context("spawn").Pool(workers) if workers > 1 else None
+    try:
+        yield pool
+    finally:
+        if pool is not None:
+            pool.close()
+            pool.join()

@@ -43,7 +43,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import multiprocessing
 import shutil
 import sys
 import time
@@ -128,11 +127,7 @@ def main() -> None:
     except ValueError as error:
         parser.error(str(error))
     try:
-        for condition in conditions:
-            robots = [(str(args.genome), "player", "GENOME")]
-            if condition.defender:
-                robots.append((args.defender, "defender", "--defender"))
-            held_out.check(condition.world, robots, None)
+        held_out.check_players(conditions, [(str(args.genome), "GENOME")], args.defender)
     except NeatsoccerError as error:
         print(f"refine: {error}", file=sys.stderr)
         raise SystemExit(2) from None
@@ -143,17 +138,12 @@ def main() -> None:
         except NeatsoccerError as error:
             print(f"refine: {error}", file=sys.stderr)
             raise SystemExit(2) from None
-    pool = multiprocessing.get_context("spawn").Pool(args.workers) if args.workers > 1 else None
     started = time.perf_counter()
-    try:
+    with held_out.process_pool(args.workers) as pool:
         if args.pick:
             pick(args, kept, conditions, targets, pool, started)
         else:
             search(args, settings, conditions, pool, started)
-    finally:
-        if pool is not None:
-            pool.close()
-            pool.join()
 
 
 def search(args, settings, conditions, pool, started) -> None:

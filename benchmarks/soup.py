@@ -25,7 +25,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import multiprocessing
 import sys
 import time
 from pathlib import Path
@@ -68,11 +67,8 @@ def main() -> None:
     try:
         made = soup([load_genome_file(path) for path in args.genomes])
         if args.judge:
-            for condition in conditions:
-                robots = [(str(path), "player", "GENOME") for path in others]
-                if condition.defender:
-                    robots.append((args.defender, "defender", "--defender"))
-                held_out.check(condition.world, robots, None)
+            held_out.check_players(conditions, ((str(path), "GENOME") for path in others),
+                                   args.defender)
         args.out.parent.mkdir(parents=True, exist_ok=True)
         save_genome_file(made, args.out)
     except (NeatsoccerError, ValueError) as error:
@@ -92,14 +88,9 @@ def judge(args: argparse.Namespace, conditions, others) -> None:
     each of them, paired trial by trial."""
     started = time.perf_counter()
     files = [str(args.out), *(str(path) for path in others)]
-    pool = multiprocessing.get_context("spawn").Pool(args.workers) if args.workers > 1 else None
-    try:
+    with held_out.process_pool(args.workers) as pool:
         played = scored_on_same_scenarios(files, conditions, args.trials, args.seed,
                                           defender=args.defender, pool=pool)
-    finally:
-        if pool is not None:
-            pool.close()
-            pool.join()
     for name, outcomes in zip(files, played, strict=True):
         print(json.dumps({"genome": name, "rates": rates_of(outcomes)}), flush=True)
     mine = played[0]

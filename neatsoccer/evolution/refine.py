@@ -189,8 +189,9 @@ def soup(records: Sequence[GenomeRecord]) -> GenomeRecord:
                 [(n.node, n.activation, n.aggregation, n.response, [i for i, _ in n.links])
                  for n in network.nodes])
 
+    wanted = shape(base)
     for k, record in enumerate(grown[1:], start=1):
-        if shape(record) != shape(base):
+        if shape(record) != wanted:
             raise ValueError(f"{name[k]}: not the same network as {name[0]} (encoder, outputs, "
                              f"nodes or links differ), so their weights cannot be averaged")
     count = len(grown)
