@@ -4,7 +4,7 @@
         [--candidates 6] [--trials 50] [--sigma 0.2] [--fraction 0.25] [--seed 1000]
         [--wall-goals] [--defender chase|GENOME.json] [--defender-target 0.67]
         [--confirm-trials N] [--rule shortfall|paired_test] [--z 1.5] [--safe-weight 0.25]
-        [--connect] [--workers 2] [--resume]
+        [--connect] [--method mutants|es] [--es-step 1.0] [--workers 2] [--resume]
     .venv/bin/python benchmarks/refine.py GENOME.json --out FOLDER --pick [--trials 200]
         [--pick-seed 1] [--wall-goals] [--defender ...]
     .venv/bin/python benchmarks/refine.py GENOME.json --out FOLDER --summary
@@ -22,6 +22,11 @@ smaller summed shortfall from the targets (then a higher mean rate) on both batc
 ``--connect`` searches from a copy with every input linked to every output (the links the
 start lacks at weight 0, so the copy plays exactly as the start does), so the steps can also
 move the weights of links the start never had.
+``--method es`` (with ``--rule paired_test``) makes each round's one candidate by an
+antithetic evolution strategy instead: ``--candidates`` random directions over every weight and
+bias, each played as a step of ``+--sigma`` and ``-sigma`` on the first batch, and the
+incumbent moved along the sum of the directions weighted by the pairs' differences in
+weighted gain (``--es-step`` sigmas per unit); that candidate is confirmed as above.
 The defender target is
 ``--defender-target`` (default 0.67: about where the lower end of a 200-trial Wilson interval
 reaches the issue's 0.6).
@@ -78,8 +83,9 @@ def main() -> None:
     parser.add_argument("--trials", type=int, default=50,
                         help="scenarios per condition in each batch")
     parser.add_argument("--sigma", type=float, default=0.2, help="step standard deviation")
-    parser.add_argument("--fraction", type=float, default=0.25,
-                        help="share of the weights and biases each copy moves")
+    parser.add_argument("--fraction", type=float, default=None,
+                        help="share of the weights and biases each copy moves (default: 0.25; "
+                        "1 with --method es, which moves them all)")
     parser.add_argument("--seed", type=int, default=1000,
                         help="first evaluation seed of the batches (>= 2)")
     parser.add_argument("--wall-goals", action="store_true",
@@ -97,6 +103,12 @@ def main() -> None:
     parser.add_argument("--connect", action="store_true",
                         help="search from a copy with every input linked to every output (the "
                         "missing links at weight 0, so it plays as the start does)")
+    parser.add_argument("--method", default="mutants", choices=("mutants", "es"),
+                        help="mutants: keep the best of --candidates random copies; es: step "
+                        "along an evolution strategy's gradient from --candidates antithetic "
+                        "pairs (see neatsoccer.evolution.refine)")
+    parser.add_argument("--es-step", type=float, default=1.0,
+                        help="--method es: the step's size, in sigmas")
     parser.add_argument("--workers", type=int, default=2, help="worker processes")
     parser.add_argument("--resume", action="store_true", help="continue the search in --out")
     parser.add_argument("--pick", action="store_true",
@@ -118,12 +130,15 @@ def main() -> None:
         parser.error(f"--defender-target {args.defender_target}: must be in (0, 1]")
     conditions = WALL_CONDITIONS if args.wall_goals else CONDITIONS
     targets = {**TARGETS, DEFENDER_LABEL: args.defender_target}
+    if args.fraction is None:
+        args.fraction = 1.0 if args.method == "es" else 0.25
     try:
         settings = RefineSettings(targets=targets, candidates=args.candidates,
                                   sigma=args.sigma, fraction=args.fraction, seed=args.seed,
                                   trials=args.trials, confirm_trials=args.confirm_trials,
                                   rule=args.rule, z=args.z, safe_weight=args.safe_weight,
-                                  connect=args.connect)
+                                  connect=args.connect, method=args.method,
+                                  es_step=args.es_step)
     except ValueError as error:
         parser.error(str(error))
     try:

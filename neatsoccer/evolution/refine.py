@@ -52,6 +52,7 @@ Judge = Callable[[Sequence[Path], int, int], list[Outcomes]]
 """How genomes are played: (genome files, batch seed, scenarios per condition) -> each file's
 outcomes, all on the same scenarios of that seed."""
 RULES = ("shortfall", "paired_test")
+METHODS = ("mutants", "es")
 SAFE_MARGIN = 0.02
 """A condition counts as safe (``paired_test``) when the incumbent's rate there is at least
 this far above its target."""
@@ -108,9 +109,17 @@ def perturb(record: GenomeRecord, rng: np.random.Generator, sigma: float,
     if not chosen.any():
         chosen[int(rng.integers(len(tunable)))] = True
     steps = rng.standard_normal(len(tunable)) * sigma
-    w_low, w_high, b_low, b_high = weight_bounds(record.neat_config)
-    moved = {key: step for key, step, on in zip(tunable, steps, chosen, strict=True) if on}
+    return stepped(record, {key: step for key, step, on in zip(tunable, steps, chosen,
+                                                                strict=True) if on})
 
+
+def stepped(record: GenomeRecord, moved: Mapping[tuple[int, int | None], float]
+            ) -> GenomeRecord:
+    """A copy of ``record`` whose parameters named in ``moved`` (keys of :func:`parameters`)
+    move by those steps, kept within the INI's bounds; the others keep their exact values.
+    The network and the genes move together, so the file stays consistent."""
+    network = record.network
+    w_low, w_high, b_low, b_high = weight_bounds(record.neat_config)
     nodes, biases, weights = [], {}, {}
     for node in network.nodes:
         bias = node.bias
@@ -126,6 +135,21 @@ def perturb(record: GenomeRecord, rng: np.random.Generator, sigma: float,
         nodes.append(dataclasses.replace(node, bias=bias, links=tuple(links)))
     return dataclasses.replace(record, network=dataclasses.replace(network, nodes=tuple(nodes)),
                                genes=_moved_genes(record.genes, biases, weights), source="")
+
+
+def es_step(differences: Sequence[float], directions: np.ndarray, size: float) -> np.ndarray:
+    """The step of an antithetic evolution strategy (Salimans et al., 2017): ``size`` times
+    ``sum_i d_i e_i / (n rms(d))``, where ``e_i`` (row ``i`` of ``directions``, P numbers) was
+    played as ``+sigma e_i`` and ``-sigma e_i`` and ``d_i`` is the first's score minus the
+    second's on the same scenarios. Dividing by the root mean square of the ``d_i`` makes the
+    step's length independent of the score's scale; all ``d_i`` zero gives a zero step."""
+    d = np.asarray(differences, dtype=float)
+    if d.shape != (len(directions),):
+        raise ValueError(f"{len(d)} differences for {len(directions)} directions")
+    scale = math.sqrt(math.fsum(d * d) / len(d)) if len(d) else 0.0
+    if scale == 0.0:
+        return np.zeros(directions.shape[1])
+    return size * (d @ directions) / (len(d) * scale)
 
 
 def connected(record: GenomeRecord) -> GenomeRecord:
@@ -332,6 +356,12 @@ class RefineSettings:
     """``paired_test``: the weight of a condition the incumbent meets with room to spare."""
     connect: bool = False
     """Search from :func:`connected`'s copy of the start: every input linked to every output."""
+    method: str = "mutants"
+    """How a round finds its candidate: ``mutants`` (the best of ``candidates`` random copies)
+    or ``es`` (one step along an evolution strategy's estimate of the gradient, from
+    ``candidates`` antithetic pairs of copies; see :class:`Refiner`)."""
+    es_step: float = 1.0
+    """``es``: the step's size, in units of ``sigma`` (see :func:`es_step`)."""
 
     def __post_init__(self) -> None:
         if self.seed < 2:
@@ -352,11 +382,21 @@ class RefineSettings:
         if self.z < 0 or not 0 <= self.safe_weight <= 1:
             raise ValueError(f"z = {self.z}, safe_weight = {self.safe_weight}: need z >= 0 "
                              f"and 0 <= safe_weight <= 1")
+        if self.method not in METHODS:
+            raise ValueError(f"method = {self.method!r}: must be one of {', '.join(METHODS)}")
+        if self.method == "es" and (self.rule != "paired_test" or self.fraction != 1.0
+                                    or not self.es_step > 0):
+            raise ValueError(f"method = 'es' with rule = {self.rule!r}, fraction = "
+                             f"{self.fraction}, es_step = {self.es_step}: it needs rule = "
+                             f"'paired_test', fraction = 1 and es_step > 0")
 
     def to_json(self) -> dict[str, Any]:
         settings = dataclasses.asdict(self)
-        if not self.connect:  # as the settings were logged before the option was there
+        # As the settings were logged before these options were there, so old logs resume.
+        if not self.connect:
             del settings["connect"]
+        if self.method == "mutants":
+            del settings["method"], settings["es_step"]
         return settings
 
 
@@ -418,6 +458,8 @@ class Refiner:
         rng = np.random.default_rng([settings.seed, number])
         current = self.current()
         incumbent = load_genome_file(current)
+        if settings.method == "es":
+            return self._es_round(number, rng, current, incumbent)
         folder = self.folder / "candidates"
         paths = []
         for k in range(settings.candidates):
@@ -441,9 +483,52 @@ class Refiner:
             promising = gains[best] > 0
             row.update(weights=weighted, gains=gains[1:])
         row.update(best=best - 1, best_rates=rates[best], kept=None)
-        if promising:
-            confirm_seed = screen_seed + 1
-            again = self.judge([current, paths[best - 1]], confirm_seed,
+        return self._settle(row, current, paths, best - 1 if promising else None)
+
+    def _es_round(self, number: int, rng: np.random.Generator, current: Path,
+                  incumbent: GenomeRecord) -> dict[str, Any]:
+        """An ``es`` round: ``candidates`` directions ``e_i`` over every parameter, the copies
+        ``+sigma e_i`` and ``-sigma e_i`` played with the incumbent on the first batch, and
+        the one candidate, the incumbent moved by :func:`es_step` of their weighted gains'
+        differences, confirmed on the second batch as ``paired_test`` confirms."""
+        settings = self.settings
+        tunable = parameters(incumbent.network)
+        directions = rng.standard_normal((settings.candidates, len(tunable)))
+        folder = self.folder / "candidates"
+        copies = []
+        for sign, name in ((1.0, "plus"), (-1.0, "minus")):
+            for k, direction in enumerate(directions):
+                copy = stepped(incumbent, dict(zip(tunable, sign * settings.sigma * direction,
+                                                   strict=True)))
+                copies.append(save_genome_file(copy, folder / f"round{number:04d}-{name}{k}.json"))
+        screen_seed = settings.seed + 2 * number
+        played = self.judge([current, *copies], screen_seed, settings.trials)
+        weighted = weights(self._pooled(rates_of(played[0])), settings.targets,
+                           settings.safe_weight)
+        gains = [paired_gain(o, played[0], weighted)[0] for o in played[1:]]
+        pairs = settings.candidates
+        differences = [plus - minus for plus, minus in zip(gains[:pairs], gains[pairs:],
+                                                           strict=True)]
+        step = es_step(differences, directions, settings.es_step * settings.sigma)
+        moved = stepped(incumbent, dict(zip(tunable, step, strict=True)))
+        moved = dataclasses.replace(moved, provenance={
+            **_provenance(incumbent), "refine_round": number, "refine_candidate": "es"})
+        path = save_genome_file(moved, folder / f"round{number:04d}-es.json")
+        row: dict[str, Any] = {"round": number, "screen_seed": screen_seed,
+                               "incumbent": rates_of(played[0]), "weights": weighted,
+                               "gains": gains, "differences": differences,
+                               "step_norm": float(np.sqrt(step @ step)), "kept": None}
+        return self._settle(row, current, [*copies, path],
+                            len(copies) if step.any() else None)
+
+    def _settle(self, row: dict[str, Any], current: Path, paths: Sequence[Path],
+                best: int | None) -> dict[str, Any]:
+        """A round's end: ``paths[best]`` (if any) played again with the incumbent on the
+        second batch and kept if it wins there; the round logged; the copies removed."""
+        settings = self.settings
+        if best is not None:
+            confirm_seed = row["screen_seed"] + 1
+            again = self.judge([current, paths[best]], confirm_seed,
                                settings.confirm_trials or settings.trials)
             confirm = [rates_of(o) for o in again]
             row.update(confirm_seed=confirm_seed, confirm_incumbent=confirm[0],
@@ -456,8 +541,8 @@ class Refiner:
                 row.update(confirm_gain=gain, confirm_se=error)
                 wins = gain > 0 and gain > settings.z * error
             if wins:
-                kept = f"accepted-round{number:04d}.json"
-                paths[best - 1].replace(self.folder / kept)
+                kept = f"accepted-round{row['round']:04d}.json"
+                paths[best].replace(self.folder / kept)
                 row["kept"] = kept
         for path in paths:
             path.unlink(missing_ok=True)

@@ -21,12 +21,14 @@ from neatsoccer.evolution.refine import (
     RefineSettings,
     best_of,
     connected,
+    es_step,
     objective,
     paired_gain,
     parameters,
     perturb,
     shortfall,
     soup,
+    stepped,
     tenures,
     weight_bounds,
     weights,
@@ -95,6 +97,33 @@ def test_the_moved_genome_saves_and_loads_as_written(tmp_path):
     moved = perturb(record, np.random.default_rng(5), sigma=0.3, fraction=0.5)
     loaded = load_genome_file(save_genome_file(moved, tmp_path / "moved.json"))
     assert loaded.network == moved.network and loaded.genes == moved.genes
+
+
+def test_a_step_moves_only_the_parameters_it_names():
+    record = load_genome_file(SHIPPED)
+    tunable = parameters(record.network)
+    assert stepped(record, {}).network == record.network
+    assert stepped(record, {}).genes == record.genes
+    moved = stepped(record, {tunable[0]: 0.5, tunable[3]: -100.0})
+    before, _ = weights_of(record)
+    after, genes = weights_of(moved)
+    assert all(genes[key] == value for key, value in after.items())
+    assert sum(before[key] != after[key] for key in before) == 2
+    assert tunable[3][1] is not None  # a weight, pushed to its bound
+    assert sorted(after.values())[0] == -30.0
+
+
+def test_the_es_step_weighs_directions_by_their_pairs_differences():
+    directions = np.array([[1.0, 0.0, 2.0], [0.0, 1.0, -1.0]])
+    # d = (2, 0): rms(d) = sqrt(2); step = size * (2 e_1) / (2 sqrt(2)).
+    assert es_step([2.0, 0.0], directions, 0.5) == pytest.approx(
+        0.5 * np.array([1.0, 0.0, 2.0]) / math.sqrt(2))
+    # Only the differences' signs and ratios matter, not their scale.
+    assert es_step([0.2, -0.1], directions, 1.0) == pytest.approx(
+        es_step([20.0, -10.0], directions, 1.0))
+    assert not es_step([0.0, 0.0], directions, 1.0).any()
+    with pytest.raises(ValueError, match="differences"):
+        es_step([1.0], directions, 1.0)
 
 
 def links_of(record):
@@ -173,9 +202,16 @@ def test_settings_refuse_the_report_and_validation_seeds():
     with pytest.raises(ValueError):
         RefineSettings(targets={})
     for bad in ({"rule": "best"}, {"z": -1.0}, {"safe_weight": 2.0}, {"trials": 0},
-                {"confirm_trials": -1}):
+                {"confirm_trials": -1}, {"method": "cma"},
+                {"method": "es", "rule": "paired_test"},  # fraction 0.25
+                {"method": "es", "fraction": 1.0},  # rule shortfall
+                {"method": "es", "rule": "paired_test", "fraction": 1.0, "es_step": 0.0}):
         with pytest.raises(ValueError):
             RefineSettings(targets=TARGETS, **bad)
+    # The default method is logged as the settings were before it was there.
+    assert "method" not in RefineSettings(targets=TARGETS).to_json()
+    es = RefineSettings(targets=TARGETS, method="es", rule="paired_test", fraction=1.0)
+    assert es.to_json()["method"] == "es" and es.to_json()["es_step"] == 1.0
 
 
 def fake_judge(calls):
@@ -307,6 +343,51 @@ def test_the_paired_test_keeps_only_a_significant_gain(tmp_path):
     assert biases[0] > start and biases == sorted(biases)
 
 
+ES = RefineSettings(targets=TARGETS, candidates=4, sigma=0.3, fraction=1.0, seed=10,
+                    trials=40, confirm_trials=200, rule="paired_test", z=1.5, method="es")
+
+
+def test_es_rounds_step_along_the_pairs_and_keep_only_a_significant_gain(tmp_path):
+    calls = []
+    refiner = Refiner(SHIPPED, tmp_path / "r", ES, fake_judge(calls))
+    refiner.prepare(resume=False)
+    rows = refiner.run(8)
+    assert any(row["kept"] for row in rows)
+    for row in rows:
+        gains = row["gains"]
+        assert len(gains) == 8 and row["differences"] == [
+            plus - minus for plus, minus in zip(gains[:4], gains[4:], strict=True)]
+        if "confirm_gain" in row:
+            assert row["step_norm"] > 0
+            assert bool(row["kept"]) == (row["confirm_gain"] > 1.5 * row["confirm_se"] > 0)
+        else:
+            assert not any(row["differences"]) and not row["kept"]
+    # Screens play the incumbent and both copies of every pair; confirmations two players.
+    assert {len(names) for names, seed, _ in calls if seed % 2 == 0} == {9}
+    assert {(len(names), trials) for names, seed, trials in calls if seed % 2} == {(2, 200)}
+    # The fake judge's rate rises with the first node's bias: the kept steps raise it.
+    biases = [load_genome_file(tmp_path / "r" / row["kept"]).network.nodes[0].bias
+              for row in rows if row["kept"]]
+    start = load_genome_file(SHIPPED).network.nodes[0].bias
+    assert biases[0] > start and biases == sorted(biases)
+    assert list((tmp_path / "r" / "candidates").iterdir()) == []
+
+
+def test_a_resumed_es_search_gives_what_one_run_gives(tmp_path):
+    whole = Refiner(SHIPPED, tmp_path / "whole", ES, fake_judge([]))
+    whole.prepare(resume=False)
+    whole.run(5)
+    part = Refiner(SHIPPED, tmp_path / "part", ES, fake_judge([]))
+    part.prepare(resume=False)
+    part.run(2)
+    again = Refiner(SHIPPED, tmp_path / "part", ES, fake_judge([]))
+    again.prepare(resume=True)
+    again.run(5)
+    assert again.rows == whole.rows
+    assert load_genome_file(tmp_path / "part" / "incumbent.json").network == \
+        load_genome_file(tmp_path / "whole" / "incumbent.json").network
+
+
 def test_the_command_refuses_bad_arguments_with_exit_2(monkeypatch, capsys, tmp_path):
     sys.path.insert(0, str(ROOT / "benchmarks"))
     import refine
@@ -315,7 +396,10 @@ def test_the_command_refuses_bad_arguments_with_exit_2(monkeypatch, capsys, tmp_
             ([str(tmp_path / "nope.json")], "nope.json"),
             ([str(SHIPPED), "--seed", "1"], "seed"),
             ([str(SHIPPED), "--defender", "nobody"], "nobody"),
-            ([str(SHIPPED), "--trials", "0"], "--trials")):
+            ([str(SHIPPED), "--trials", "0"], "--trials"),
+            ([str(SHIPPED), "--method", "es"], "paired_test"),
+            ([str(SHIPPED), "--method", "es", "--rule", "paired_test", "--es-step", "-1"],
+             "es_step")):
         monkeypatch.setattr(sys, "argv", ["refine.py", *argv, "--out", str(tmp_path / "o"),
                                           "--workers", "1"])
         with pytest.raises(SystemExit) as stop:
