@@ -24,9 +24,10 @@ start lacks at weight 0, so the copy plays exactly as the start does), so the st
 move the weights of links the start never had.
 ``--method es`` (with ``--rule paired_test``) makes each round's one candidate by an
 antithetic evolution strategy instead: ``--candidates`` random directions over every weight and
-bias, each played as a step of ``+--sigma`` and ``-sigma`` on the first batch, and the
-incumbent moved along the sum of the directions weighted by the pairs' differences in
-weighted gain (``--es-step`` sigmas per unit); that candidate is confirmed as above.
+bias, each played as a step of ``+--sigma`` and ``-sigma`` on the first batch, estimate the
+gradient of the weighted rate from the pairs' differences; the candidate is the incumbent
+moved ``--es-step`` sigmas along the mean of the estimates of every round since it was kept,
+and is confirmed as above.
 The defender target is
 ``--defender-target`` (default 0.67: about where the lower end of a 200-trial Wilson interval
 reaches the issue's 0.6).

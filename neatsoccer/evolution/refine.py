@@ -7,7 +7,12 @@ random share of the weights and biases (:func:`perturb`), and plays the incumben
 on the same fresh scenarios (pairing removes the part of the spread that the scenarios cause).
 The copy that does best there is played again against the incumbent on a second fresh batch
 (the best of several on one batch is flattered by its luck) and kept only if it wins there
-too. With ``connect``, the search starts from :func:`connected`'s copy: the same player with
+too. With ``method = "es"`` a round's one candidate comes from an antithetic evolution
+strategy instead: ``candidates`` random directions over every parameter, each played as a
+step of ``+sigma`` and ``-sigma``, estimate the gradient of the weighted rate; the estimates of
+every round the incumbent has held its place are averaged (they estimate the same gradient on
+other scenarios), and the candidate is the incumbent moved ``es_step`` sigmas along that mean.
+With ``connect``, the search starts from :func:`connected`'s copy: the same player with
 every input linked to every output, the new links at weight 0. Two rules say what winning
 is (``RefineSettings.rule``):
 
@@ -359,7 +364,8 @@ class RefineSettings:
     method: str = "mutants"
     """How a round finds its candidate: ``mutants`` (the best of ``candidates`` random copies)
     or ``es`` (one step along an evolution strategy's estimate of the gradient, from
-    ``candidates`` antithetic pairs of copies; see :class:`Refiner`)."""
+    ``candidates`` antithetic pairs of copies a round, pooled over the incumbent's tenure; see
+    :meth:`Refiner._es_round`)."""
     es_step: float = 1.0
     """``es``: the step's size, in units of ``sigma`` (see :func:`es_step`)."""
 
@@ -459,7 +465,7 @@ class Refiner:
         current = self.current()
         incumbent = load_genome_file(current)
         if settings.method == "es":
-            return self._es_round(number, rng, current, incumbent)
+            return self._es_round(number, current, incumbent)
         folder = self.folder / "candidates"
         paths = []
         for k in range(settings.candidates):
@@ -485,15 +491,17 @@ class Refiner:
         row.update(best=best - 1, best_rates=rates[best], kept=None)
         return self._settle(row, current, paths, best - 1 if promising else None)
 
-    def _es_round(self, number: int, rng: np.random.Generator, current: Path,
-                  incumbent: GenomeRecord) -> dict[str, Any]:
+    def _es_round(self, number: int, current: Path, incumbent: GenomeRecord
+                  ) -> dict[str, Any]:
         """An ``es`` round: ``candidates`` directions ``e_i`` over every parameter, the copies
         ``+sigma e_i`` and ``-sigma e_i`` played with the incumbent on the first batch, and
-        the one candidate, the incumbent moved by :func:`es_step` of their weighted gains'
-        differences, confirmed on the second batch as ``paired_test`` confirms."""
+        one candidate, confirmed on the second batch as ``paired_test`` confirms: the
+        incumbent moved by ``es_step * sigma`` times the mean of :func:`es_step`'s unit
+        estimates (from the pairs' differences in weighted gain) over this round and every
+        earlier round of the incumbent's tenure."""
         settings = self.settings
         tunable = parameters(incumbent.network)
-        directions = rng.standard_normal((settings.candidates, len(tunable)))
+        directions = self._directions(number, len(tunable))
         folder = self.folder / "candidates"
         copies = []
         for sign, name in ((1.0, "plus"), (-1.0, "minus")):
@@ -509,7 +517,13 @@ class Refiner:
         pairs = settings.candidates
         differences = [plus - minus for plus, minus in zip(gains[:pairs], gains[pairs:],
                                                            strict=True)]
-        step = es_step(differences, directions, settings.es_step * settings.sigma)
+        # Every round of this incumbent's tenure estimated the same gradient, on other
+        # scenarios: the step is their mean, so its noise shrinks as the tenure grows.
+        by_round = {row["round"]: row for row in self.rows}
+        estimates = [es_step(by_round[r]["differences"], self._directions(r, len(tunable)), 1.0)
+                     for r in _tenures(self.rows)[-1][1]]
+        estimates.append(es_step(differences, directions, 1.0))
+        step = settings.es_step * settings.sigma * np.mean(estimates, axis=0)
         moved = stepped(incumbent, dict(zip(tunable, step, strict=True)))
         moved = dataclasses.replace(moved, provenance={
             **_provenance(incumbent), "refine_round": number, "refine_candidate": "es"})
@@ -517,9 +531,16 @@ class Refiner:
         row: dict[str, Any] = {"round": number, "screen_seed": screen_seed,
                                "incumbent": rates_of(played[0]), "weights": weighted,
                                "gains": gains, "differences": differences,
+                               "pooled_rounds": len(estimates),
                                "step_norm": float(np.sqrt(step @ step)), "kept": None}
         return self._settle(row, current, [*copies, path],
                             len(copies) if step.any() else None)
+
+    def _directions(self, number: int, count: int) -> np.ndarray:
+        """Round ``number``'s ``es`` directions over ``count`` parameters: the first draws of
+        its generator, so a later round can make them again."""
+        rng = np.random.default_rng([self.settings.seed, number])
+        return rng.standard_normal((self.settings.candidates, count))
 
     def _settle(self, row: dict[str, Any], current: Path, paths: Sequence[Path],
                 best: int | None) -> dict[str, Any]:

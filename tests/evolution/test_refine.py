@@ -373,6 +373,26 @@ def test_es_rounds_step_along_the_pairs_and_keep_only_a_significant_gain(tmp_pat
     assert list((tmp_path / "r" / "candidates").iterdir()) == []
 
 
+def test_an_es_step_pools_the_estimates_of_the_incumbents_tenure(tmp_path):
+    never = dataclasses.replace(ES, z=1e9)  # nothing is kept: one tenure throughout
+    refiner = Refiner(SHIPPED, tmp_path / "r", never, fake_judge([]))
+    refiner.prepare(resume=False)
+    rows = refiner.run(4)
+    assert [row["pooled_rounds"] for row in rows] == [1, 2, 3, 4]
+    count = len(parameters(load_genome_file(SHIPPED).network))
+    estimates = [es_step(row["differences"], np.random.default_rng([10, row["round"]])
+                         .standard_normal((4, count)), 1.0) for row in rows]
+    for k, row in enumerate(rows):
+        pooled = np.mean(estimates[:k + 1], axis=0)
+        assert row["step_norm"] == pytest.approx(0.3 * float(np.linalg.norm(pooled)))
+    # Noise averages out: the pooled step is shorter than a single round's.
+    assert rows[-1]["step_norm"] < rows[0]["step_norm"]
+    # A kept copy starts a new tenure (the fake judge rewards a higher bias).
+    kept = Refiner(SHIPPED, tmp_path / "k", ES, fake_judge([]))
+    kept.prepare(resume=False)
+    assert [row["pooled_rounds"] for row in kept.run(2)] == [1, 1]
+
+
 def test_a_resumed_es_search_gives_what_one_run_gives(tmp_path):
     whole = Refiner(SHIPPED, tmp_path / "whole", ES, fake_judge([]))
     whole.prepare(resume=False)
