@@ -142,12 +142,13 @@ def stepped(record: GenomeRecord, moved: Mapping[tuple[int, int | None], float]
                                genes=_moved_genes(record.genes, biases, weights), source="")
 
 
-def es_step(differences: Sequence[float], directions: np.ndarray, size: float) -> np.ndarray:
-    """The step of an antithetic evolution strategy (Salimans et al., 2017): ``size`` times
-    ``sum_i d_i e_i / (n rms(d))``, where ``e_i`` (row ``i`` of ``directions``, P numbers) was
-    played as ``+sigma e_i`` and ``-sigma e_i`` and ``d_i`` is the first's score minus the
-    second's on the same scenarios. Dividing by the root mean square of the ``d_i`` makes the
-    step's length independent of the score's scale; all ``d_i`` zero gives a zero step."""
+def es_estimate(differences: Sequence[float], directions: np.ndarray,
+                size: float) -> np.ndarray:
+    """An antithetic evolution strategy's gradient estimate (Salimans et al., 2017): ``size``
+    times ``sum_i d_i e_i / (n rms(d))``, where ``e_i`` (row ``i`` of ``directions``, P
+    numbers) was played as ``+sigma e_i`` and ``-sigma e_i`` and ``d_i`` is the first's score
+    minus the second's on the same scenarios. Dividing by the root mean square of the ``d_i``
+    makes its length independent of the score's scale; all ``d_i`` zero give zero."""
     d = np.asarray(differences, dtype=float)
     if d.shape != (len(directions),):
         raise ValueError(f"{len(d)} differences for {len(directions)} directions")
@@ -367,7 +368,7 @@ class RefineSettings:
     ``candidates`` antithetic pairs of copies a round, pooled over the incumbent's tenure; see
     :meth:`Refiner._es_round`)."""
     es_step: float = 1.0
-    """``es``: the step's size, in units of ``sigma`` (see :func:`es_step`)."""
+    """``es``: the step's size, in units of ``sigma`` (see :func:`es_estimate`)."""
 
     def __post_init__(self) -> None:
         if self.seed < 2:
@@ -461,11 +462,11 @@ class Refiner:
     def round(self, number: int) -> dict[str, Any]:
         """Play round ``number``; keep its winner if it wins twice; log and return its row."""
         settings = self.settings
-        rng = np.random.default_rng([settings.seed, number])
         current = self.current()
         incumbent = load_genome_file(current)
         if settings.method == "es":
             return self._es_round(number, current, incumbent)
+        rng = np.random.default_rng([settings.seed, number])
         folder = self.folder / "candidates"
         paths = []
         for k in range(settings.candidates):
@@ -496,7 +497,7 @@ class Refiner:
         """An ``es`` round: ``candidates`` directions ``e_i`` over every parameter, the copies
         ``+sigma e_i`` and ``-sigma e_i`` played with the incumbent on the first batch, and
         one candidate, confirmed on the second batch as ``paired_test`` confirms: the
-        incumbent moved by ``es_step * sigma`` times the mean of :func:`es_step`'s unit
+        incumbent moved by ``es_step * sigma`` times the mean of :func:`es_estimate`'s unit
         estimates (from the pairs' differences in weighted gain) over this round and every
         earlier round of the incumbent's tenure."""
         settings = self.settings
@@ -520,9 +521,9 @@ class Refiner:
         # Every round of this incumbent's tenure estimated the same gradient, on other
         # scenarios: the step is their mean, so its noise shrinks as the tenure grows.
         by_round = {row["round"]: row for row in self.rows}
-        estimates = [es_step(by_round[r]["differences"], self._directions(r, len(tunable)), 1.0)
-                     for r in _tenures(self.rows)[-1][1]]
-        estimates.append(es_step(differences, directions, 1.0))
+        estimates = [es_estimate(by_round[r]["differences"], self._directions(r, len(tunable)),
+                                 1.0) for r in _tenures(self.rows)[-1][1]]
+        estimates.append(es_estimate(differences, directions, 1.0))
         step = settings.es_step * settings.sigma * np.mean(estimates, axis=0)
         moved = stepped(incumbent, dict(zip(tunable, step, strict=True)))
         moved = dataclasses.replace(moved, provenance={

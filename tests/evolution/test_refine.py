@@ -21,7 +21,7 @@ from neatsoccer.evolution.refine import (
     RefineSettings,
     best_of,
     connected,
-    es_step,
+    es_estimate,
     objective,
     paired_gain,
     parameters,
@@ -113,17 +113,17 @@ def test_a_step_moves_only_the_parameters_it_names():
     assert sorted(after.values())[0] == -30.0
 
 
-def test_the_es_step_weighs_directions_by_their_pairs_differences():
+def test_the_es_estimate_weighs_directions_by_their_pairs_differences():
     directions = np.array([[1.0, 0.0, 2.0], [0.0, 1.0, -1.0]])
     # d = (2, 0): rms(d) = sqrt(2); step = size * (2 e_1) / (2 sqrt(2)).
-    assert es_step([2.0, 0.0], directions, 0.5) == pytest.approx(
+    assert es_estimate([2.0, 0.0], directions, 0.5) == pytest.approx(
         0.5 * np.array([1.0, 0.0, 2.0]) / math.sqrt(2))
     # Only the differences' signs and ratios matter, not their scale.
-    assert es_step([0.2, -0.1], directions, 1.0) == pytest.approx(
-        es_step([20.0, -10.0], directions, 1.0))
-    assert not es_step([0.0, 0.0], directions, 1.0).any()
+    assert es_estimate([0.2, -0.1], directions, 1.0) == pytest.approx(
+        es_estimate([20.0, -10.0], directions, 1.0))
+    assert not es_estimate([0.0, 0.0], directions, 1.0).any()
     with pytest.raises(ValueError, match="differences"):
-        es_step([1.0], directions, 1.0)
+        es_estimate([1.0], directions, 1.0)
 
 
 def links_of(record):
@@ -380,7 +380,7 @@ def test_an_es_step_pools_the_estimates_of_the_incumbents_tenure(tmp_path):
     rows = refiner.run(4)
     assert [row["pooled_rounds"] for row in rows] == [1, 2, 3, 4]
     count = len(parameters(load_genome_file(SHIPPED).network))
-    estimates = [es_step(row["differences"], np.random.default_rng([10, row["round"]])
+    estimates = [es_estimate(row["differences"], np.random.default_rng([10, row["round"]])
                          .standard_normal((4, count)), 1.0) for row in rows]
     for k, row in enumerate(rows):
         pooled = np.mean(estimates[:k + 1], axis=0)
