@@ -32,7 +32,6 @@ from neatsoccer.evaluation.benchmark import EvaluationJob, held_out_trial
 from neatsoccer.evolution.experiment import load_experiment
 from neatsoccer.fitness.signals import shot_line, state_after
 from neatsoccer.fitness.trace import Trace
-from neatsoccer.vision.spec import CameraSpec
 from neatsoccer.world.geometry import segment_distance
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -178,7 +177,7 @@ def main() -> int:
     print("| player | " + " | ".join(header for header, _ in columns) + " |")
     print("|---|" + "---|" * len(columns))
     for player in args.players:
-        job = EvaluationJob(player, defender, CameraSpec(), 250, 4, args.seed)
+        job = EvaluationJob.of(player, defender, None, 250, 4, args.seed)
         rows = []
         for t in range(args.trials):
             trace, robot = held_out_trial(job, index, condition, t)

@@ -43,7 +43,7 @@ def main() -> int:
     if args.trials < 1:
         parser.error(f"--trials {args.trials}: must be >= 1")
     started = time.perf_counter()
-    job = EvaluationJob(args.player, args.defender, CameraSpec(), 250, 4, 0)
+    job = EvaluationJob.of(args.player, args.defender, None, 250, 4, 0)
     try:
         for condition in (DEFAULT_CONDITIONS[-1], WALL_CONDITIONS[-1]):  # names checked first
             held_out.check(condition.world, ((args.player, "player", "--player"),

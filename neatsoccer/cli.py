@@ -19,6 +19,7 @@ from neatsoccer.errors import NeatsoccerError
 
 EXIT_USAGE = 2
 DEFAULT_CONTROLLERS = {"player": "chase", "defender": "chase", "goalie": "goalie"}
+CAMERA_HELP = "the camera's mode (default: the one the player's genome file records, else analytic)"
 DEFAULT_EXPERIMENT = Path(__file__).resolve().parents[1] / "configs" / "phase2.toml"
 
 
@@ -151,12 +152,20 @@ def _run(run, args: argparse.Namespace) -> int:
     return 0
 
 
-def _camera_spec(args: argparse.Namespace):
-    """The default camera (noise on, as in training) in the chosen mode, or noise-free."""
+def _camera_spec(args: argparse.Namespace, player: str | None = None,
+                 defender: str | None = None):
+    """The camera the player genome file ``player`` records (the one it was evolved with; see
+    :func:`~neatsoccer.evaluation.benchmark.recorded_camera`), else the default camera (noise
+    on, as in training), in ``--camera``'s mode if given, and noise-free with ``--no-noise``."""
+    import dataclasses
+
+    from neatsoccer.evaluation.benchmark import recorded_camera
     from neatsoccer.vision.spec import NOISE_OFF, CameraSpec
 
-    default = CameraSpec(mode=args.camera)
-    return default if not args.no_noise else CameraSpec(mode=args.camera, noise=NOISE_OFF)
+    camera = recorded_camera(player, defender) if player else CameraSpec()
+    if args.camera is not None:
+        camera = dataclasses.replace(camera, mode=args.camera)
+    return dataclasses.replace(camera, noise=NOISE_OFF) if args.no_noise else camera
 
 
 def _genome_world(name: str) -> str | None:
@@ -176,7 +185,9 @@ def _trial_setup(args: argparse.Namespace):
 
     spec = load_world(args.world)
     controllers, cameras = {}, {}
-    camera = _camera_spec(args)
+    named = {role: getattr(args, role, None) or DEFAULT_CONTROLLERS[role]
+             for role in DEFAULT_CONTROLLERS}
+    camera = _camera_spec(args, named.get("player"), named.get("defender"))
     for robot in spec.robots:
         name = getattr(args, robot.role, None) or DEFAULT_CONTROLLERS[robot.role]
         controllers[robot.name] = resolve_controller(name, spec, robot.name, f"--{robot.role}")
@@ -206,7 +217,7 @@ def _cmd_trial(args: argparse.Namespace) -> int:
 def _cmd_evaluate(args: argparse.Namespace) -> int:
     from neatsoccer.evaluation.benchmark import conditions_for, evaluate, results_table
 
-    camera = _camera_spec(args)
+    camera = _camera_spec(args, args.genome, args.defender)
     conditions = conditions_for(args.world, args.wall_goals)
     results = evaluate(args.genome, conditions, args.trials, args.seed,
                        defender=args.defender or "chase", camera=camera, ticks=args.ticks,
@@ -215,14 +226,14 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
         import json
 
         print(json.dumps({"genome": args.genome, "defender": args.defender or "chase",
-                          "seed": args.seed, "trials": args.trials, "camera": args.camera,
+                          "seed": args.seed, "trials": args.trials, "camera": camera.mode,
                           "wall_goals": args.wall_goals,
                           "noise": not args.no_noise,
                           "conditions": [r.to_json() for r in results]}, indent=1))
     else:
         where = ", goals across the end walls" if args.wall_goals else ""
         print(f"{args.genome} on {args.trials} held-out scenarios per condition (seed "
-              f"{args.seed}, defender {args.defender or 'chase'}, {args.camera} camera{where}):")
+              f"{args.seed}, defender {args.defender or 'chase'}, {camera.mode} camera{where}):")
         for line in results_table(results):
             print(line)
     return 0
@@ -353,7 +364,8 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--seed", type=_non_negative_int, default=0)
     evaluate.add_argument("--ticks", type=_positive_int, default=250)
     evaluate.add_argument("--defender-every", type=_positive_int, default=4)
-    evaluate.add_argument("--camera", choices=("analytic", "image"), default="analytic")
+    evaluate.add_argument("--camera", choices=("analytic", "image"),
+                          help=CAMERA_HELP)
     evaluate.add_argument("--no-noise", action="store_true",
                           help="turn the camera noise off (it is on in training)")
     evaluate.add_argument("--workers", type=_non_negative_int, default=1)
@@ -386,7 +398,8 @@ def build_parser() -> argparse.ArgumentParser:
                                               f"stop or module:Class (default: "
                                               f"{DEFAULT_CONTROLLERS[role]})")
     replay.add_argument("--defender-every", type=_positive_int, default=4)
-    replay.add_argument("--camera", choices=("analytic", "image"), default="analytic")
+    replay.add_argument("--camera", choices=("analytic", "image"),
+                        help=CAMERA_HELP)
     replay.add_argument("--no-noise", action="store_true")
     replay.add_argument("--seed", type=_non_negative_int, default=0,
                         help="scenario seed of the first trial (trial t uses seed + t)")
@@ -444,7 +457,8 @@ def _controller_options(parser: argparse.ArgumentParser) -> None:
         parser.add_argument(f"--{role}", help=help_text.format(default))
     parser.add_argument("--defender-every", type=_positive_int, default=4,
                         help="the defender acts every k-th tick (the study: 4)")
-    parser.add_argument("--camera", choices=("analytic", "image"), default="analytic")
+    parser.add_argument("--camera", choices=("analytic", "image"),
+                        help=CAMERA_HELP)
     parser.add_argument("--no-noise", action="store_true",
                         help="turn the camera noise off (it is on in training)")
 

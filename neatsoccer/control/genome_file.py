@@ -2,7 +2,8 @@
 
 A genome file holds everything needed to rebuild and judge the controller without the run that
 made it: the compiled phenotype (``network``), the genome's genes, the NEAT INI it was evolved
-with, its encoder and output mapping, the world and robot it was evolved for, its fitness terms,
+with, its encoder and output mapping, the world and robot it was evolved for, the camera it was
+evolved with (``camera``, only where that was not the default camera), its fitness terms,
 generation and seed, and the package versions. Load with :func:`load_genome_file`; any problem
 is a SpecError naming the file, the key and the value.
 """
@@ -22,6 +23,8 @@ from neatsoccer.control.encoders import ENCODERS, make_encoder
 from neatsoccer.control.neat_controller import NetworkController, OutputMap
 from neatsoccer.control.network import NetworkSpec
 from neatsoccer.errors import NeatsoccerError, SpecError, missing
+from neatsoccer.strict_toml import load_dataclass, to_plain
+from neatsoccer.vision.spec import CameraSpec
 from neatsoccer.world.spec import WorldSpec
 
 FORMAT = "neatsoccer-genome"
@@ -73,10 +76,15 @@ class GenomeRecord:
     generation: int | None = None
     seed: int | None = None
     provenance: dict[str, Any] = field(default_factory=dict)
+    camera: CameraSpec | None = None
+    """The camera it was evolved with, where that was not the default ``CameraSpec()``.
+    Held-out play judges it through this camera (see
+    :func:`~neatsoccer.evaluation.benchmark.recorded_camera`)."""
     source: str = ""
     """The file it was loaded from (not saved)."""
 
     def to_json(self) -> dict[str, Any]:
+        camera = {} if self.camera is None else {"camera": to_plain(self.camera)}
         return {
             "format": FORMAT,
             "version": VERSION,
@@ -85,6 +93,7 @@ class GenomeRecord:
             "world": self.world,
             "encoder": self.encoder,
             "outputs": {"kick": self.outputs.kick, "kick_threshold": self.outputs.kick_threshold},
+            **camera,
             "network": self.network.to_json(),
             "genome": self.genes,
             "fitness": self.fitness,
@@ -172,6 +181,8 @@ def load_genome_file(path: str | Path) -> GenomeRecord:
         raise SpecError(source, "network", missing(), f"damaged network ({exc})") from None
     generation = data.get("generation")
     seed = data.get("seed")
+    camera = load_dataclass(CameraSpec, data["camera"], source, "camera") \
+        if "camera" in data else None
     return GenomeRecord(
         role=_require(data, "role", str, source),
         robot=_require(data, "robot", str, source),
@@ -185,5 +196,6 @@ def load_genome_file(path: str | Path) -> GenomeRecord:
         generation=int(generation) if isinstance(generation, int) else None,
         seed=int(seed) if isinstance(seed, int) else None,
         provenance=data.get("provenance") or {},
+        camera=camera,
         source=source,
     )

@@ -18,9 +18,12 @@ import math
 import multiprocessing
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
+from neatsoccer.control.genome_file import load_genome_file
 from neatsoccer.control.resolve import resolve_controller
+from neatsoccer.errors import SpecError, missing
 from neatsoccer.evaluation.wilson import wilson_interval
 from neatsoccer.fitness.goals import goal_record
 from neatsoccer.fitness.trace import Trace
@@ -114,6 +117,27 @@ class ConditionResult:
                 "mean_time_to_goal_s": self.mean_time_to_goal_s, "conceded": self.conceded}
 
 
+def recorded_camera(player: str, defender: str | None = None) -> CameraSpec:
+    """The camera held-out play judges ``player`` through when none is given: the one its
+    genome file records (the camera it was evolved with, where that was not the default),
+    else the default camera. A trial has one camera spec for all its robots, so a ``defender``
+    genome file that records another camera is a SpecError naming it."""
+    mine = _recorded(player) or CameraSpec()
+    theirs = _recorded(defender) if defender else None
+    if theirs is not None and theirs != mine:
+        raise SpecError(defender, "camera", missing(),
+                        f"the defender was evolved with another camera than the player "
+                        f"{player}'s; a held-out trial has one camera for both")
+    return mine
+
+
+def _recorded(name: str) -> CameraSpec | None:
+    """The camera a genome file records (None for scripted controllers and files without)."""
+    if not (name.endswith(".json") or Path(name).is_file()):
+        return None
+    return load_genome_file(name).camera
+
+
 @dataclass(frozen=True)
 class EvaluationJob:
     player: str
@@ -122,6 +146,13 @@ class EvaluationJob:
     ticks: int
     defender_every: int
     seed: int
+
+    @classmethod
+    def of(cls, player: str, defender: str, camera: CameraSpec | None, ticks: int,
+           defender_every: int, seed: int) -> EvaluationJob:
+        """A job with ``camera``, or with :func:`recorded_camera` when it is None."""
+        return cls(player, defender, camera or recorded_camera(player, defender), ticks,
+                   defender_every, seed)
 
 
 @functools.lru_cache(maxsize=16)
@@ -192,7 +223,7 @@ def scored_by_trial(player: str, conditions: Sequence[Condition], trials: int, s
     the condition numbers to play; the others are skipped, not renumbered). Two players or
     two defenders compared on the same scenarios give paired outcomes (see
     :class:`~neatsoccer.evaluation.paired.PairedResult`)."""
-    job = EvaluationJob(player, defender, camera or CameraSpec(), ticks, defender_every, seed)
+    job = EvaluationJob.of(player, defender, camera, ticks, defender_every, seed)
     found: dict[int, list[bool]] = {}
     for index, goals_for, _, _ in _outcomes(job, conditions, trials, workers, played):
         found.setdefault(index, []).append(goals_for > 0)
@@ -208,7 +239,7 @@ def scored_on_same_scenarios(players: Sequence[str], conditions: Sequence[Condit
     the same scenarios (the ones :func:`evaluate` plays with ``seed``), so that their
     differences are paired. ``pool``, if given, is a process pool (``spawn`` context) that plays
     the trials of all the players in one map; without it they are played here."""
-    jobs = [EvaluationJob(str(p), defender, camera or CameraSpec(), ticks, defender_every, seed)
+    jobs = [EvaluationJob.of(str(p), defender, camera, ticks, defender_every, seed)
             for p in players]
     tasks = [(k, job, i, condition, t) for k, job in enumerate(jobs)
              for i, condition in enumerate(conditions) for t in range(trials)]
@@ -238,7 +269,7 @@ def evaluate(player: str, conditions: Sequence[Condition], trials: int, seed: in
     ``player`` and ``defender`` are controller names (genome files, ``chase``, ...). With
     ``workers`` > 1 the trials run in a process pool; the numbers are the same.
     """
-    job = EvaluationJob(player, defender, camera or CameraSpec(), ticks, defender_every, seed)
+    job = EvaluationJob.of(player, defender, camera, ticks, defender_every, seed)
     outcomes = _outcomes(job, conditions, trials, workers)
     control_dt = {c.world: load_world(c.world).physics.control_dt for c in conditions}
     results = []

@@ -36,6 +36,7 @@ from neatsoccer.evolution.population import RolePopulation
 from neatsoccer.evolution.start import save_start
 from neatsoccer.evolution.stats import role_statistics
 from neatsoccer.evolution.storage import latest_checkpoint, save_checkpoint
+from neatsoccer.vision.spec import CameraSpec
 from neatsoccer.world.spec import WorldSpec
 
 RUN_CONFIG = "experiment.json"
@@ -410,7 +411,8 @@ class Coevolution:
             neat_config=self.experiment.neat_configs[role].read_text(),
             fitness=fitness, generation=entrant.generation, seed=self.config.seed,
             provenance={"experiment": self.config.name, "run_dir": str(self.run_dir),
-                        **(provenance or {})})
+                        **(provenance or {})},
+            camera=None if self.config.camera == CameraSpec() else self.config.camera)
 
     def _write_stats(self) -> None:
         text = "".join(json.dumps(line) + "\n" for line in self.state.stats)

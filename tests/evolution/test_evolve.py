@@ -322,3 +322,13 @@ def test_recurrent_networks_by_config(tiny_experiment, tmp_path):
     ini = exp.parent / "neat_player.ini"
     ini.write_text(ini.read_text().replace("feed_forward = False", "feed_forward = True"))
     assert evolve(exp, "--run-dir", tmp_path / "other") == 2
+
+
+def test_champions_record_a_camera_other_than_the_default(tiny_experiment, tmp_path):
+    assert evolve(tiny_experiment(generations=1), "--run-dir", tmp_path / "plain") == 0
+    assert load_genome_file(tmp_path / "plain" / "champions" / "player.json").camera is None
+    exp = tiny_experiment(generations=1, extra="[camera]\ndecay_ticks = 2\n")
+    assert evolve(exp, "--run-dir", tmp_path / "decay") == 0
+    for role in ("player", "defender"):
+        camera = load_genome_file(tmp_path / "decay" / "champions" / f"{role}.json").camera
+        assert camera is not None and camera.decay_ticks == 2 and camera.mode == "analytic"

@@ -1,0 +1,89 @@
+"""A genome file records the camera it was evolved with, and held-out play judges it so."""
+
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from neatsoccer.cli import main
+from neatsoccer.control.genome_file import load_genome_file, save_genome_file
+from neatsoccer.errors import SpecError
+from neatsoccer.evaluation.benchmark import (
+    Condition,
+    EvaluationJob,
+    held_out_trial,
+    recorded_camera,
+    scored_by_trial,
+)
+from neatsoccer.vision.spec import NOISE_OFF, CameraSpec
+
+ROOT = Path(__file__).resolve().parents[2]
+PLAYER = ROOT / "genomes" / "phase2_wall_refined-player.json"
+DECAY = CameraSpec(decay_ticks=3, fov_deg=70.0)
+
+
+def with_camera(tmp_path, camera, name="decay.json"):
+    record = dataclasses.replace(load_genome_file(PLAYER), camera=camera)
+    return str(save_genome_file(record, tmp_path / name))
+
+
+def test_a_recorded_camera_saves_and_loads_and_the_default_is_not_written(tmp_path):
+    path = with_camera(tmp_path, DECAY)
+    assert load_genome_file(path).camera == DECAY
+    assert json.loads(Path(path).read_text())["camera"]["decay_ticks"] == 3
+    plain = with_camera(tmp_path, None, "plain.json")
+    assert "camera" not in json.loads(Path(plain).read_text())
+    assert load_genome_file(plain).camera is None
+
+
+def test_a_bad_recorded_camera_names_the_file_and_key(tmp_path, capsys):
+    path = Path(with_camera(tmp_path, DECAY))
+    data = json.loads(path.read_text())
+    data["camera"]["decay_ticks"] = -1
+    path.write_text(json.dumps(data))
+    before = path.read_text()
+    with pytest.raises(SpecError, match=r"decay.json: camera.decay_ticks = -1"):
+        load_genome_file(path)
+    assert main(["evaluate", str(path), "--trials", "1"]) == 2
+    assert "camera.decay_ticks" in capsys.readouterr().err.strip().splitlines()[-1]
+    assert path.read_text() == before
+
+
+def test_held_out_play_uses_the_players_recorded_camera(tmp_path):
+    path = with_camera(tmp_path, DECAY)
+    assert recorded_camera(path) == DECAY
+    assert recorded_camera(str(PLAYER)) == CameraSpec() == recorded_camera("chase")
+    assert EvaluationJob.of(path, "chase", None, 50, 4, 3).camera == DECAY
+    # An explicit camera wins.
+    quiet = CameraSpec(noise=NOISE_OFF)
+    assert EvaluationJob.of(path, "chase", quiet, 50, 4, 3).camera == quiet
+    conditions = (Condition("phase1_track_wall_v1", "track", False),)
+    assert scored_by_trial(path, conditions, 4, seed=3, ticks=80) == scored_by_trial(
+        str(PLAYER), conditions, 4, seed=3, ticks=80, camera=DECAY)
+    # The trace shows the recorded camera: a wider view than the default's sees other blobs.
+    job = EvaluationJob.of(path, "chase", None, 80, 4, 3)
+    default = EvaluationJob.of(str(PLAYER), "chase", None, 80, 4, 3)
+    ours, theirs = held_out_trial(job, 0, conditions[0], 0)[0], \
+        held_out_trial(default, 0, conditions[0], 0)[0]
+    assert not np.array_equal(ours.blobs["player"], theirs.blobs["player"])
+
+
+def test_a_defender_recorded_with_another_camera_is_refused(tmp_path, capsys):
+    player = with_camera(tmp_path, DECAY)
+    other = with_camera(tmp_path, CameraSpec(decay_ticks=5), "other.json")
+    assert recorded_camera(player, player) == DECAY
+    with pytest.raises(SpecError, match="other.json: camera"):
+        recorded_camera(player, other)
+    with pytest.raises(SpecError, match="other.json: camera"):
+        recorded_camera(str(PLAYER), other)
+    assert main(["evaluate", player, "--defender", other, "--trials", "1"]) == 2
+    assert "other.json: camera" in capsys.readouterr().err.strip().splitlines()[-1]
+
+
+def test_the_command_line_modes_apply_on_top_of_the_recorded_camera(tmp_path, capsys):
+    path = with_camera(tmp_path, DECAY)
+    assert main(["evaluate", path, "--world", "phase1_track_wall_v1", "--trials", "2",
+                 "--camera", "image", "--json", "--ticks", "30"]) == 0
+    assert json.loads(capsys.readouterr().out)["camera"] == "image"
