@@ -37,6 +37,8 @@ from neatsoccer.evolution.refine import (
 ROOT = Path(__file__).resolve().parents[2]
 SHIPPED = ROOT / "genomes" / "phase2_wall_mixed_worlds_shipped-player.json"
 TARGETS = {"a": 0.9, "b": 0.8}
+ES = RefineSettings(targets=TARGETS, candidates=4, sigma=0.3, fraction=1.0, seed=10,
+                    trials=40, confirm_trials=200, rule="paired_test", z=1.5, method="es")
 
 
 def weights_of(record):
@@ -232,6 +234,14 @@ def fake_judge(calls):
     return judge
 
 
+def assert_kept_biases_rise(folder, rows):
+    """A kept copy is better: the fake judge's rate rises with the first node's bias."""
+    biases = [load_genome_file(folder / row["kept"]).network.nodes[0].bias
+              for row in rows if row["kept"]]
+    start = load_genome_file(SHIPPED).network.nodes[0].bias
+    assert biases[0] > start and biases == sorted(biases)
+
+
 def test_rounds_keep_only_a_copy_that_wins_twice(tmp_path):
     settings = RefineSettings(targets=TARGETS, candidates=3, sigma=0.3, fraction=1.0, seed=10)
     calls = []
@@ -265,8 +275,12 @@ def test_rounds_keep_only_a_copy_that_wins_twice(tmp_path):
     assert log[0]["settings"] == settings.to_json() and log[1:] == rows
 
 
-def test_a_resumed_search_gives_what_one_run_gives(tmp_path):
-    settings = RefineSettings(targets=TARGETS, candidates=3, sigma=0.3, fraction=1.0, seed=10)
+@pytest.mark.parametrize("settings", [
+    RefineSettings(targets=TARGETS, candidates=3, sigma=0.3, fraction=1.0, seed=10),
+    ES,
+    dataclasses.replace(ES, z=1e9),  # one tenure: its pooled steps span the resume
+], ids=["mutants", "es", "es-one-tenure"])
+def test_a_resumed_search_gives_what_one_run_gives(tmp_path, settings):
     whole = Refiner(SHIPPED, tmp_path / "whole", settings, fake_judge([]))
     whole.prepare(resume=False)
     whole.run(6)
@@ -336,15 +350,7 @@ def test_the_paired_test_keeps_only_a_significant_gain(tmp_path):
             assert max(row["gains"]) <= 0 and not row["kept"]
     assert {trials for _, seed, trials in calls if seed % 2} == {200}
     assert {trials for _, seed, trials in calls if seed % 2 == 0} == {40}
-    # A kept copy is better: the fake judge's rate rises with the first node's bias.
-    biases = [load_genome_file(tmp_path / "r" / row["kept"]).network.nodes[0].bias
-              for row in rows if row["kept"]]
-    start = load_genome_file(SHIPPED).network.nodes[0].bias
-    assert biases[0] > start and biases == sorted(biases)
-
-
-ES = RefineSettings(targets=TARGETS, candidates=4, sigma=0.3, fraction=1.0, seed=10,
-                    trials=40, confirm_trials=200, rule="paired_test", z=1.5, method="es")
+    assert_kept_biases_rise(tmp_path / "r", rows)
 
 
 def test_es_rounds_step_along_the_pairs_and_keep_only_a_significant_gain(tmp_path):
@@ -365,11 +371,7 @@ def test_es_rounds_step_along_the_pairs_and_keep_only_a_significant_gain(tmp_pat
     # Screens play the incumbent and both copies of every pair; confirmations two players.
     assert {len(names) for names, seed, _ in calls if seed % 2 == 0} == {9}
     assert {(len(names), trials) for names, seed, trials in calls if seed % 2} == {(2, 200)}
-    # The fake judge's rate rises with the first node's bias: the kept steps raise it.
-    biases = [load_genome_file(tmp_path / "r" / row["kept"]).network.nodes[0].bias
-              for row in rows if row["kept"]]
-    start = load_genome_file(SHIPPED).network.nodes[0].bias
-    assert biases[0] > start and biases == sorted(biases)
+    assert_kept_biases_rise(tmp_path / "r", rows)
     assert list((tmp_path / "r" / "candidates").iterdir()) == []
 
 
@@ -391,21 +393,6 @@ def test_an_es_step_pools_the_estimates_of_the_incumbents_tenure(tmp_path):
     kept = Refiner(SHIPPED, tmp_path / "k", ES, fake_judge([]))
     kept.prepare(resume=False)
     assert [row["pooled_rounds"] for row in kept.run(2)] == [1, 1]
-
-
-def test_a_resumed_es_search_gives_what_one_run_gives(tmp_path):
-    whole = Refiner(SHIPPED, tmp_path / "whole", ES, fake_judge([]))
-    whole.prepare(resume=False)
-    whole.run(5)
-    part = Refiner(SHIPPED, tmp_path / "part", ES, fake_judge([]))
-    part.prepare(resume=False)
-    part.run(2)
-    again = Refiner(SHIPPED, tmp_path / "part", ES, fake_judge([]))
-    again.prepare(resume=True)
-    again.run(5)
-    assert again.rows == whole.rows
-    assert load_genome_file(tmp_path / "part" / "incumbent.json").network == \
-        load_genome_file(tmp_path / "whole" / "incumbent.json").network
 
 
 def test_the_command_refuses_bad_arguments_with_exit_2(monkeypatch, capsys, tmp_path):
