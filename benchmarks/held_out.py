@@ -12,7 +12,12 @@ from pathlib import Path
 
 from neatsoccer.control.resolve import resolve_controller
 from neatsoccer.errors import NeatsoccerError
-from neatsoccer.evaluation.benchmark import DEFAULT_CONDITIONS, WALL_CONDITIONS, Condition
+from neatsoccer.evaluation.benchmark import (
+    DEFAULT_CONDITIONS,
+    WALL_CONDITIONS,
+    Condition,
+    recorded_camera,
+)
 from neatsoccer.world.loading import load_world
 
 
@@ -43,10 +48,17 @@ def conditions(parser: argparse.ArgumentParser, args: argparse.Namespace
 
 def check(world: str, controllers: Iterable[tuple[str, str, str]], out: str | None) -> None:
     """Raise NeatsoccerError unless every (name, robot, option) resolves to a controller in
-    ``world`` and ``out``'s folder exists or can be made."""
+    ``world``, each player's camera agrees with each defender's
+    (:func:`~neatsoccer.evaluation.benchmark.recorded_camera`; robots ``player`` and
+    ``defender``), and ``out``'s folder exists or can be made."""
     spec = load_world(world)
+    controllers = list(controllers)
     for name, robot, option in controllers:
         resolve_controller(name, spec, robot, option)
+    defenders = [name for name, robot, _ in controllers if robot == "defender"] or [None]
+    for name, robot, _ in controllers:
+        for defender in defenders if robot == "player" else ():
+            recorded_camera(name, defender)
     if out:
         try:
             Path(out).parent.mkdir(parents=True, exist_ok=True)

@@ -22,12 +22,12 @@ smaller summed shortfall from the targets (then a higher mean rate) on both batc
 ``--connect`` searches from a copy with every input linked to every output (the links the
 start lacks at weight 0, so the copy plays exactly as the start does), so the steps can also
 move the weights of links the start never had.
-``--method es`` (with ``--rule paired_test``) makes each round's one candidate by an
-antithetic evolution strategy instead: ``--candidates`` random directions over every weight and
-bias, each played as a step of ``+--sigma`` and ``-sigma`` on the first batch, estimate the
-gradient of the weighted rate from the pairs' differences; the candidate is the incumbent
-moved ``--es-step`` sigmas along the mean of the estimates of every round since it was kept,
-and is confirmed as above.
+``--method es`` (whose rule is ``paired_test`` and ``--fraction`` 1) makes each round's one
+candidate by an antithetic evolution strategy instead: ``--candidates`` random directions over
+every weight and bias, each played as a step of ``+sigma`` and ``-sigma`` (``--sigma``) on the
+first batch, estimate the gradient of the weighted rate from the pairs' differences; the
+candidate is the incumbent moved ``--es-step`` sigmas along the mean of the estimates of every
+round since it was kept, and is confirmed as above.
 The defender target is
 ``--defender-target`` (default 0.67: about where the lower end of a 200-trial Wilson interval
 reaches the issue's 0.6).
@@ -95,8 +95,9 @@ def main() -> None:
     parser.add_argument("--defender-target", type=float, default=0.67)
     parser.add_argument("--confirm-trials", type=int, default=0,
                         help="scenarios per condition in the second batch (default: --trials)")
-    parser.add_argument("--rule", default="shortfall", choices=("shortfall", "paired_test"),
-                        help="what winning a batch is (see neatsoccer.evolution.refine)")
+    parser.add_argument("--rule", default=None, choices=("shortfall", "paired_test"),
+                        help="what winning a batch is (see neatsoccer.evolution.refine; "
+                        "default: shortfall, paired_test with --method es)")
     parser.add_argument("--z", type=float, default=1.5,
                         help="paired_test: standard errors the second batch's gain must exceed")
     parser.add_argument("--safe-weight", type=float, default=0.25,
@@ -133,6 +134,8 @@ def main() -> None:
     targets = {**TARGETS, DEFENDER_LABEL: args.defender_target}
     if args.fraction is None:
         args.fraction = 1.0 if args.method == "es" else 0.25
+    if args.rule is None:
+        args.rule = "paired_test" if args.method == "es" else "shortfall"
     try:
         settings = RefineSettings(targets=targets, candidates=args.candidates,
                                   sigma=args.sigma, fraction=args.fraction, seed=args.seed,

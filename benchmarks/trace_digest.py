@@ -43,7 +43,6 @@ def main() -> int:
     if args.trials < 1:
         parser.error(f"--trials {args.trials}: must be >= 1")
     started = time.perf_counter()
-    job = EvaluationJob.of(args.player, args.defender, None, 250, 4, 0)
     try:
         for condition in (DEFAULT_CONDITIONS[-1], WALL_CONDITIONS[-1]):  # names checked first
             held_out.check(condition.world, ((args.player, "player", "--player"),
@@ -51,6 +50,7 @@ def main() -> int:
     except NeatsoccerError as error:
         print(f"trace_digest: {error}", file=sys.stderr)
         return 2
+    job = EvaluationJob.of(args.player, args.defender, None, 250, 4, 0)
     digest = hashlib.sha256()
     played = 0
     for conditions in (DEFAULT_CONDITIONS, WALL_CONDITIONS):

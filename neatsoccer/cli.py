@@ -162,10 +162,24 @@ def _camera_spec(args: argparse.Namespace, player: str | None = None,
     from neatsoccer.evaluation.benchmark import recorded_camera
     from neatsoccer.vision.spec import NOISE_OFF, CameraSpec
 
-    camera = recorded_camera(player, defender) if player else CameraSpec()
+    camera = recorded_camera(player, defender or None) if player else CameraSpec()
     if args.camera is not None:
         camera = dataclasses.replace(camera, mode=args.camera)
     return dataclasses.replace(camera, noise=NOISE_OFF) if args.no_noise else camera
+
+
+def _camera_note(camera) -> str:
+    """What a camera sets beyond its mode and noise that the default camera does not, as
+    words for a header ("" for none): a genome file's recorded camera shows there."""
+    import dataclasses
+
+    from neatsoccer.vision.spec import CameraSpec
+
+    default = CameraSpec()
+    changed = [f"{f.name} {getattr(camera, f.name)}" for f in dataclasses.fields(camera)
+               if f.name not in ("mode", "noise")
+               and getattr(camera, f.name) != getattr(default, f.name)]
+    return f" ({', '.join(changed)})" if changed else ""
 
 
 def _genome_world(name: str) -> str | None:
@@ -225,15 +239,19 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     if args.json:
         import json
 
+        from neatsoccer.strict_toml import to_plain
+
         print(json.dumps({"genome": args.genome, "defender": args.defender or "chase",
                           "seed": args.seed, "trials": args.trials, "camera": camera.mode,
+                          "camera_spec": to_plain(camera),
                           "wall_goals": args.wall_goals,
                           "noise": not args.no_noise,
                           "conditions": [r.to_json() for r in results]}, indent=1))
     else:
         where = ", goals across the end walls" if args.wall_goals else ""
         print(f"{args.genome} on {args.trials} held-out scenarios per condition (seed "
-              f"{args.seed}, defender {args.defender or 'chase'}, {camera.mode} camera{where}):")
+              f"{args.seed}, defender {args.defender or 'chase'}, {camera.mode} camera"
+              f"{_camera_note(camera)}{where}):")
         for line in results_table(results):
             print(line)
     return 0

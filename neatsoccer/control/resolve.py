@@ -24,6 +24,14 @@ from neatsoccer.world.spec import WorldSpec
 BUILT_IN = ("goalie", *(f"goalie:{m}" for m in GOALIE_MODES), "stop", "chase", "striker")
 
 
+def names_genome_file(name: str) -> bool:
+    """Whether :func:`resolve_controller` reads ``name`` as a genome file: not a built-in
+    name, and ending in ``.json`` or naming a file."""
+    if name in BUILT_IN or name.startswith("goalie:"):
+        return False
+    return name.endswith(".json") or Path(name).is_file()
+
+
 def resolve_controller(name: str, spec: WorldSpec, robot: str,
                        key: str = "controller") -> Controller:
     """The controller ``name`` stands for, for ``robot`` in ``spec``.
@@ -42,7 +50,7 @@ def resolve_controller(name: str, spec: WorldSpec, robot: str,
         return Chaser()
     if name == "striker":
         return Striker()
-    if name.endswith(".json") or Path(name).is_file():
+    if names_genome_file(name):
         return load_genome_file(name).controller(spec, robot)
     if ":" in name:
         return _user_controller(name, key)

@@ -18,11 +18,10 @@ import math
 import multiprocessing
 from collections.abc import Sequence
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 from neatsoccer.control.genome_file import load_genome_file
-from neatsoccer.control.resolve import resolve_controller
+from neatsoccer.control.resolve import names_genome_file, resolve_controller
 from neatsoccer.errors import SpecError, missing
 from neatsoccer.evaluation.wilson import wilson_interval
 from neatsoccer.fitness.goals import goal_record
@@ -118,24 +117,27 @@ class ConditionResult:
 
 
 def recorded_camera(player: str, defender: str | None = None) -> CameraSpec:
-    """The camera held-out play judges ``player`` through when none is given: the one its
-    genome file records (the camera it was evolved with, where that was not the default),
-    else the default camera. A trial has one camera spec for all its robots, so a ``defender``
-    genome file that records another camera is a SpecError naming it."""
-    mine = _recorded(player) or CameraSpec()
+    """The camera held-out play judges ``player`` through when none is given. A trial has one
+    camera for all its robots, and it is the player's: the one the player's genome file
+    records (the camera it was evolved with), or the default camera for a genome file that
+    records none. A scripted player has no camera of its own and gets the one the
+    ``defender``'s genome file records, if any. A defender file that records a camera other
+    than a genome player's is a SpecError naming it; one that records none plays through the
+    player's camera (as the shipped defender does)."""
     theirs = _recorded(defender) if defender else None
+    if not names_genome_file(player):
+        return theirs or CameraSpec()
+    mine = _recorded(player) or CameraSpec()
     if theirs is not None and theirs != mine:
         raise SpecError(defender, "camera", missing(),
                         f"the defender was evolved with another camera than the player "
-                        f"{player}'s; a held-out trial has one camera for both")
+                        f"{player}; a held-out trial has one camera for both")
     return mine
 
 
 def _recorded(name: str) -> CameraSpec | None:
     """The camera a genome file records (None for scripted controllers and files without)."""
-    if not (name.endswith(".json") or Path(name).is_file()):
-        return None
-    return load_genome_file(name).camera
+    return load_genome_file(name).camera if names_genome_file(name) else None
 
 
 @dataclass(frozen=True)

@@ -202,7 +202,7 @@ def soup(records: Sequence[GenomeRecord]) -> GenomeRecord:
     """The uniform average of players' weights and biases (a "model soup"). Each record is
     first :func:`connected`, so players that differ only in which input-to-output links they
     have average link by link (a missing link counts as weight 0). Once connected they must
-    share encoder, outputs, nodes and links, in the same order; each average is
+    share encoder, outputs, camera, nodes and links, in the same order; each average is
     ``math.fsum`` over the players divided by their number, so the soup does not depend on
     their order. It keeps the first record's role, robot, world, INI and provenance (but not
     what a refinement recorded there: ``refined_from``, ``refine_round``...), no fitness, and
@@ -215,7 +215,7 @@ def soup(records: Sequence[GenomeRecord]) -> GenomeRecord:
 
     def shape(record: GenomeRecord) -> tuple:
         network = record.network
-        return (record.encoder, record.outputs, network.inputs, network.outputs,
+        return (record.encoder, record.outputs, record.camera, network.inputs, network.outputs,
                 [(n.node, n.activation, n.aggregation, n.response, [i for i, _ in n.links])
                  for n in network.nodes])
 
@@ -223,7 +223,8 @@ def soup(records: Sequence[GenomeRecord]) -> GenomeRecord:
     for k, record in enumerate(grown[1:], start=1):
         if shape(record) != wanted:
             raise ValueError(f"{name[k]}: not the same network as {name[0]} (encoder, outputs, "
-                             f"nodes or links differ), so their weights cannot be averaged")
+                             f"camera, nodes or links differ), so their weights cannot be "
+                             f"averaged")
     count = len(grown)
     nodes, biases, weights = [], {}, {}
     for k, node in enumerate(base.network.nodes):
@@ -408,7 +409,8 @@ class RefineSettings:
 
 
 class Refiner:
-    """Rounds of :func:`perturb` and paired judging, logged to ``folder`` (see module)."""
+    """Rounds of :func:`perturb` (or of ``es`` steps) and paired judging, logged to
+    ``folder`` (see module)."""
 
     def __init__(self, start: Path, folder: Path, settings: RefineSettings,
                  judge: Judge) -> None:
@@ -518,8 +520,10 @@ class Refiner:
         pairs = settings.candidates
         differences = [plus - minus for plus, minus in zip(gains[:pairs], gains[pairs:],
                                                            strict=True)]
-        # Every round of this incumbent's tenure estimated the same gradient, on other
-        # scenarios: the step is their mean, so its noise shrinks as the tenure grows.
+        # Every round of this incumbent's tenure estimated the gradient at the same point, on
+        # other scenarios (and with the condition weights of its round, which change only
+        # when the pooled rates cross a target's margin): the step is their mean, so its
+        # noise shrinks as the tenure grows.
         by_round = {row["round"]: row for row in self.rows}
         estimates = [es_estimate(by_round[r]["differences"], self._directions(r, len(tunable)),
                                  1.0) for r in _tenures(self.rows)[-1][1]]

@@ -2,6 +2,7 @@
 
 import dataclasses
 import json
+from argparse import Namespace
 from pathlib import Path
 
 import numpy as np
@@ -73,17 +74,51 @@ def test_held_out_play_uses_the_players_recorded_camera(tmp_path):
 def test_a_defender_recorded_with_another_camera_is_refused(tmp_path, capsys):
     player = with_camera(tmp_path, DECAY)
     other = with_camera(tmp_path, CameraSpec(decay_ticks=5), "other.json")
+    shipped = str(ROOT / "genomes" / "phase2-seed1-defender.json")  # records no camera
     assert recorded_camera(player, player) == DECAY
-    with pytest.raises(SpecError, match="other.json: camera"):
-        recorded_camera(player, other)
-    with pytest.raises(SpecError, match="other.json: camera"):
-        recorded_camera(str(PLAYER), other)
+    assert recorded_camera(player, shipped) == DECAY  # it plays through the player's camera
+    for mine in (player, str(PLAYER)):  # the default camera is a camera too
+        with pytest.raises(SpecError, match="other.json: camera"):
+            recorded_camera(mine, other)
+    # A scripted player has no camera of its own: the defender's is the trial's.
+    assert recorded_camera("chase", other) == CameraSpec(decay_ticks=5)
+    assert recorded_camera("striker", None) == CameraSpec()
     assert main(["evaluate", player, "--defender", other, "--trials", "1"]) == 2
     assert "other.json: camera" in capsys.readouterr().err.strip().splitlines()[-1]
 
 
-def test_the_command_line_modes_apply_on_top_of_the_recorded_camera(tmp_path, capsys):
+def test_the_command_line_options_apply_on_top_of_the_recorded_camera(tmp_path, capsys):
+    from neatsoccer.cli import _camera_spec
+
     path = with_camera(tmp_path, DECAY)
+    image = _camera_spec(Namespace(camera="image", no_noise=False), path)
+    assert image == dataclasses.replace(DECAY, mode="image")
+    quiet = _camera_spec(Namespace(camera=None, no_noise=True), path)
+    assert quiet == dataclasses.replace(DECAY, noise=NOISE_OFF)
+    assert _camera_spec(Namespace(camera=None, no_noise=False), str(PLAYER)) == CameraSpec()
     assert main(["evaluate", path, "--world", "phase1_track_wall_v1", "--trials", "2",
                  "--camera", "image", "--json", "--ticks", "30"]) == 0
-    assert json.loads(capsys.readouterr().out)["camera"] == "image"
+    shown = json.loads(capsys.readouterr().out)
+    assert shown["camera"] == "image" and shown["camera_spec"]["decay_ticks"] == 3
+    assert main(["evaluate", path, "--world", "phase1_track_wall_v1", "--trials", "1",
+                 "--ticks", "10"]) == 0
+    assert "analytic camera (fov_deg 70.0, decay_ticks 3)" in capsys.readouterr().out
+
+
+def test_trial_and_replay_play_the_recorded_camera(tmp_path, monkeypatch):
+    import neatsoccer.cli as cli
+
+    path = with_camera(tmp_path, DECAY)
+    seen = []
+    real = cli._camera_spec
+    monkeypatch.setattr(cli, "_camera_spec", lambda *a: seen.append(real(*a)) or seen[-1])
+    assert main(["trial", "phase1_track_wall_v1", "--player", path, "--ticks", "5"]) == 0
+    assert main(["replay", path, "--world", "phase1_track_wall_v1", "--ticks", "5"]) == 0
+    assert seen == [DECAY, DECAY]
+
+
+def test_a_file_named_like_a_built_in_controller_is_still_the_built_in(tmp_path, monkeypatch,
+                                                                         capsys):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "chase").write_text("not a genome")
+    assert main(["trial", "phase1_track_wall_v1", "--ticks", "5"]) == 0

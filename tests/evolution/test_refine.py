@@ -1,6 +1,7 @@
 """Refining a champion: the weight steps, the objective, the rounds and their resume."""
 
 import dataclasses
+import hashlib
 import json
 import math
 import sys
@@ -33,6 +34,7 @@ from neatsoccer.evolution.refine import (
     weight_bounds,
     weights,
 )
+from neatsoccer.vision.spec import CameraSpec
 
 ROOT = Path(__file__).resolve().parents[2]
 SHIPPED = ROOT / "genomes" / "phase2_wall_mixed_worlds_shipped-player.json"
@@ -68,6 +70,15 @@ def test_a_step_moves_network_and_genes_together_and_keeps_the_topology():
     # The same generator state gives the same steps.
     again = perturb(record, np.random.default_rng(3), sigma=0.2, fraction=0.25)
     assert again.network == moved.network and again.genes == moved.genes
+
+
+def test_the_steps_are_the_ones_logged_searches_were_made_with():
+    """Pinned: a search's log only resumes if a round's copies come out as they did."""
+    moved = perturb(load_genome_file(SHIPPED), np.random.default_rng(3), sigma=0.2,
+                    fraction=0.25)
+    text = json.dumps([moved.network.to_json(), moved.genes], sort_keys=True)
+    assert hashlib.sha256(text.encode()).hexdigest() == \
+        "036da01c64ee1c0ffca735072bb861685b0911fe8c236b31cfa1a8eab9c675e5"
 
 
 def test_every_parameter_moves_with_fraction_one_and_bounds_hold():
@@ -211,7 +222,7 @@ def test_settings_refuse_the_report_and_validation_seeds():
         with pytest.raises(ValueError):
             RefineSettings(targets=TARGETS, **bad)
     # The default method is logged as the settings were before it was there.
-    assert "method" not in RefineSettings(targets=TARGETS).to_json()
+    assert {"method", "es_step", "connect"}.isdisjoint(RefineSettings(targets=TARGETS).to_json())
     es = RefineSettings(targets=TARGETS, method="es", rule="paired_test", fraction=1.0)
     assert es.to_json()["method"] == "es" and es.to_json()["es_step"] == 1.0
 
@@ -395,6 +406,13 @@ def test_an_es_step_pools_the_estimates_of_the_incumbents_tenure(tmp_path):
     assert [row["pooled_rounds"] for row in kept.run(2)] == [1, 1]
 
 
+def decay_defender(folder):
+    """The shipped defender's file, as if evolved with perceptual decay."""
+    record = load_genome_file(ROOT / "genomes" / "phase2-seed1-defender.json")
+    return str(save_genome_file(dataclasses.replace(record, camera=CameraSpec(decay_ticks=2)),
+                                folder / "decay-defender.json"))
+
+
 def test_the_command_refuses_bad_arguments_with_exit_2(monkeypatch, capsys, tmp_path):
     sys.path.insert(0, str(ROOT / "benchmarks"))
     import refine
@@ -403,8 +421,9 @@ def test_the_command_refuses_bad_arguments_with_exit_2(monkeypatch, capsys, tmp_
             ([str(tmp_path / "nope.json")], "nope.json"),
             ([str(SHIPPED), "--seed", "1"], "seed"),
             ([str(SHIPPED), "--defender", "nobody"], "nobody"),
+            ([str(SHIPPED), "--defender", decay_defender(tmp_path)], "decay-defender.json: camera"),
             ([str(SHIPPED), "--trials", "0"], "--trials"),
-            ([str(SHIPPED), "--method", "es"], "paired_test"),
+            ([str(SHIPPED), "--method", "es", "--rule", "shortfall"], "paired_test"),
             ([str(SHIPPED), "--method", "es", "--rule", "paired_test", "--es-step", "-1"],
              "es_step")):
         monkeypatch.setattr(sys, "argv", ["refine.py", *argv, "--out", str(tmp_path / "o"),
@@ -495,6 +514,10 @@ def test_a_soup_refuses_players_of_other_networks():
     other = dataclasses.replace(record, encoder="blobs", source="other.json")
     with pytest.raises(ValueError, match="other.json: not the same network as first.json"):
         soup([record, other])
+    seen = dataclasses.replace(record, camera=CameraSpec(decay_ticks=2), source="other.json")
+    with pytest.raises(ValueError, match="other.json: not the same network"):
+        soup([record, seen])
+    assert soup([seen, seen]).camera == CameraSpec(decay_ticks=2)
     with pytest.raises(ValueError, match="at least one"):
         soup([])
 
