@@ -4,7 +4,8 @@
         [--candidates 6] [--trials 50] [--sigma 0.2] [--fraction 0.25] [--seed 1000]
         [--wall-goals] [--defender chase|GENOME.json] [--defender-target 0.67]
         [--confirm-trials N] [--rule shortfall|paired_test] [--z 1.5] [--safe-weight 0.25]
-        [--connect] [--method mutants|es] [--es-step 1.0] [--workers 2] [--resume]
+        [--connect] [--hidden K] [--method mutants|es] [--es-step 1.0] [--workers 2]
+        [--resume]
     .venv/bin/python benchmarks/refine.py GENOME.json --out FOLDER --pick [--trials 200]
         [--pick-seed 1] [--wall-goals] [--defender ...]
     .venv/bin/python benchmarks/refine.py GENOME.json --out FOLDER --summary
@@ -21,7 +22,9 @@ smaller summed shortfall from the targets (then a higher mean rate) on both batc
 ``--z`` standard errors of the paired differences. See :mod:`neatsoccer.evolution.refine`.
 ``--connect`` searches from a copy with every input linked to every output (the links the
 start lacks at weight 0, so the copy plays exactly as the start does), so the steps can also
-move the weights of links the start never had.
+move the weights of links the start never had. ``--hidden K`` searches from a copy with K
+new hidden nodes, each fed by every input (random weights) and feeding every output at weight
+0, so that copy too plays as the start does, and the steps can bring the new features in.
 ``--method es`` (whose rule is ``paired_test`` and ``--fraction`` 1) makes each round's one
 candidate by an antithetic evolution strategy instead: ``--candidates`` random directions over
 every weight and bias, each played as a step of ``+sigma`` and ``-sigma`` (``--sigma``) on the
@@ -105,6 +108,9 @@ def main() -> None:
     parser.add_argument("--connect", action="store_true",
                         help="search from a copy with every input linked to every output (the "
                         "missing links at weight 0, so it plays as the start does)")
+    parser.add_argument("--hidden", type=int, default=0,
+                        help="search from a copy with this many new hidden nodes, their "
+                        "outputs at weight 0 (so it plays as the start does)")
     parser.add_argument("--method", default="mutants", choices=("mutants", "es"),
                         help="mutants: keep the best of --candidates random copies; es: step "
                         "along an evolution strategy's gradient from --candidates antithetic "
@@ -141,7 +147,8 @@ def main() -> None:
                                   sigma=args.sigma, fraction=args.fraction, seed=args.seed,
                                   trials=args.trials, confirm_trials=args.confirm_trials,
                                   rule=args.rule, z=args.z, safe_weight=args.safe_weight,
-                                  connect=args.connect, method=args.method,
+                                  connect=args.connect, hidden=args.hidden,
+                                  method=args.method,
                                   es_step=args.es_step)
     except ValueError as error:
         parser.error(str(error))

@@ -13,7 +13,8 @@ step of ``+sigma`` and ``-sigma``, estimate the gradient of the weighted rate; t
 every round the incumbent has held its place are averaged (they estimate the same gradient on
 other scenarios), and the candidate is the incumbent moved ``es_step`` sigmas along that mean.
 With ``connect``, the search starts from :func:`connected`'s copy: the same player with
-every input linked to every output, the new links at weight 0. Two rules say what winning
+every input linked to every output, the new links at weight 0; with ``hidden``, from
+:func:`widened`'s, with new hidden nodes whose outputs weigh 0. Two rules say what winning
 is (``RefineSettings.rule``):
 
 - ``shortfall``: a smaller summed shortfall from the targets (then a higher mean rate), on
@@ -47,7 +48,7 @@ import numpy as np
 
 from neatsoccer.atomic import atomic_write_text
 from neatsoccer.control.genome_file import GenomeRecord, load_genome_file, save_genome_file
-from neatsoccer.control.network import NetworkSpec
+from neatsoccer.control.network import NetworkSpec, NodeEval
 from neatsoccer.errors import NeatsoccerError
 
 Rates = dict[str, float]
@@ -196,6 +197,47 @@ def connected(record: GenomeRecord) -> GenomeRecord:
         genes = {**genes, "connections": sorted(connections, key=lambda c: tuple(c["key"]))}
     return dataclasses.replace(record, network=dataclasses.replace(network, nodes=tuple(nodes)),
                                genes=genes, source="")
+
+
+def widened(record: GenomeRecord, hidden: int, rng: np.random.Generator,
+            scale: float = 1.0) -> GenomeRecord:
+    """A copy of ``record`` with ``hidden`` new hidden nodes, each fed by every input (weights
+    drawn from a Gaussian of standard deviation ``scale``, bias 0, tanh) and feeding every
+    output at weight 0, so it plays exactly as ``record`` does but gives :func:`perturb` new
+    features to weigh in. New nodes are numbered after the highest node key, their links get
+    innovations after the highest one, and they are evaluated first (they read inputs only).
+    """
+    network = record.network
+    if network.recurrent:
+        raise ValueError(f"{record.source or 'genome'}: widening a recurrent network is not "
+                         f"supported")
+    if hidden < 1:
+        raise ValueError(f"hidden = {hidden}: must be >= 1")
+    genes = record.genes
+    known = [n.node for n in network.nodes] + [n["key"] for n in genes.get("nodes", [])]
+    keys = [max([*known, *network.outputs]) + 1 + k for k in range(hidden)]
+    fed = {key: tuple(zip(network.inputs, (rng.standard_normal(len(network.inputs)) * scale)
+                          .tolist(), strict=True)) for key in keys}
+    new_nodes = tuple(NodeEval(key, "tanh", "sum", 0.0, 1.0, fed[key]) for key in keys)
+    outputs = set(network.outputs)
+    nodes = [dataclasses.replace(node, links=node.links + tuple((key, 0.0) for key in keys))
+             if node.node in outputs else node for node in network.nodes]
+    if genes:
+        connections = list(genes.get("connections", []))
+        innovation = max((c.get("innovation", 0) for c in connections), default=0)
+        links = [(i, key, w) for key in keys for i, w in fed[key]]
+        links += [(key, o, 0.0) for o in network.outputs for key in keys]
+        for i, o, w in links:
+            innovation += 1
+            connections.append({"innovation": innovation, "weight": w, "enabled": True,
+                                "key": [i, o]})
+        genes = {**genes, "nodes": [*genes.get("nodes", []), *(
+            {"bias": 0.0, "response": 1.0, "activation": "tanh", "aggregation": "sum",
+             "time_constant": 1.0, "key": key} for key in keys)],
+            "connections": sorted(connections, key=lambda c: tuple(c["key"]))}
+    return dataclasses.replace(
+        record, network=dataclasses.replace(network, nodes=(*new_nodes, *nodes)), genes=genes,
+        source="")
 
 
 def soup(records: Sequence[GenomeRecord]) -> GenomeRecord:
@@ -370,6 +412,9 @@ class RefineSettings:
     :meth:`Refiner._es_round`)."""
     es_step: float = 1.0
     """``es``: the step's size, in units of ``sigma`` (see :func:`es_estimate`)."""
+    hidden: int = 0
+    """Search from :func:`widened`'s copy of the start (after ``connect``), with this many
+    new hidden nodes (their input weights drawn from the generator of ``seed``)."""
 
     def __post_init__(self) -> None:
         if self.seed < 2:
@@ -390,6 +435,8 @@ class RefineSettings:
         if self.z < 0 or not 0 <= self.safe_weight <= 1:
             raise ValueError(f"z = {self.z}, safe_weight = {self.safe_weight}: need z >= 0 "
                              f"and 0 <= safe_weight <= 1")
+        if self.hidden < 0:
+            raise ValueError(f"hidden = {self.hidden}: must be >= 0")
         if self.method not in METHODS:
             raise ValueError(f"method = {self.method!r}: must be one of {', '.join(METHODS)}")
         if self.method == "es" and (self.rule != "paired_test" or self.fraction != 1.0
@@ -405,6 +452,8 @@ class RefineSettings:
             del settings["connect"]
         if self.method == "mutants":
             del settings["method"], settings["es_step"]
+        if not self.hidden:
+            del settings["hidden"]
         return settings
 
 
@@ -430,11 +479,14 @@ class Refiner:
                 raise NeatsoccerError(f"{self.log}: a refinement is already here; resume it "
                                       f"(--resume) or choose another folder")
             record = load_genome_file(self.start)
-            if self.settings.connect:
-                try:
+            try:
+                if self.settings.connect:
                     record = connected(record)
-                except ValueError as error:
-                    raise NeatsoccerError(f"{self.start}: {error}") from None
+                if self.settings.hidden:
+                    record = widened(record, self.settings.hidden,
+                                     np.random.default_rng([self.settings.seed]))
+            except ValueError as error:
+                raise NeatsoccerError(f"{self.start}: {error}") from None
             self.folder.mkdir(parents=True, exist_ok=True)
             (self.folder / "candidates").mkdir(exist_ok=True)
             record = dataclasses.replace(record, provenance={

@@ -33,6 +33,7 @@ from neatsoccer.evolution.refine import (
     tenures,
     weight_bounds,
     weights,
+    widened,
 )
 from neatsoccer.vision.spec import CameraSpec
 
@@ -179,6 +180,60 @@ def test_connected_links_every_input_to_every_output_and_plays_the_same(tmp_path
     with pytest.raises(ValueError, match="recurrent"):
         connected(dataclasses.replace(record, network=dataclasses.replace(
             record.network, recurrent=True)))
+
+
+def test_widened_adds_hidden_features_that_weigh_nothing_yet(tmp_path):
+    record = connected(load_genome_file(SHIPPED))
+    wide = widened(record, 3, np.random.default_rng(7))
+    network = wide.network
+    new = [n for n in network.nodes if n.node not in record.network.outputs]
+    assert [n.node for n in network.nodes[:3]] == [n.node for n in new]
+    assert min(n.node for n in new) > max(n["key"] for n in record.genes["nodes"])
+    for node in new:  # fed by every input, bias 0, tanh
+        assert [i for i, _ in node.links] == list(network.inputs)
+        assert node.bias == 0.0 and node.activation == "tanh" and node.response == 1.0
+    for old, grown in zip(record.network.nodes, network.nodes[3:], strict=True):
+        assert grown.links == old.links + tuple((n.node, 0.0) for n in new)
+    links, genes = links_of(wide)
+    assert links == genes and {n["key"] for n in wide.genes["nodes"]} == {
+        n.node for n in network.nodes}
+    innovations = [c["innovation"] for c in wide.genes["connections"]]
+    assert len(set(innovations)) == len(innovations)
+    plain, full = record.network.compile(), network.compile()
+    rng = np.random.default_rng(1)
+    for scale in (0.01, 1.0, 50.0):
+        for _ in range(300):
+            values = list(rng.normal(size=len(network.inputs)) * scale)
+            assert full.activate(values) == plain.activate(values)
+    assert len(parameters(network)) == len(parameters(record.network)) + 3 * (
+        1 + len(network.inputs) + len(network.outputs))
+    # The same generator gives the same copy; it saves and loads; a step reaches the outputs.
+    assert widened(record, 3, np.random.default_rng(7)).network == network
+    loaded = load_genome_file(save_genome_file(wide, tmp_path / "wide.json"))
+    assert loaded.network == network and loaded.genes == wide.genes
+    out = next(k for k, key in enumerate(parameters(network)) if key == (0, len(
+        network.nodes[3].links) - 1))
+    stepped_out = stepped(wide, {parameters(network)[out]: 1.0}).network.compile()
+    assert any(stepped_out.activate(v) != plain.activate(v)
+               for v in (list(rng.normal(size=len(network.inputs))) for _ in range(20)))
+    with pytest.raises(ValueError, match="hidden"):
+        widened(record, 0, np.random.default_rng(7))
+    with pytest.raises(ValueError, match="recurrent"):
+        widened(dataclasses.replace(record, network=dataclasses.replace(
+            record.network, recurrent=True)), 1, np.random.default_rng(7))
+
+
+def test_a_widened_search_starts_from_the_widened_copy(tmp_path):
+    settings = RefineSettings(targets=TARGETS, candidates=2, seed=10, hidden=2)
+    refiner = Refiner(SHIPPED, tmp_path / "r", settings, fake_judge([]))
+    refiner.prepare(resume=False)
+    start = load_genome_file(tmp_path / "r" / "start.json")
+    assert start.network == widened(load_genome_file(SHIPPED), 2,
+                                    np.random.default_rng([10])).network
+    assert refiner.run(2) and settings.to_json()["hidden"] == 2
+    assert "hidden" not in dataclasses.replace(settings, hidden=0).to_json()
+    with pytest.raises(ValueError, match="hidden"):
+        RefineSettings(targets=TARGETS, hidden=-1)
 
 
 def test_a_connected_search_starts_from_the_connected_copy(tmp_path):
