@@ -219,14 +219,15 @@ def widened(record: GenomeRecord, hidden: int, rng: np.random.Generator,
     fed = {key: tuple(zip(network.inputs, (rng.standard_normal(len(network.inputs)) * scale)
                           .tolist(), strict=True)) for key in keys}
     new_nodes = tuple(NodeEval(key, "tanh", "sum", 0.0, 1.0, fed[key]) for key in keys)
-    outputs = set(network.outputs)
+    # Outputs the network evaluates (one nothing feeds is left out, and stays 0).
+    outputs = [o for o in network.outputs if o in {node.node for node in network.nodes}]
     nodes = [dataclasses.replace(node, links=node.links + tuple((key, 0.0) for key in keys))
              if node.node in outputs else node for node in network.nodes]
     if genes:
         connections = list(genes.get("connections", []))
         innovation = max((c.get("innovation", 0) for c in connections), default=0)
         links = [(i, key, w) for key in keys for i, w in fed[key]]
-        links += [(key, o, 0.0) for o in network.outputs for key in keys]
+        links += [(key, o, 0.0) for o in outputs for key in keys]
         for i, o, w in links:
             innovation += 1
             connections.append({"innovation": innovation, "weight": w, "enabled": True,
