@@ -56,9 +56,9 @@ def check(world: str, controllers: Iterable[tuple[str, str, str]], out: str | No
     for name, robot, option in controllers:
         resolve_controller(name, spec, robot, option)
     defenders = [name for name, robot, _ in controllers if robot == "defender"] or [None]
-    for name, robot, _ in controllers:
-        for defender in defenders if robot == "player" else ():
-            recorded_camera(name, defender)
+    for player in (name for name, robot, _ in controllers if robot == "player"):
+        for defender in defenders:
+            recorded_camera(player, defender)
     if out:
         try:
             Path(out).parent.mkdir(parents=True, exist_ok=True)

@@ -154,15 +154,16 @@ def _run(run, args: argparse.Namespace) -> int:
 
 def _camera_spec(args: argparse.Namespace, player: str | None = None,
                  defender: str | None = None):
-    """The camera the player genome file ``player`` records (the one it was evolved with; see
-    :func:`~neatsoccer.evaluation.benchmark.recorded_camera`), else the default camera (noise
-    on, as in training), in ``--camera``'s mode if given, and noise-free with ``--no-noise``."""
+    """The trial's camera for ``player`` and ``defender`` (the one their genome files record,
+    see :func:`~neatsoccer.evaluation.benchmark.recorded_camera`; the default camera, noise on
+    as in training, without a player), in ``--camera``'s mode if given, and noise-free with
+    ``--no-noise``."""
     import dataclasses
 
     from neatsoccer.evaluation.benchmark import recorded_camera
     from neatsoccer.vision.spec import NOISE_OFF, CameraSpec
 
-    camera = recorded_camera(player, defender or None) if player else CameraSpec()
+    camera = recorded_camera(player, defender) if player else CameraSpec()
     if args.camera is not None:
         camera = dataclasses.replace(camera, mode=args.camera)
     return dataclasses.replace(camera, noise=NOISE_OFF) if args.no_noise else camera
@@ -199,12 +200,12 @@ def _trial_setup(args: argparse.Namespace):
 
     spec = load_world(args.world)
     controllers, cameras = {}, {}
-    named = {role: getattr(args, role, None) or DEFAULT_CONTROLLERS[role]
-             for role in DEFAULT_CONTROLLERS}
-    camera = _camera_spec(args, named.get("player"), named.get("defender"))
+    named = {role: getattr(args, role, None) or default
+             for role, default in DEFAULT_CONTROLLERS.items()}
+    camera = _camera_spec(args, named["player"], named["defender"])
     for robot in spec.robots:
-        name = getattr(args, robot.role, None) or DEFAULT_CONTROLLERS[robot.role]
-        controllers[robot.name] = resolve_controller(name, spec, robot.name, f"--{robot.role}")
+        controllers[robot.name] = resolve_controller(named[robot.role], spec, robot.name,
+                                                     f"--{robot.role}")
         if robot.role != "goalie":
             cameras[robot.name] = Camera(camera, robot.name)
     return spec, controllers, cameras
