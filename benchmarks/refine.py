@@ -4,8 +4,8 @@
         [--candidates 6] [--trials 50] [--sigma 0.2] [--fraction 0.25] [--seed 1000]
         [--wall-goals] [--defender chase|GENOME.json] [--defender-target 0.67]
         [--confirm-trials N] [--rule shortfall|paired_test] [--z 1.5] [--safe-weight 0.25]
-        [--connect] [--hidden K] [--method mutants|es] [--es-step 1.0] [--workers 2]
-        [--resume]
+        [--connect] [--hidden K] [--encoder NAME] [--steps all|added]
+        [--method mutants|es] [--es-step 1.0] [--workers 2] [--resume]
     .venv/bin/python benchmarks/refine.py GENOME.json --out FOLDER --pick [--trials 200]
         [--pick-seed 1] [--wall-goals] [--defender ...]
     .venv/bin/python benchmarks/refine.py GENOME.json --out FOLDER --summary
@@ -25,6 +25,10 @@ start lacks at weight 0, so the copy plays exactly as the start does), so the st
 move the weights of links the start never had. ``--hidden K`` searches from a copy with K
 new hidden nodes, each fed by every input (random weights) and feeding every output at weight
 0, so that copy too plays as the start does, and the steps can bring the new features in.
+``--encoder NAME`` searches from a copy that reads a wider encoder (``blobs_edges_motion``
+after ``blobs_edges``), its new inputs linked to every output at weight 0, so the steps can
+bring new information in. ``--steps added`` moves only what such a copy added (its new
+links, nodes or inputs), so the rest of the start stays as it was.
 ``--method es`` (whose rule is ``paired_test`` and ``--fraction`` 1) makes each round's one
 candidate by an antithetic evolution strategy instead: ``--candidates`` random directions over
 every weight and bias, each played as a step of ``+sigma`` and ``-sigma`` (``--sigma``) on the
@@ -111,6 +115,12 @@ def main() -> None:
     parser.add_argument("--hidden", type=int, default=0,
                         help="search from a copy with this many new hidden nodes, their "
                         "outputs at weight 0 (so it plays as the start does)")
+    parser.add_argument("--encoder", default="",
+                        help="search from a copy that reads this wider encoder, its new "
+                        "inputs at weight 0 (so it plays as the start does)")
+    parser.add_argument("--steps", default="all", choices=("all", "added"),
+                        help="which weights and biases a copy's steps move: all, or only "
+                        "those --connect, --hidden or --encoder added")
     parser.add_argument("--method", default="mutants", choices=("mutants", "es"),
                         help="mutants: keep the best of --candidates random copies; es: step "
                         "along an evolution strategy's gradient from --candidates antithetic "
@@ -148,6 +158,7 @@ def main() -> None:
                                   trials=args.trials, confirm_trials=args.confirm_trials,
                                   rule=args.rule, z=args.z, safe_weight=args.safe_weight,
                                   connect=args.connect, hidden=args.hidden,
+                                  encoder=args.encoder, steps=args.steps,
                                   method=args.method,
                                   es_step=args.es_step)
     except ValueError as error:

@@ -5,6 +5,8 @@ Encoders are chosen by name in the experiment config and recorded in every saved
 - ``paper7``: the study's seven inputs (see :class:`Paper7Encoder`).
 - ``blobs``: a richer encoding of the robot's own camera (see :class:`BlobsEncoder`).
 - ``blobs_edges``: ``blobs`` plus the left and right edges of the attacked goal's blob.
+- ``blobs_edges_motion``: ``blobs_edges`` plus how the ball's and the other robots' blobs moved
+  since the robot last looked (see :class:`MotionEncoder`); the one encoder with state.
 
 An encoder is bound to a world and a robot (it needs the colours of the ball, the goals and the
 other robots); ``make_encoder(name, spec, robot)`` does that.
@@ -146,6 +148,76 @@ class BlobsEncoder:
         return inputs
 
 
+MOTION_GAIN = 5.0
+"""A motion input is this many times the change in blob x (or size) since the last encoded
+tick, clipped to [-1, 1]: x spans 2 across the image, so a blob crossing a tenth of the image in
+one tick gives 1."""
+
+
+class MotionEncoder:
+    """A base encoder's inputs, then how some blobs moved since the previous encoded tick:
+    ``<what>_dx`` for the ball and each other role's robot (the change in the blob's centre
+    x), then ``ball_dsize`` (the change in the ball blob's size, positive as it nears).
+
+    Each is :data:`MOTION_GAIN` times the change, clipped to [-1, 1], and 0 unless the blob is
+    seen both now and at the previous encoded tick. A feed-forward network sees one frame; these
+    let it tell a goalie or a defender moving across from one standing still. The previous
+    readings are state: ``reset`` (called by the controller at the start of each trial) forgets
+    them, and so does a tick no later than the last one encoded (a new trial), so a trial's
+    inputs never depend on the one before. The base inputs come first, in the base's order, so a
+    network evolved with the base encoder plays the same with this one when the new inputs
+    weigh 0.
+    """
+
+    def __init__(self, base: BlobsEncoder, moving: tuple[str, ...],
+                 name: str = "blobs_edges_motion") -> None:
+        colours = dict(base.targets)
+        unknown = [prefix for prefix in moving if prefix not in colours]
+        if unknown:
+            raise ValueError(f"motion of unknown targets {unknown}; targets: {', '.join(colours)}")
+        self.base = base
+        self.name = name
+        self.moving = moving
+        self._colours = tuple(colours[prefix] for prefix in moving)
+        self._ball_colour = colours["ball"]
+        self.input_names = (*base.input_names, *(f"{prefix}_dx" for prefix in moving),
+                            "ball_dsize")
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the previous readings (a new trial)."""
+        self._last_tick = -1
+        self._last_x: list[float | None] = [None] * len(self._colours)
+        self._last_size: float | None = None
+
+    def encode(self, observation: Observation) -> list[float]:
+        inputs = self.base.encode(observation)
+        if observation.tick <= self._last_tick:
+            self.reset()
+        self._last_tick = observation.tick
+        blobs = observation.blobs
+        for k, colour in enumerate(self._colours):
+            blob = blobs.get(colour)
+            x = blob.x if blob is not None and blob.seen else None
+            last, self._last_x[k] = self._last_x[k], x
+            inputs.append(_motion(x, last))
+        ball = blobs.get(self._ball_colour)
+        size = math.sqrt(ball.area) if ball is not None and ball.seen else None
+        last_size, self._last_size = self._last_size, size
+        inputs.append(_motion(size, last_size))
+        return inputs
+
+    def __repr__(self) -> str:
+        return f"MotionEncoder({self.name!r}, moving={self.moving!r})"
+
+
+def _motion(now: float | None, before: float | None) -> float:
+    if now is None or before is None:
+        return 0.0
+    change = MOTION_GAIN * (now - before)
+    return -1.0 if change < -1.0 else 1.0 if change > 1.0 else change
+
+
 def _paper7(spec: WorldSpec, robot: str) -> Paper7Encoder:
     me = spec.robot(robot)
     return Paper7Encoder(
@@ -177,8 +249,15 @@ def _blobs_edges(spec: WorldSpec, robot: str) -> BlobsEncoder:
                         edges=("goal",))
 
 
+def _blobs_edges_motion(spec: WorldSpec, robot: str) -> MotionEncoder:
+    base = _blobs_edges(spec, robot)
+    me = spec.robot(robot).role
+    return MotionEncoder(base, ("ball", *(role for role in ROLES if role != me)))
+
+
 ENCODERS: dict[str, Callable[[WorldSpec, str], Encoder]] = {
-    "paper7": _paper7, "blobs": _blobs, "blobs_edges": _blobs_edges}
+    "paper7": _paper7, "blobs": _blobs, "blobs_edges": _blobs_edges,
+    "blobs_edges_motion": _blobs_edges_motion}
 
 
 def encoder_names() -> Sequence[str]:

@@ -14,7 +14,8 @@ every round the incumbent has held its place are averaged (they estimate the sam
 other scenarios), and the candidate is the incumbent moved ``es_step`` sigmas along that mean.
 With ``connect``, the search starts from :func:`connected`'s copy: the same player with
 every input linked to every output, the new links at weight 0; with ``hidden``, from
-:func:`widened`'s, with new hidden nodes whose outputs weigh 0. Two rules say what winning
+:func:`widened`'s, with new hidden nodes whose outputs weigh 0; with ``encoder``, from
+:func:`reencoded`'s, reading a wider encoder's new inputs at weight 0. Two rules say what winning
 is (``RefineSettings.rule``):
 
 - ``shortfall``: a smaller summed shortfall from the targets (then a higher mean rate), on
@@ -40,6 +41,7 @@ import configparser
 import dataclasses
 import json
 import math
+import re
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -47,9 +49,11 @@ from typing import Any
 import numpy as np
 
 from neatsoccer.atomic import atomic_write_text
+from neatsoccer.control.encoders import make_encoder
 from neatsoccer.control.genome_file import GenomeRecord, load_genome_file, save_genome_file
 from neatsoccer.control.network import NetworkSpec, NodeEval
 from neatsoccer.errors import NeatsoccerError
+from neatsoccer.world.loading import load_world
 
 Rates = dict[str, float]
 Outcomes = dict[str, list[bool]]
@@ -59,6 +63,7 @@ Judge = Callable[[Sequence[Path], int, int], list[Outcomes]]
 outcomes, all on the same scenarios of that seed."""
 RULES = ("shortfall", "paired_test")
 METHODS = ("mutants", "es")
+STEPS = ("all", "added")
 SAFE_MARGIN = 0.02
 """A condition counts as safe (``paired_test``) when the incumbent's rate there is at least
 this far above its target."""
@@ -98,17 +103,35 @@ def parameters(network: NetworkSpec) -> list[tuple[int, int | None]]:
     return found
 
 
+def added_parameters(before: NetworkSpec, after: NetworkSpec) -> set[tuple[int, int | None]]:
+    """The keys of :func:`parameters` of ``after`` that ``before`` lacks: the biases of new
+    nodes and the weights of new links (a link by its source and node, wherever it sits)."""
+    nodes = {node.node for node in before.nodes}
+    links = {(source, node.node) for node in before.nodes for source, _ in node.links}
+    added: set[tuple[int, int | None]] = set()
+    for node in after.nodes:
+        if node.node not in nodes:
+            added.add((node.node, None))
+        added.update((node.node, k) for k, (source, _) in enumerate(node.links)
+                     if (source, node.node) not in links)
+    return added
+
+
 def perturb(record: GenomeRecord, rng: np.random.Generator, sigma: float,
-            fraction: float) -> GenomeRecord:
+            fraction: float, among: set[tuple[int, int | None]] | None = None
+            ) -> GenomeRecord:
     """A copy of ``record`` whose biases and link weights each move, with probability
     ``fraction`` (at least one moves), by a Gaussian step of standard deviation ``sigma``, kept
-    within the INI's bounds. The network and the genes move together, so the file stays
-    consistent; its topology, encoder and outputs do not change."""
+    within the INI's bounds. With ``among``, only those keys of :func:`parameters` can move.
+    The network and the genes move together, so the file stays consistent; its topology,
+    encoder and outputs do not change."""
     if sigma <= 0 or not 0 < fraction <= 1:
         raise ValueError(f"sigma = {sigma}, fraction = {fraction}: need sigma > 0 and "
                          f"0 < fraction <= 1")
     network = record.network
     tunable = parameters(network)
+    if among is not None:
+        tunable = [key for key in tunable if key in among]
     if not tunable:
         raise ValueError(f"{record.source or 'genome'}: its network has nothing to tune")
     chosen = rng.random(len(tunable)) < fraction
@@ -197,6 +220,53 @@ def connected(record: GenomeRecord) -> GenomeRecord:
         genes = {**genes, "connections": sorted(connections, key=lambda c: tuple(c["key"]))}
     return dataclasses.replace(record, network=dataclasses.replace(network, nodes=tuple(nodes)),
                                genes=genes, source="")
+
+
+def reencoded(record: GenomeRecord, encoder: str) -> GenomeRecord:
+    """A copy of ``record`` that reads ``encoder``'s inputs, a wider encoder whose input names
+    begin with those of the record's own (``blobs_edges_motion`` after ``blobs_edges``): each
+    new input is linked to every output at weight 0, so it plays exactly as ``record`` does but
+    gives :func:`perturb` the new inputs' weights to move. The new inputs get the next input
+    keys (-n-1, -n-2, ...), their links innovations after the highest one, and the NEAT INI's
+    ``num_inputs`` is raised to match.
+    """
+    network = record.network
+    name = record.source or "genome"
+    if network.recurrent:
+        raise ValueError(f"{name}: re-encoding a recurrent network is not supported")
+    spec = load_world(record.world)
+    try:
+        before = make_encoder(record.encoder, spec, record.robot).input_names
+        after = make_encoder(encoder, spec, record.robot).input_names
+    except NeatsoccerError as error:
+        raise ValueError(str(error)) from None
+    if after[:len(before)] != before or len(after) == len(before):
+        raise ValueError(f"encoder {encoder!r} does not extend {record.encoder!r}: its inputs "
+                         f"must begin with {record.encoder!r}'s {len(before)} and add more")
+    if network.inputs != tuple(range(-1, -len(before) - 1, -1)):
+        raise ValueError(f"{name}: input keys {list(network.inputs)} are not -1 to "
+                         f"-{len(before)}")
+    new = tuple(range(-len(before) - 1, -len(after) - 1, -1))
+    outputs = [o for o in network.outputs if o in {node.node for node in network.nodes}]
+    nodes = tuple(dataclasses.replace(node, links=node.links + tuple((i, 0.0) for i in new))
+                  if node.node in outputs else node for node in network.nodes)
+    genes = record.genes
+    if genes:
+        connections = list(genes.get("connections", []))
+        innovation = max((c.get("innovation", 0) for c in connections), default=0)
+        for o in outputs:
+            for i in new:
+                innovation += 1
+                connections.append({"innovation": innovation, "weight": 0.0, "enabled": True,
+                                    "key": [i, o]})
+        genes = {**genes, "connections": sorted(connections, key=lambda c: tuple(c["key"]))}
+    ini, count = re.subn(r"(?m)^(\s*num_inputs\s*=\s*)\d+", rf"\g<1>{len(after)}",
+                         record.neat_config)
+    if record.neat_config and count != 1:
+        raise ValueError(f"{name}: its NEAT INI sets num_inputs {count} times, not once")
+    return dataclasses.replace(
+        record, encoder=encoder, neat_config=ini, genes=genes, source="",
+        network=dataclasses.replace(network, inputs=(*network.inputs, *new), nodes=nodes))
 
 
 def widened(record: GenomeRecord, hidden: int, rng: np.random.Generator,
@@ -416,6 +486,13 @@ class RefineSettings:
     hidden: int = 0
     """Search from :func:`widened`'s copy of the start (after ``connect``), with this many
     new hidden nodes (their input weights drawn from the generator of ``seed``)."""
+    encoder: str = ""
+    """Search from :func:`reencoded`'s copy of the start with this wider encoder (before
+    ``connect`` and ``hidden``); empty: the start's own."""
+    steps: str = "all"
+    """Which parameters a copy's steps can move: ``all``, or ``added``, only those the start
+    copy added to the genome it was made from (``connect``'s links, ``hidden``'s nodes,
+    ``encoder``'s inputs), so the search tries the new ones without disturbing the rest."""
 
     def __post_init__(self) -> None:
         if self.seed < 2:
@@ -438,6 +515,12 @@ class RefineSettings:
                              f"and 0 <= safe_weight <= 1")
         if self.hidden < 0:
             raise ValueError(f"hidden = {self.hidden}: must be >= 0")
+        if self.steps not in STEPS:
+            raise ValueError(f"steps = {self.steps!r}: must be one of {', '.join(STEPS)}")
+        if self.steps == "added" and (self.method != "mutants" or not (
+                self.connect or self.hidden or self.encoder)):
+            raise ValueError("steps = 'added' needs method = 'mutants' and a start copy that "
+                             "adds parameters (connect, hidden or encoder)")
         if self.method not in METHODS:
             raise ValueError(f"method = {self.method!r}: must be one of {', '.join(METHODS)}")
         if self.method == "es" and (self.rule != "paired_test" or self.fraction != 1.0
@@ -455,6 +538,10 @@ class RefineSettings:
             del settings["method"], settings["es_step"]
         if not self.hidden:
             del settings["hidden"]
+        if not self.encoder:
+            del settings["encoder"]
+        if self.steps == "all":
+            del settings["steps"]
         return settings
 
 
@@ -471,6 +558,7 @@ class Refiner:
         self.log = self.folder / LOG
         self.incumbent_path = self.folder / INCUMBENT
         self.rows: list[dict[str, Any]] = []
+        self._among: set[tuple[int, int | None]] | None = None
 
     def prepare(self, resume: bool) -> None:
         """Start a fresh search (the folder must hold none) or, with ``resume``, read the one
@@ -481,6 +569,8 @@ class Refiner:
                                       f"(--resume) or choose another folder")
             record = load_genome_file(self.start)
             try:
+                if self.settings.encoder:
+                    record = reencoded(record, self.settings.encoder)
                 if self.settings.connect:
                     record = connected(record)
                 if self.settings.hidden:
@@ -495,6 +585,7 @@ class Refiner:
             save_genome_file(record, self.folder / START)
             save_genome_file(record, self.incumbent_path)
             self._append({"start": str(self.start), "settings": self.settings.to_json()})
+            self._find_added()
             return
         if not self.log.exists():
             raise NeatsoccerError(f"{self.log}: no refinement to resume here")
@@ -505,6 +596,14 @@ class Refiner:
                                   f"settings {header.get('settings')}; resume it with those")
         self.rows = rows
         (self.folder / "candidates").mkdir(exist_ok=True)
+        self._find_added()
+
+    def _find_added(self) -> None:
+        """With ``steps = 'added'``: the parameters the start copy added to the genome it was
+        made from, the only ones a copy's steps move."""
+        if self.settings.steps == "added":
+            self._among = added_parameters(load_genome_file(self.start).network,
+                                           load_genome_file(self.folder / START).network)
 
     def current(self) -> Path:
         """The incumbent's file: the copy kept last, by the log, or the start."""
@@ -525,7 +624,7 @@ class Refiner:
         folder = self.folder / "candidates"
         paths = []
         for k in range(settings.candidates):
-            mutant = perturb(incumbent, rng, settings.sigma, settings.fraction)
+            mutant = perturb(incumbent, rng, settings.sigma, settings.fraction, self._among)
             mutant = dataclasses.replace(mutant, provenance={
                 **_provenance(incumbent), "refine_round": number, "refine_candidate": k})
             paths.append(save_genome_file(mutant, folder / f"round{number:04d}-{k}.json"))

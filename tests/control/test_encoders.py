@@ -145,3 +145,54 @@ def test_blobs_edges_on_a_real_camera_tell_the_wider_gap(goalie_y):
     # Facing -x, the robot's right is +y: a goalie at +y is right of centre.
     wider_on_left = goalie - left > right - goalie
     assert wider_on_left == (goalie_y > 0)
+
+
+def _at(obs, tick):
+    import dataclasses
+
+    return dataclasses.replace(obs, tick=tick)
+
+
+def test_blobs_edges_motion_adds_how_the_blobs_moved(phase2):
+    from neatsoccer.control.encoders import MOTION_GAIN
+
+    base = make_encoder("blobs_edges", phase2, "player")
+    encoder = make_encoder("blobs_edges_motion", phase2, "player")
+    names = encoder.input_names
+    assert names == (*base.input_names, "ball_dx", "defender_dx", "goalie_dx", "ball_dsize")
+    assert make_encoder("blobs_edges_motion", phase2, "defender").input_names[-4:] == (
+        "ball_dx", "player_dx", "goalie_dx", "ball_dsize")
+    view = player_view(phase2)
+    first = observation(view, "player", blobs(red=FakeBlob(True, 0.10, 0, .1, .1, 0.04),
+                                              grey=FakeBlob(True, -0.5, 0, .1, .1, 0.01)))
+    then = observation(view, "player", blobs(red=FakeBlob(True, 0.14, 0, .1, .1, 0.09),
+                                             grey=FakeBlob(True, -0.2, 0, .1, .1, 0.01),
+                                             yellow=FakeBlob(True, 0.3, 0, .1, .1, 0.01)))
+    inputs = encoder.encode(_at(first, 0))
+    assert inputs[:len(base.input_names)] == base.encode(first)
+    assert inputs[-4:] == [0.0, 0.0, 0.0, 0.0]  # nothing seen before
+    moved = dict(zip(names, encoder.encode(_at(then, 1)), strict=True))
+    assert moved["ball_dx"] == pytest.approx(MOTION_GAIN * 0.04)
+    assert moved["ball_dsize"] == pytest.approx(MOTION_GAIN * (0.3 - 0.2))
+    assert moved["defender_dx"] == 1.0  # 5 x 0.3, clipped
+    assert moved["goalie_dx"] == 0.0  # not seen at the previous tick
+    # Unseen now: 0, and the next sighting starts afresh.
+    gone = dict(zip(names, encoder.encode(_at(observation(view, "player", blobs()), 2)),
+                    strict=True))
+    assert gone["ball_dx"] == gone["defender_dx"] == gone["ball_dsize"] == 0.0
+    assert encoder.encode(_at(then, 3))[-4:-1] == [0.0, 0.0, 0.0]
+
+
+def test_blobs_edges_motion_forgets_between_trials(phase2):
+    encoder = make_encoder("blobs_edges_motion", phase2, "player")
+    view = player_view(phase2)
+    here = observation(view, "player", blobs(red=FakeBlob(True, 0.1, 0, .1, .1, 0.04)))
+    there = observation(view, "player", blobs(red=FakeBlob(True, 0.2, 0, .1, .1, 0.04)))
+    encoder.encode(_at(here, 7))
+    assert encoder.encode(_at(there, 8))[-4] != 0.0
+    # A tick no later than the last one is a new trial; so is reset().
+    encoder.encode(_at(here, 5))
+    assert encoder.encode(_at(there, 5))[-4] == 0.0
+    encoder.encode(_at(here, 6))
+    encoder.reset()
+    assert encoder.encode(_at(there, 7))[-4] == 0.0

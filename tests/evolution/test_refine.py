@@ -14,12 +14,15 @@ from neatsoccer.control.genome_file import load_genome_file, save_genome_file
 from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evaluation.benchmark import (
     WALL_CONDITIONS,
+    EvaluationJob,
+    held_out_trial,
     scored_by_trial,
     scored_on_same_scenarios,
 )
 from neatsoccer.evolution.refine import (
     Refiner,
     RefineSettings,
+    added_parameters,
     best_of,
     connected,
     es_estimate,
@@ -27,6 +30,7 @@ from neatsoccer.evolution.refine import (
     paired_gain,
     parameters,
     perturb,
+    reencoded,
     shortfall,
     soup,
     stepped,
@@ -39,6 +43,7 @@ from neatsoccer.vision.spec import CameraSpec
 
 ROOT = Path(__file__).resolve().parents[2]
 SHIPPED = ROOT / "genomes" / "phase2_wall_mixed_worlds_shipped-player.json"
+DEFENDER = ROOT / "genomes" / "phase2-seed1-defender.json"
 TARGETS = {"a": 0.9, "b": 0.8}
 ES = RefineSettings(targets=TARGETS, candidates=4, sigma=0.3, fraction=1.0, seed=10,
                     trials=40, confirm_trials=200, rule="paired_test", z=1.5, method="es")
@@ -221,6 +226,99 @@ def test_widened_adds_hidden_features_that_weigh_nothing_yet(tmp_path):
     with pytest.raises(ValueError, match="recurrent"):
         widened(dataclasses.replace(record, network=dataclasses.replace(
             record.network, recurrent=True)), 1, np.random.default_rng(7))
+
+
+def test_reencoded_reads_the_wider_encoders_new_inputs_at_weight_0(tmp_path):
+    record = load_genome_file(SHIPPED)
+    wide = reencoded(record, "blobs_edges_motion")
+    n = len(record.network.inputs)
+    assert wide.encoder == "blobs_edges_motion" and n == 19
+    assert wide.network.inputs == (*record.network.inputs, -20, -21, -22, -23)
+    network, genes = links_of(wide)
+    assert network == genes
+    old, _ = links_of(record)
+    assert {k: w for k, w in network.items() if k[0] >= -n} == old
+    assert {k for k in network if k[0] < -n} == {
+        (i, o) for i in (-20, -21, -22, -23) for o in record.network.outputs}
+    assert all(network[k] == 0.0 for k in network if k[0] < -n)
+    innovations = [c["innovation"] for c in wide.genes["connections"]]
+    assert len(set(innovations)) == len(innovations)
+    assert "num_inputs              = 23" in wide.neat_config
+    assert wide.neat_config.replace("= 23", "= 19") == record.neat_config
+    plain, full = record.network.compile(), wide.network.compile()
+    rng = np.random.default_rng(2)
+    for _ in range(300):
+        values = list(rng.normal(size=n))
+        assert full.activate(values + list(rng.uniform(-1, 1, 4))) == plain.activate(values)
+    loaded = load_genome_file(save_genome_file(wide, tmp_path / "wide.json"))
+    assert loaded.network == wide.network and loaded.encoder == "blobs_edges_motion"
+    # On the field too: the same trial, move for move.
+    job = {path: EvaluationJob.of(str(path), str(DEFENDER), None, 120, 4, 3)
+           for path in (SHIPPED, tmp_path / "wide.json")}
+    index, condition = next((k, c) for k, c in enumerate(WALL_CONDITIONS) if c.defender)
+    traces = [held_out_trial(job[path], index, condition, 0)[0] for path in job]
+    assert np.array_equal(traces[0].poses, traces[1].poses)
+    assert traces[0].outputs["player"].tolist() == traces[1].outputs["player"].tolist()
+    with pytest.raises(ValueError, match="does not extend 'blobs_edges'"):
+        reencoded(record, "paper7")
+    with pytest.raises(ValueError, match="does not extend"):
+        reencoded(record, "blobs_edges")
+    with pytest.raises(ValueError, match="unknown encoder"):
+        reencoded(record, "fancy")
+    with pytest.raises(ValueError, match="recurrent"):
+        reencoded(dataclasses.replace(record, network=dataclasses.replace(
+            record.network, recurrent=True)), "blobs_edges_motion")
+
+
+def test_a_reencoded_search_starts_from_the_reencoded_copy(tmp_path):
+    settings = RefineSettings(targets=TARGETS, candidates=2, seed=10,
+                              encoder="blobs_edges_motion", hidden=1)
+    refiner = Refiner(SHIPPED, tmp_path / "r", settings, fake_judge([]))
+    refiner.prepare(resume=False)
+    start = load_genome_file(tmp_path / "r" / "start.json")
+    assert start.encoder == "blobs_edges_motion"
+    assert start.network == widened(reencoded(load_genome_file(SHIPPED), "blobs_edges_motion"),
+                                    1, np.random.default_rng([10])).network
+    assert refiner.run(1) and settings.to_json()["encoder"] == "blobs_edges_motion"
+    assert "encoder" not in dataclasses.replace(settings, encoder="").to_json()
+    bad = dataclasses.replace(settings, encoder="paper7")
+    with pytest.raises(NeatsoccerError, match="does not extend"):
+        Refiner(SHIPPED, tmp_path / "bad", bad, fake_judge([])).prepare(resume=False)
+    assert not (tmp_path / "bad").exists()
+
+
+def test_added_steps_move_only_what_the_start_copy_added(tmp_path):
+    record = load_genome_file(SHIPPED)
+    wide = reencoded(record, "blobs_edges_motion")
+    added = added_parameters(record.network, wide.network)
+    keys = parameters(wide.network)
+    assert added == {key for key in keys if key[1] is not None and
+                     wide.network.nodes[[n.node for n in wide.network.nodes].index(key[0])]
+                     .links[key[1]][0] < -19}
+    assert len(added) == 4 * len(record.network.outputs)
+    grown = widened(record, 2, np.random.default_rng(1))
+    new_nodes = {n.node for n in grown.network.nodes} - {n.node for n in record.network.nodes}
+    assert {(node, None) for node in new_nodes} <= added_parameters(record.network,
+                                                                    grown.network)
+    settings = RefineSettings(targets=TARGETS, candidates=3, seed=10,
+                              encoder="blobs_edges_motion", steps="added")
+    refiner = Refiner(SHIPPED, tmp_path / "r", settings, fake_judge([]))
+    refiner.prepare(resume=False)
+    refiner.run(2)
+    start = weights_of(load_genome_file(tmp_path / "r" / "start.json"))[0]
+    for path in sorted((tmp_path / "r" / "candidates").glob("*.json")):
+        moved = {k for k, v in weights_of(load_genome_file(path))[0].items() if v != start[k]}
+        assert moved and all(k[0] == "w" and k[1] < -19 for k in moved)
+    assert settings.to_json()["steps"] == "added"
+    assert "steps" not in dataclasses.replace(settings, steps="all").to_json()
+    for bad in ({"steps": "some"}, {"steps": "added", "encoder": ""},
+                {"steps": "added", "method": "es", "rule": "paired_test", "fraction": 1.0}):
+        with pytest.raises(ValueError, match="steps"):
+            dataclasses.replace(settings, **bad)
+    # A resumed search moves the same parameters.
+    again = Refiner(SHIPPED, tmp_path / "r", settings, fake_judge([]))
+    again.prepare(resume=True)
+    assert again._among == refiner._among == added
 
 
 def test_a_widened_search_starts_from_the_widened_copy(tmp_path):
