@@ -395,7 +395,7 @@ def load_experiment(path: str | Path) -> Experiment:
             role_config.fitness or {"module": DEFAULT_MODULES[role]}, path, f"{key}.fitness")
         if role_config.start_from:
             start = relative_path(path, role_config.start_from)
-            start_states[role] = _load_start(start, role, role_config, num_inputs, path,
+            start_states[role] = _load_start(start, world, role, role_config, path,
                                              f"{key}.start_from", role_config.start_from)
     opponents = {role: _check_opponent(path, role, opponent.controller, (world, *more_worlds))
                  for role, opponent in config.opponents.items()}
@@ -431,12 +431,25 @@ def _load_world(path: Path, key: str, name: str) -> WorldSpec:
         raise SpecError(path, key, name, f"cannot load the world ({exc})") from None
 
 
-def _load_start(start: Path, role: str, role_config: RoleConfig, num_inputs: int,
+def _load_start(start: Path, world: WorldSpec, role: str, role_config: RoleConfig,
                 source: str | Path, key: str, shown: str) -> dict[str, Any]:
-    """A role's start population, or a SpecError naming ``source``, ``key`` and ``shown``."""
+    """A role's start population, or a SpecError naming ``source``, ``key`` and ``shown``.
+    A population evolved with an encoder that the role's extends is accepted (see
+    :func:`~neatsoccer.evolution.start.load_start`)."""
+    robot = next(r for r in world.robots if r.role == role).name
+    mine = make_encoder(role_config.encoder, world, robot).input_names
+
+    def extends(other: str) -> bool:
+        try:
+            theirs = make_encoder(other, world, robot).input_names
+        except NeatsoccerError:
+            return False
+        return len(mine) > len(theirs) and mine[:len(theirs)] == theirs
+
     try:
         return load_start(start, role, role_config.encoder, role_config.kick,
-                          role_config.recurrent, num_inputs, role_config.outputs.num_outputs)
+                          role_config.recurrent, len(mine), role_config.outputs.num_outputs,
+                          extends)
     except StartError as exc:
         raise SpecError(source, key, shown, f"cannot start the {role}s from it: {exc}") from None
 
@@ -543,8 +556,7 @@ def with_overrides(experiment: Experiment, **overrides: Any) -> Experiment:
             raise SpecError("command line", f"--{role}-from", start,
                             f"experiment {config.name!r} evolves no {role}")
         roles[role] = dataclasses.replace(roles[role], start_from=str(Path(start).resolve()))
-        start_states[role] = _load_start(Path(start), role, roles[role],
-                                         _num_inputs(experiment.world, role, roles[role]),
+        start_states[role] = _load_start(Path(start), experiment.world, role, roles[role],
                                          "command line", f"--{role}-from", start)
     config = dataclasses.replace(config, roles=roles)
     return dataclasses.replace(experiment, config=config, start_states=start_states)

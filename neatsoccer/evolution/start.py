@@ -14,6 +14,7 @@ checkpoint). The new run saves the population it read into its own directory
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -48,10 +49,16 @@ def start_manifest(path: Path) -> Path:
 
 
 def load_start(path: Path, role: str, encoder: str, kick: bool, recurrent: bool,
-               num_inputs: int, num_outputs: int) -> dict[str, Any]:
+               num_inputs: int, num_outputs: int,
+               extends: Callable[[str], bool] | None = None) -> dict[str, Any]:
     """The ``role`` population state in the checkpoint at ``path``, checked against the role
     that adopts it: its encoder, kick output and recurrence (where the source run's config
-    says them), and the genomes' inputs and outputs."""
+    says them), and the genomes' inputs and outputs.
+
+    A source evolved with another encoder is refused, unless ``extends`` says this role's
+    encoder extends that one (its inputs begin with the other's, as ``blobs_edges_motion``'s
+    with ``blobs_edges``'s): then the genomes read the inputs they always did, and the new
+    ones start unlinked, for mutation to link."""
     manifest = start_manifest(path)
     try:
         saved = load_checkpoint(manifest)
@@ -64,8 +71,11 @@ def load_start(path: Path, role: str, encoder: str, kick: bool, recurrent: bool,
     source = _source_role(manifest, role)
     for key, default, want in (("encoder", "paper7", encoder), ("kick", True, kick),
                                ("recurrent", False, recurrent)):
-        if source is not None and source.get(key, default) != want:
-            raise StartError(f"its run's {role}s have {key} = {source.get(key, default)!r}, "
+        found = source.get(key, default) if source is not None else want
+        if key == "encoder" and found != want and extends is not None and extends(found):
+            continue
+        if found != want:
+            raise StartError(f"its run's {role}s have {key} = {found!r}, "
                              f"this experiment's have {want!r}")
     state = populations[role]
     for genome in state["genomes"].values():

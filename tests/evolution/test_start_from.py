@@ -164,3 +164,34 @@ def test_start_is_refused_on_resume(phase1_run, tiny_experiment, tmp_path, capsy
     line = error_of(capsys, exp, "--run-dir", run_dir, "--resume", "--player-from", phase1_run)
     assert "--player-from starts a new run" in line
     assert stats_of(run_dir) == before
+
+
+def _with_encoder(exp, encoder, inputs):
+    """The tiny experiment's player reading ``encoder``, its INI with ``inputs`` inputs."""
+    import re
+
+    line = 'neat_config = "neat_player.ini"'
+    exp.write_text(exp.read_text().replace(line, f'{line}\nencoder = "{encoder}"'))
+    ini = exp.parent / "neat_player.ini"
+    ini.write_text(re.sub(r"(?m)^num_inputs\s*=.*$", f"num_inputs = {inputs}", ini.read_text()))
+    return exp
+
+
+def test_a_wider_encoder_starts_from_the_narrower_ones_population(experiment_writer, tmp_path,
+                                                                   capsys):
+    narrow = _with_encoder(experiment_writer(tmp_path / "n", phase=1, generations=1),
+                           "blobs_edges", 19)
+    assert evolve(narrow, "--run-dir", tmp_path / "nrun") == 0
+    wide = _with_encoder(experiment_writer(tmp_path / "w", generations=2),
+                         "blobs_edges_motion", 23)
+    assert evolve(wide, "--run-dir", tmp_path / "wrun", "--player-from", tmp_path / "nrun") == 0
+    assert genes(population(tmp_path / "wrun", 0)) == genes(population(tmp_path / "nrun", 1))
+    assert (tmp_path / "wrun" / "champions" / "player-gen0001.json").is_file()
+    # Not the other way, nor to an encoder whose inputs do not begin with the source's.
+    line = error_of(capsys, narrow, "--run-dir", tmp_path / "back", "--player-from",
+                    tmp_path / "wrun")
+    assert "encoder = 'blobs_edges_motion', this experiment's have 'blobs_edges'" in line
+    plain = _with_encoder(experiment_writer(tmp_path / "p", generations=1), "blobs", 17)
+    line = error_of(capsys, plain, "--run-dir", tmp_path / "plain", "--player-from",
+                    tmp_path / "nrun")
+    assert "encoder = 'blobs_edges', this experiment's have 'blobs'" in line
