@@ -65,6 +65,7 @@ from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evaluation.benchmark import scored_on_same_scenarios
 from neatsoccer.evolution.refine import (
     START,
+    STEPS,
     Refiner,
     RefineSettings,
     best_of,
@@ -118,7 +119,7 @@ def main() -> None:
     parser.add_argument("--encoder", default="",
                         help="search from a copy that reads this wider encoder, its new "
                         "inputs at weight 0 (so it plays as the start does)")
-    parser.add_argument("--steps", default="all", choices=("all", "added"),
+    parser.add_argument("--steps", default="all", choices=STEPS,
                         help="which weights and biases a copy's steps move: all, or only "
                         "those --connect, --hidden or --encoder added")
     parser.add_argument("--method", default="mutants", choices=("mutants", "es"),

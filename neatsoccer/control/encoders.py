@@ -36,6 +36,9 @@ class Encoder(Protocol):
     def encode(self, observation: Observation) -> list[float]:
         """The network inputs for this observation, in ``input_names`` order."""
 
+    def reset(self) -> None:
+        """Start a new trial: forget anything kept from earlier observations."""
+
 
 def closeness(distance: float, scale: float) -> float:
     """A bounded stand-in for the study's "field width / ball distance": ``scale / (scale + d)``.
@@ -92,6 +95,9 @@ class Paper7Encoder:
         return [1.0 if goal.seen else 0.0, min(1.0, distance / self.field_diagonal), *position,
                 1.0 if observation.breakbeam else 0.0]
 
+    def reset(self) -> None:
+        """Nothing to forget: the inputs depend on the current observation alone."""
+
 
 @dataclass(frozen=True)
 class BlobsEncoder:
@@ -147,21 +153,26 @@ class BlobsEncoder:
         inputs.append(1.0 if observation.stalled else 0.0)
         return inputs
 
+    def reset(self) -> None:
+        """Nothing to forget: the inputs depend on the current observation alone."""
+
 
 MOTION_GAIN = 5.0
 """A motion input is this many times the change in blob x (or size) since the last encoded
-tick, clipped to [-1, 1]: x spans 2 across the image, so a blob crossing a tenth of the image in
-one tick gives 1."""
+tick, clipped to [-1, 1]: x spans 2 across the image, so a blob crossing a tenth of the image
+between two encoded ticks gives 1."""
 
 
 class MotionEncoder:
-    """A base encoder's inputs, then how some blobs moved since the previous encoded tick:
+    """A base encoder's inputs, then how some blobs moved since the previous encoded tick (the
+    previous tick the controller acted on: every tick, or every k-th with ``act_every`` k):
     ``<what>_dx`` for the ball and each other role's robot (the change in the blob's centre
     x), then ``ball_dsize`` (the change in the ball blob's size, positive as it nears).
 
     Each is :data:`MOTION_GAIN` times the change, clipped to [-1, 1], and 0 unless the blob is
-    seen both now and at the previous encoded tick. A feed-forward network sees one frame; these
-    let it tell a goalie or a defender moving across from one standing still. The previous
+    seen both now and at the previous encoded tick. The motion is in the image, so the robot's
+    own turning moves every blob alike; a blob moving against the others is one moving in the
+    world. A feed-forward network sees one frame; these give it a second. The previous
     readings are state: ``reset`` (called by the controller at the start of each trial) forgets
     them, and so does a tick no later than the last one encoded (a new trial), so a trial's
     inputs never depend on the one before. The base inputs come first, in the base's order, so a
@@ -191,6 +202,7 @@ class MotionEncoder:
         self._last_size: float | None = None
 
     def encode(self, observation: Observation) -> list[float]:
+        """The base encoder's inputs, then the motion inputs, in ``input_names`` order."""
         inputs = self.base.encode(observation)
         if observation.tick <= self._last_tick:
             self.reset()
@@ -212,6 +224,8 @@ class MotionEncoder:
 
 
 def _motion(now: float | None, before: float | None) -> float:
+    """:data:`MOTION_GAIN` times ``now - before``, clipped to [-1, 1]; 0 if either is None
+    (the blob unseen)."""
     if now is None or before is None:
         return 0.0
     change = MOTION_GAIN * (now - before)

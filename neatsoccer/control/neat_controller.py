@@ -56,9 +56,7 @@ class NetworkController:
 
     def reset(self, rng: np.random.Generator) -> None:
         self.network.reset()
-        reset = getattr(self.encoder, "reset", None)
-        if reset is not None:  # an encoder with state (MotionEncoder)
-            reset()
+        self.encoder.reset()
 
     def act(self, observation: Observation) -> Action:
         out = self.network.activate(self.encoder.encode(observation))

@@ -71,6 +71,9 @@ this far above its target."""
 LOG = "refine.jsonl"
 INCUMBENT = "incumbent.json"
 START = "start.json"
+ORIGIN = "origin.json"
+"""With ``steps = 'added'``: the genome the search was started from, as it was then (the
+parameters the start copy added are found against it on resume)."""
 
 
 def weight_bounds(neat_config: str) -> tuple[float, float, float, float]:
@@ -225,15 +228,15 @@ def connected(record: GenomeRecord) -> GenomeRecord:
 def reencoded(record: GenomeRecord, encoder: str) -> GenomeRecord:
     """A copy of ``record`` that reads ``encoder``'s inputs, a wider encoder whose input names
     begin with those of the record's own (``blobs_edges_motion`` after ``blobs_edges``): each
-    new input is linked to every output at weight 0, so it plays exactly as ``record`` does but
-    gives :func:`perturb` the new inputs' weights to move. The new inputs get the next input
+    new input is linked to every output the network evaluates at weight 0 (one nothing feeds
+    stays 0, as in :func:`widened`), so it plays exactly as ``record`` does but gives
+    :func:`perturb` the new inputs' weights to move. The new inputs get the next input
     keys (-n-1, -n-2, ...), their links innovations after the highest one, and the NEAT INI's
     ``num_inputs`` is raised to match.
     """
     network = record.network
-    name = record.source or "genome"
     if network.recurrent:
-        raise ValueError(f"{name}: re-encoding a recurrent network is not supported")
+        raise ValueError("re-encoding a recurrent network is not supported")
     spec = load_world(record.world)
     try:
         before = make_encoder(record.encoder, spec, record.robot).input_names
@@ -244,8 +247,7 @@ def reencoded(record: GenomeRecord, encoder: str) -> GenomeRecord:
         raise ValueError(f"encoder {encoder!r} does not extend {record.encoder!r}: its inputs "
                          f"must begin with {record.encoder!r}'s {len(before)} and add more")
     if network.inputs != tuple(range(-1, -len(before) - 1, -1)):
-        raise ValueError(f"{name}: input keys {list(network.inputs)} are not -1 to "
-                         f"-{len(before)}")
+        raise ValueError(f"input keys {list(network.inputs)} are not -1 to -{len(before)}")
     new = tuple(range(-len(before) - 1, -len(after) - 1, -1))
     outputs = [o for o in network.outputs if o in {node.node for node in network.nodes}]
     nodes = tuple(dataclasses.replace(node, links=node.links + tuple((i, 0.0) for i in new))
@@ -260,10 +262,14 @@ def reencoded(record: GenomeRecord, encoder: str) -> GenomeRecord:
                 connections.append({"innovation": innovation, "weight": 0.0, "enabled": True,
                                     "key": [i, o]})
         genes = {**genes, "connections": sorted(connections, key=lambda c: tuple(c["key"]))}
-    ini, count = re.subn(r"(?m)^(\s*num_inputs\s*=\s*)\d+", rf"\g<1>{len(after)}",
-                         record.neat_config)
-    if record.neat_config and count != 1:
-        raise ValueError(f"{name}: its NEAT INI sets num_inputs {count} times, not once")
+    ini = record.neat_config
+    if ini:
+        setting = re.compile(r"(?mi)^(\s*num_inputs\s*[=:]\s*)(\d+)")
+        found = [int(m.group(2)) for m in setting.finditer(ini)]
+        if found != [len(before)]:
+            raise ValueError(f"its NEAT INI's num_inputs is {found or 'missing'}, not "
+                             f"{len(before)} once")
+        ini = setting.sub(rf"\g<1>{len(after)}", ini)
     return dataclasses.replace(
         record, encoder=encoder, neat_config=ini, genes=genes, source="",
         network=dataclasses.replace(network, inputs=(*network.inputs, *new), nodes=nodes))
@@ -515,12 +521,6 @@ class RefineSettings:
                              f"and 0 <= safe_weight <= 1")
         if self.hidden < 0:
             raise ValueError(f"hidden = {self.hidden}: must be >= 0")
-        if self.steps not in STEPS:
-            raise ValueError(f"steps = {self.steps!r}: must be one of {', '.join(STEPS)}")
-        if self.steps == "added" and (self.method != "mutants" or not (
-                self.connect or self.hidden or self.encoder)):
-            raise ValueError("steps = 'added' needs method = 'mutants' and a start copy that "
-                             "adds parameters (connect, hidden or encoder)")
         if self.method not in METHODS:
             raise ValueError(f"method = {self.method!r}: must be one of {', '.join(METHODS)}")
         if self.method == "es" and (self.rule != "paired_test" or self.fraction != 1.0
@@ -528,6 +528,12 @@ class RefineSettings:
             raise ValueError(f"method = 'es' with rule = {self.rule!r}, fraction = "
                              f"{self.fraction}, es_step = {self.es_step}: it needs rule = "
                              f"'paired_test', fraction = 1 and es_step > 0")
+        if self.steps not in STEPS:
+            raise ValueError(f"steps = {self.steps!r}: must be one of {', '.join(STEPS)}")
+        if self.steps == "added" and (self.method != "mutants" or not (
+                self.connect or self.hidden or self.encoder)):
+            raise ValueError("steps = 'added' needs method = 'mutants' and a start copy that "
+                             "adds parameters (connect, hidden or encoder)")
 
     def to_json(self) -> dict[str, Any]:
         settings = dataclasses.asdict(self)
@@ -567,7 +573,7 @@ class Refiner:
             if self.log.exists():
                 raise NeatsoccerError(f"{self.log}: a refinement is already here; resume it "
                                       f"(--resume) or choose another folder")
-            record = load_genome_file(self.start)
+            origin = record = load_genome_file(self.start)
             try:
                 if self.settings.encoder:
                     record = reencoded(record, self.settings.encoder)
@@ -578,14 +584,16 @@ class Refiner:
                                      np.random.default_rng([self.settings.seed]))
             except ValueError as error:
                 raise NeatsoccerError(f"{self.start}: {error}") from None
+            self._find_added(origin, record)
             self.folder.mkdir(parents=True, exist_ok=True)
             (self.folder / "candidates").mkdir(exist_ok=True)
+            if self._among is not None:
+                save_genome_file(origin, self.folder / ORIGIN)
             record = dataclasses.replace(record, provenance={
                 **_provenance(record), "refined_from": str(self.start)})
             save_genome_file(record, self.folder / START)
             save_genome_file(record, self.incumbent_path)
             self._append({"start": str(self.start), "settings": self.settings.to_json()})
-            self._find_added()
             return
         if not self.log.exists():
             raise NeatsoccerError(f"{self.log}: no refinement to resume here")
@@ -596,14 +604,21 @@ class Refiner:
                                   f"settings {header.get('settings')}; resume it with those")
         self.rows = rows
         (self.folder / "candidates").mkdir(exist_ok=True)
-        self._find_added()
-
-    def _find_added(self) -> None:
-        """With ``steps = 'added'``: the parameters the start copy added to the genome it was
-        made from, the only ones a copy's steps move."""
         if self.settings.steps == "added":
-            self._among = added_parameters(load_genome_file(self.start).network,
-                                           load_genome_file(self.folder / START).network)
+            # The genome the search started from as it was then, not as its file may be now.
+            self._find_added(load_genome_file(self.folder / ORIGIN),
+                             load_genome_file(self.folder / START))
+
+    def _find_added(self, origin: GenomeRecord, start: GenomeRecord) -> None:
+        """With ``steps = 'added'``: the parameters the start copy added to the genome it was
+        made from (``origin``), the only ones a copy's steps move; none is an error."""
+        if self.settings.steps != "added":
+            return
+        self._among = added_parameters(origin.network, start.network)
+        if not self._among:
+            raise NeatsoccerError(f"{self.start}: steps = 'added', but the start copy adds "
+                                  f"nothing to the genome (it already has every link that "
+                                  f"connect, hidden or encoder would add)")
 
     def current(self) -> Path:
         """The incumbent's file: the copy kept last, by the log, or the start."""

@@ -1,13 +1,18 @@
 """Encoders on hand-made observations."""
 
+import dataclasses
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
+import numpy as np
 import pytest
 
-from neatsoccer.control.encoders import closeness, make_encoder
+from neatsoccer.control.encoders import MOTION_GAIN, closeness, make_encoder
+from neatsoccer.control.genome_file import load_genome_file
 from neatsoccer.errors import NeatsoccerError
 from neatsoccer.sim.trial import observation
+from neatsoccer.world.loading import load_world
 from neatsoccer.world.scenario import Scenario
 from neatsoccer.world.world import World
 
@@ -82,8 +87,6 @@ def test_blobs_encoder_layout(phase2):
     assert names[-2:] == ("breakbeam", "stalled")
     assert len(names) == 17
     # The same layout in a world without a defender: its slot is there, and never seen.
-    from neatsoccer.world.loading import load_world
-
     phase1 = load_world("phase1_static_v1")
     assert make_encoder("blobs", phase1, "player").input_names == names
     obs = observation(player_view(phase2), "player",
@@ -129,7 +132,6 @@ def test_blobs_edges_on_a_real_camera_tell_the_wider_gap(goalie_y):
     side's edge of the goal blob (the image's x grows to the robot's right)."""
     from neatsoccer.vision.camera import Camera
     from neatsoccer.vision.spec import CameraSpec
-    from neatsoccer.world.loading import load_world
 
     spec = load_world("phase1_track_wall_v1")
     world = World(spec, Scenario(ball=(0.0, 0.0), robots={
@@ -148,14 +150,10 @@ def test_blobs_edges_on_a_real_camera_tell_the_wider_gap(goalie_y):
 
 
 def _at(obs, tick):
-    import dataclasses
-
     return dataclasses.replace(obs, tick=tick)
 
 
 def test_blobs_edges_motion_adds_how_the_blobs_moved(phase2):
-    from neatsoccer.control.encoders import MOTION_GAIN
-
     base = make_encoder("blobs_edges", phase2, "player")
     encoder = make_encoder("blobs_edges_motion", phase2, "player")
     names = encoder.input_names
@@ -196,3 +194,14 @@ def test_blobs_edges_motion_forgets_between_trials(phase2):
     encoder.encode(_at(here, 6))
     encoder.reset()
     assert encoder.encode(_at(there, 7))[-4] == 0.0
+
+
+def test_the_network_controller_resets_its_encoder_each_trial(phase2):
+    spec = load_world("phase2_wall_v1")
+    genome = Path(__file__).resolve().parents[2] / "genomes" / \
+        "phase2_wall_mixed_worlds_shipped-player.json"
+    controller = load_genome_file(genome).controller(spec)
+    calls = []
+    controller.encoder = type("Recording", (), {"reset": lambda self: calls.append(1)})()
+    controller.reset(np.random.default_rng(0))
+    assert calls == [1]

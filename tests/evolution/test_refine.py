@@ -268,6 +268,34 @@ def test_reencoded_reads_the_wider_encoders_new_inputs_at_weight_0(tmp_path):
     with pytest.raises(ValueError, match="recurrent"):
         reencoded(dataclasses.replace(record, network=dataclasses.replace(
             record.network, recurrent=True)), "blobs_edges_motion")
+    # Either configparser spelling of the INI's setting; one that disagrees is refused.
+    colon = dataclasses.replace(record, neat_config=record.neat_config.replace(
+        "num_inputs              = 19", "NUM_INPUTS: 19"))
+    assert "NUM_INPUTS: 23" in reencoded(colon, "blobs_edges_motion").neat_config
+    for text in ("num_inputs = 7", ""):
+        other = dataclasses.replace(record, neat_config=record.neat_config.replace(
+            "num_inputs              = 19", text))
+        with pytest.raises(ValueError, match="num_inputs is"):
+            reencoded(other, "blobs_edges_motion")
+
+
+def test_motion_inputs_never_carry_over_from_one_trial_to_the_next(tmp_path):
+    """Trials A, B, A with a player that weighs its motion inputs, played by one cached
+    controller (as evaluate's workers do): both A trials are the same, move for move."""
+    wide = reencoded(load_genome_file(SHIPPED), "blobs_edges_motion")
+    keys = parameters(wide.network)
+    motion = [k for k in keys if k[1] is not None and wide.network.nodes[
+        [n.node for n in wide.network.nodes].index(k[0])].links[k[1]][0] < -19]
+    path = save_genome_file(stepped(wide, dict.fromkeys(motion, 2.0)), tmp_path / "m.json")
+    job = EvaluationJob.of(str(path), str(DEFENDER), None, 80, 4, 3)
+    index, condition = next((k, c) for k, c in enumerate(WALL_CONDITIONS) if c.defender)
+    first, other, again = (held_out_trial(job, index, condition, t)[0] for t in (0, 1, 0))
+    assert np.array_equal(first.poses, again.poses)
+    assert first.outputs["player"].tolist() == again.outputs["player"].tolist()
+    assert not np.array_equal(first.poses, other.poses)
+    plain = held_out_trial(EvaluationJob.of(str(SHIPPED), str(DEFENDER), None, 80, 4, 3),
+                           index, condition, 0)[0]
+    assert first.outputs["player"].tolist() != plain.outputs["player"].tolist()
 
 
 def test_a_reencoded_search_starts_from_the_reencoded_copy(tmp_path):
@@ -287,38 +315,69 @@ def test_a_reencoded_search_starts_from_the_reencoded_copy(tmp_path):
     assert not (tmp_path / "bad").exists()
 
 
-def test_added_steps_move_only_what_the_start_copy_added(tmp_path):
+def recording_judge(moved, start):
+    """fake_judge, first noting which weights and biases each candidate file moves from
+    ``start`` (a genome file), while the files are still there."""
+    judge = fake_judge([])
+
+    def record(paths, seed, trials):
+        before = weights_of(load_genome_file(start))[0]
+        for path in paths:
+            if "candidates" in Path(path).parts:
+                after = weights_of(load_genome_file(path))[0]
+                moved.append({k for k, v in after.items() if v != before[k]})
+        return judge(paths, seed, trials)
+
+    return record
+
+
+def test_added_parameters_are_the_new_links_and_nodes():
     record = load_genome_file(SHIPPED)
     wide = reencoded(record, "blobs_edges_motion")
-    added = added_parameters(record.network, wide.network)
-    keys = parameters(wide.network)
-    assert added == {key for key in keys if key[1] is not None and
-                     wide.network.nodes[[n.node for n in wide.network.nodes].index(key[0])]
-                     .links[key[1]][0] < -19}
-    assert len(added) == 4 * len(record.network.outputs)
+    assert added_parameters(record.network, wide.network) == {
+        (node.node, k) for node in wide.network.nodes
+        for k, (source, _) in enumerate(node.links) if source < -19}
+    assert len(added_parameters(record.network, wide.network)) == 4 * len(
+        record.network.outputs)
     grown = widened(record, 2, np.random.default_rng(1))
-    new_nodes = {n.node for n in grown.network.nodes} - {n.node for n in record.network.nodes}
-    assert {(node, None) for node in new_nodes} <= added_parameters(record.network,
-                                                                    grown.network)
+    new = {n.node for n in grown.network.nodes} - {n.node for n in record.network.nodes}
+    assert added_parameters(record.network, grown.network) == {
+        (node.node, None) for node in grown.network.nodes if node.node in new} | {
+        (node.node, k) for node in grown.network.nodes
+        for k, (source, _) in enumerate(node.links) if node.node in new or source in new}
+    assert added_parameters(record.network, record.network) == set()
+
+
+def test_added_steps_move_only_what_the_start_copy_added(tmp_path):
+    origin = tmp_path / "player.json"
+    origin.write_bytes(SHIPPED.read_bytes())
     settings = RefineSettings(targets=TARGETS, candidates=3, seed=10,
                               encoder="blobs_edges_motion", steps="added")
-    refiner = Refiner(SHIPPED, tmp_path / "r", settings, fake_judge([]))
+    folder = tmp_path / "r"
+    moved: list[set] = []
+    refiner = Refiner(origin, folder, settings, recording_judge(moved, folder / "start.json"))
     refiner.prepare(resume=False)
-    refiner.run(2)
-    start = weights_of(load_genome_file(tmp_path / "r" / "start.json"))[0]
-    for path in sorted((tmp_path / "r" / "candidates").glob("*.json")):
-        moved = {k for k, v in weights_of(load_genome_file(path))[0].items() if v != start[k]}
-        assert moved and all(k[0] == "w" and k[1] < -19 for k in moved)
+    refiner.run(1)
+    # The original file changes (or goes): a resumed search still moves what the start added
+    # to the genome as it was, kept in the folder.
+    origin.write_bytes((ROOT / "genomes" / "phase2_wall_soup-player.json").read_bytes())
+    again = Refiner(origin, folder, settings, recording_judge(moved, folder / "start.json"))
+    again.prepare(resume=True)
+    again.run(2)
+    assert len(moved) == 6 and all(moved)
+    assert all(k[0] == "w" and k[1] < -19 for step in moved for k in step)
     assert settings.to_json()["steps"] == "added"
     assert "steps" not in dataclasses.replace(settings, steps="all").to_json()
     for bad in ({"steps": "some"}, {"steps": "added", "encoder": ""},
                 {"steps": "added", "method": "es", "rule": "paired_test", "fraction": 1.0}):
         with pytest.raises(ValueError, match="steps"):
             dataclasses.replace(settings, **bad)
-    # A resumed search moves the same parameters.
-    again = Refiner(SHIPPED, tmp_path / "r", settings, fake_judge([]))
-    again.prepare(resume=True)
-    assert again._among == refiner._among == added
+    # A start copy that adds nothing (the soup has every input-to-output link): one error,
+    # nothing written.
+    full = RefineSettings(targets=TARGETS, candidates=2, seed=10, connect=True, steps="added")
+    with pytest.raises(NeatsoccerError, match="adds nothing"):
+        Refiner(origin, tmp_path / "none", full, fake_judge([])).prepare(resume=False)
+    assert not (tmp_path / "none").exists()
 
 
 def test_a_widened_search_starts_from_the_widened_copy(tmp_path):

@@ -3,6 +3,7 @@
 import hashlib
 import json
 import pickle
+import re
 import shutil
 
 import pytest
@@ -168,8 +169,6 @@ def test_start_is_refused_on_resume(phase1_run, tiny_experiment, tmp_path, capsy
 
 def _with_encoder(exp, encoder, inputs):
     """The tiny experiment's player reading ``encoder``, its INI with ``inputs`` inputs."""
-    import re
-
     line = 'neat_config = "neat_player.ini"'
     exp.write_text(exp.read_text().replace(line, f'{line}\nencoder = "{encoder}"'))
     ini = exp.parent / "neat_player.ini"
