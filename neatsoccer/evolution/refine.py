@@ -30,9 +30,10 @@ is tested without physics.
 
 Every round's seeds, rates and verdict are a line of ``refine.jsonl`` in the output folder, and
 every kept copy a genome file there (``accepted-roundNNNN.json``; ``incumbent.json`` is the
-latest, ``start.json`` the genome it started from). A stopped search resumes where it stopped
-with the same results as one that never stopped: round ``r``'s steps and scenarios depend on
-the seed and ``r`` alone, and its incumbent is the last copy the log says was kept.
+latest, ``start.json`` the genome it started from; with ``steps = 'added'``, ``origin.json``
+the genome that start copy was made from). A stopped search resumes where it stopped with the
+same results as one that never stopped: round ``r``'s steps and scenarios depend on the seed
+and ``r`` alone, and its incumbent is the last copy the log says was kept.
 """
 
 from __future__ import annotations
