@@ -9,7 +9,11 @@ reference workload's rig (the player's and the defender's cameras, default resol
 ``CameraRig.observe`` call, noise-free and with the default noise, in both modes; and
 the physics measured in the same run: ``pymunk_step_us`` (one ``Space.step`` of the phase-2
 world) and ``world_tick_us`` (one ``World.step`` control tick: 5 physics steps plus the world's
-own bookkeeping). ``ratios`` divide each camera figure by both.
+own bookkeeping). ``ratios`` divide each camera figure by both. ``image_noise_us`` is the
+image mode's pixel noise and colour jitter alone, ``pixel_noise_draws_us`` the draws of its
+per-pixel normals alone (which no faster code can skip: the noise is those bits), and
+``reference_generation_s`` those and a whole noisy image frame at the default resolution times
+the reference workload's camera frames per generation (2 cameras x 90 matches x 250 ticks).
 
 The analytic figures come once per camera kernel (``numpy``, and ``numba`` when it imports; see
 ``neatsoccer.vision.kernels``), timed alternately in the same run, and ``numba_speedup``
@@ -43,11 +47,15 @@ from neatsoccer.vision import (  # noqa: E402
     CameraSpec,
 )
 from neatsoccer.vision.kernels import numba_imports  # noqa: E402
+from neatsoccer.vision.noise import corrupt_image  # noqa: E402
 from neatsoccer.world.loading import load_world  # noqa: E402
 from neatsoccer.world.state import Action  # noqa: E402
 from neatsoccer.world.world import World  # noqa: E402
 
 RESOLUTIONS = ((64, 48), (128, 96), (256, 192))
+REFERENCE_FRAMES = 2 * 30 * 3 * 250
+"""Camera frames of one generation of the reference workload: the player's and the
+defender's cameras in each of 30 x 3 matches of 250 control ticks."""
 WORLD = "phase2_v1"
 
 
@@ -153,6 +161,19 @@ def camera_figures(width: int, height: int, views: list, repeats: int) -> dict[s
             extract(picture)
         return len(images)
 
+    noise_rng = np.random.default_rng(3)
+
+    def pixel_noise_draws() -> int:
+        # The draws corrupt_image makes per frame: one float32 normal per pixel and channel.
+        for _ in images:
+            noise_rng.standard_normal((height, width, 3), dtype=np.float32)
+        return len(images)
+
+    def image_noise() -> int:
+        for picture in images:
+            corrupt_image(picture, DEFAULT_NOISE, noise_rng)
+        return len(images)
+
     def rig(mode: str, noise=NOISE_OFF, kernels: str = "numpy") -> Callable[[], int]:
         spec = CameraSpec(mode=mode, width_px=width, height_px=height, noise=noise)
         cameras = CameraRig(spec, tuple(views[0].robots), kernels)
@@ -179,6 +200,8 @@ def camera_figures(width: int, height: int, views: list, repeats: int) -> dict[s
         "layers_us": best_us(each(camera("analytic"), "layers"), repeats),
         "image_render_us": best_us(each(image, "image"), repeats),
         "extraction_us": best_us(extraction, repeats),
+        "image_noise_us": best_us(image_noise, repeats),
+        "pixel_noise_draws_us": best_us(pixel_noise_draws, repeats),
         "image_us": best_us(each(image, "observe"), repeats),
         "image_noisy_us": best_us(each(image_noisy, "observe", rng), repeats),
     }
@@ -242,6 +265,10 @@ def main(argv: list[str] | None = None) -> int:
         figures["numba_speedup"] = speedup
         result["resolutions"][f"{width}x{height}"] = {
             k: round(v, 1) if isinstance(v, float) else v for k, v in figures.items()}
+    default = result["resolutions"]["64x48"]
+    result["reference_generation_s"] = {
+        key: round(default[f"{key}_us"] * REFERENCE_FRAMES / 1e6, 2)
+        for key in ("image_noisy", "image_noise", "pixel_noise_draws")}
     result["pymunk_step_us"] = round(result["pymunk_step_us"], 2)
     result["world_tick_us"] = round(result["world_tick_us"], 1)
     text = json.dumps(result, indent=2)
