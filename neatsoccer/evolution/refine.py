@@ -216,12 +216,9 @@ def connected(record: GenomeRecord) -> GenomeRecord:
                        if tuple(c["key"]) in missing else c
                        for c in genes.get("connections", [])]
         have = {tuple(c["key"]) for c in connections}
-        innovation = max((c.get("innovation", 0) for c in connections), default=0)
-        for key in sorted(missing - have, key=lambda k: (k[1], -k[0])):
-            innovation += 1
-            connections.append({"innovation": innovation, "weight": 0.0, "enabled": True,
-                                "key": list(key)})
-        genes = {**genes, "connections": sorted(connections, key=lambda c: tuple(c["key"]))}
+        genes = _with_links({**genes, "connections": connections},
+                            [(i, o, 0.0) for i, o in sorted(missing - have,
+                                                            key=lambda k: (k[1], -k[0]))])
     return dataclasses.replace(record, network=dataclasses.replace(network, nodes=tuple(nodes)),
                                genes=genes, source="")
 
@@ -250,19 +247,12 @@ def reencoded(record: GenomeRecord, encoder: str) -> GenomeRecord:
     if network.inputs != tuple(range(-1, -len(before) - 1, -1)):
         raise ValueError(f"input keys {list(network.inputs)} are not -1 to -{len(before)}")
     new = tuple(range(-len(before) - 1, -len(after) - 1, -1))
-    outputs = [o for o in network.outputs if o in {node.node for node in network.nodes}]
+    outputs = _evaluated_outputs(network)
     nodes = tuple(dataclasses.replace(node, links=node.links + tuple((i, 0.0) for i in new))
                   if node.node in outputs else node for node in network.nodes)
     genes = record.genes
     if genes:
-        connections = list(genes.get("connections", []))
-        innovation = max((c.get("innovation", 0) for c in connections), default=0)
-        for o in outputs:
-            for i in new:
-                innovation += 1
-                connections.append({"innovation": innovation, "weight": 0.0, "enabled": True,
-                                    "key": [i, o]})
-        genes = {**genes, "connections": sorted(connections, key=lambda c: tuple(c["key"]))}
+        genes = _with_links(genes, [(i, o, 0.0) for o in outputs for i in new])
     ini = record.neat_config
     if ini:
         setting = re.compile(r"(?mi)^(\s*num_inputs\s*[=:]\s*)(\d+)")
@@ -296,26 +286,38 @@ def widened(record: GenomeRecord, hidden: int, rng: np.random.Generator,
     fed = {key: tuple(zip(network.inputs, (rng.standard_normal(len(network.inputs)) * scale)
                           .tolist(), strict=True)) for key in keys}
     new_nodes = tuple(NodeEval(key, "tanh", "sum", 0.0, 1.0, fed[key]) for key in keys)
-    # Outputs the network evaluates (one nothing feeds is left out, and stays 0).
-    outputs = [o for o in network.outputs if o in {node.node for node in network.nodes}]
+    outputs = _evaluated_outputs(network)
     nodes = [dataclasses.replace(node, links=node.links + tuple((key, 0.0) for key in keys))
              if node.node in outputs else node for node in network.nodes]
     if genes:
-        connections = list(genes.get("connections", []))
-        innovation = max((c.get("innovation", 0) for c in connections), default=0)
         links = [(i, key, w) for key in keys for i, w in fed[key]]
         links += [(key, o, 0.0) for o in outputs for key in keys]
-        for i, o, w in links:
-            innovation += 1
-            connections.append({"innovation": innovation, "weight": w, "enabled": True,
-                                "key": [i, o]})
-        genes = {**genes, "nodes": [*genes.get("nodes", []), *(
+        genes = {**_with_links(genes, links), "nodes": [*genes.get("nodes", []), *(
             {"bias": 0.0, "response": 1.0, "activation": "tanh", "aggregation": "sum",
-             "time_constant": 1.0, "key": key} for key in keys)],
-            "connections": sorted(connections, key=lambda c: tuple(c["key"]))}
+             "time_constant": 1.0, "key": key} for key in keys)]}
     return dataclasses.replace(
         record, network=dataclasses.replace(network, nodes=(*new_nodes, *nodes)), genes=genes,
         source="")
+
+
+def _evaluated_outputs(network: NetworkSpec) -> list[int]:
+    """The output nodes the network evaluates (one that nothing feeds is left out: it stays
+    0, and a link into it would not be played)."""
+    evaluated = {node.node for node in network.nodes}
+    return [o for o in network.outputs if o in evaluated]
+
+
+def _with_links(genes: Mapping[str, Any], links: Sequence[tuple[int, int, float]]
+                ) -> dict[str, Any]:
+    """``genes`` with an enabled connection gene for each ``(input, output, weight)`` of
+    ``links``, numbered in that order after the highest innovation; connections sorted by key."""
+    connections = list(genes.get("connections", []))
+    innovation = max((c.get("innovation", 0) for c in connections), default=0)
+    for i, o, w in links:
+        innovation += 1
+        connections.append({"innovation": innovation, "weight": w, "enabled": True,
+                            "key": [i, o]})
+    return {**genes, "connections": sorted(connections, key=lambda c: tuple(c["key"]))}
 
 
 def soup(records: Sequence[GenomeRecord]) -> GenomeRecord:
