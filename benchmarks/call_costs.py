@@ -8,8 +8,9 @@ pymunk's cffi functions (numba cannot: pymunk's structs do not type), enter one 
 function a tick, and draw the camera noise from the trial's generator. This prints the cost of
 each: a Chipmunk getter and setter through cffi, ``cpSpaceStep`` on the phase-2 world at its
 start poses (at rest, so cheaper than in play), a numba
-call with eight small arrays and with a ``numpy.random.Generator`` among its arguments, and the
-analytic camera noise's draws for one frame. Each figure is the best of five timed runs of
+call with eight small arrays and with a ``numpy.random.Generator`` among its arguments, the
+analytic camera noise's draws for one frame, and how many Chipmunk calls a control tick of the
+world makes today. Each timed figure is the best of five runs of
 ``--calls`` calls. Without numba the numba figures are null.
 """
 
@@ -30,6 +31,7 @@ from neatsoccer.vision.kernels import numba_imports  # noqa: E402
 from neatsoccer.vision.spec import CameraSpec  # noqa: E402
 from neatsoccer.world import chipmunk as cp  # noqa: E402
 from neatsoccer.world.loading import load_world  # noqa: E402
+from neatsoccer.world.state import Action  # noqa: E402
 from neatsoccer.world.world import World  # noqa: E402
 
 
@@ -66,6 +68,31 @@ def numba_calls(calls: int) -> dict[str, float | None]:
                                                     calls)}
 
 
+def chipmunk_calls_per_tick(ticks: int = 20) -> dict[str, float]:
+    """How many Chipmunk functions one control tick of the phase-2 world calls (``World.step``
+    and ``World.view``, all three robots driving), counted with a profile hook: the body and
+    joint calls, and the ``cpSpaceStep`` calls apart."""
+    spec = load_world("phase2_v1")
+    world = World.from_rng(spec, np.random.default_rng(0))
+    actions = {name: Action(0.5, 0.3) for name in world.robots}
+    counts = {"body": 0, "step": 0}
+
+    def count(_frame, event, function) -> None:
+        name = getattr(function, "__name__", "")
+        if event == "c_call" and name.startswith("cp"):
+            counts["step" if name == "cpSpaceStep" else "body"] += 1
+
+    sys.setprofile(count)
+    try:
+        for _ in range(ticks):
+            world.step(actions)
+            world.view()
+    finally:
+        sys.setprofile(None)
+    return {"world_chipmunk_calls_per_tick": counts["body"] / ticks,
+            "world_space_steps_per_tick": counts["step"] / ticks}
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--calls", type=int, default=200_000)
@@ -85,6 +112,7 @@ def main(argv: list[str] | None = None) -> int:
         "cffi_set_velocity_us": best_us(lambda: cp.set_velocity(body, (0.1, 0.2)), args.calls),
         "cffi_space_step_us": best_us(lambda: cp.space_step(space, dt), args.calls // 10),
         **numba_calls(args.calls),
+        **chipmunk_calls_per_tick(),
         "analytic_noise_draws_per_frame_us": best_us(
             lambda: (rng.standard_normal((colours, 4)), rng.random(colours)), args.calls // 10),
     }
