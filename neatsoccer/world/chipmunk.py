@@ -3,8 +3,9 @@
 pymunk's properties (``body.position = ...``) wrap one Chipmunk function each but cost 0.3 to
 0.6 microseconds a call in Python glue; calling the same C function through pymunk's cffi
 ``lib`` costs a third of that, and ``Space.step``'s wrapper costs more than the step itself for
-a small space. The world touches bodies some 40 times per control tick, so it calls these. The
-functions are the very ones pymunk's properties call, so results are the same bit for bit.
+a small space. The world makes 48 such calls per control tick besides its steps
+(``benchmarks/call_costs.py``), so it calls these. The functions are the very ones pymunk's
+properties call, so results are the same bit for bit.
 pymunk is pinned below 8, the major version these names belong to.
 """
 
