@@ -27,7 +27,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from neatsoccer.vision.kernels import numba_imports  # noqa: E402
+from neatsoccer.kernels import numba_imports  # noqa: E402
 from neatsoccer.vision.spec import CameraSpec  # noqa: E402
 from neatsoccer.world import chipmunk as cp  # noqa: E402
 from neatsoccer.world.loading import load_world  # noqa: E402

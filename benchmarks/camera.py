@@ -16,7 +16,7 @@ per-pixel normals alone (which no faster code can skip: the noise is those bits)
 the reference workload's camera frames per generation (2 cameras x 90 matches x 250 ticks).
 
 The analytic figures come once per camera kernel (``numpy``, and ``numba`` when it imports; see
-``neatsoccer.vision.kernels``), timed alternately in the same run, and ``numba_speedup``
+``neatsoccer.kernels``), timed alternately in the same run, and ``numba_speedup``
 divides each numpy figure by its numba twin.
 
 Frames are the three robots' views of 180 phase-2 scenes: 12 trials (start poses drawn from the
@@ -39,6 +39,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from neatsoccer.kernels import numba_imports  # noqa: E402
 from neatsoccer.vision import (  # noqa: E402
     DEFAULT_NOISE,
     NOISE_OFF,
@@ -46,7 +47,6 @@ from neatsoccer.vision import (  # noqa: E402
     CameraRig,
     CameraSpec,
 )
-from neatsoccer.vision.kernels import numba_imports  # noqa: E402
 from neatsoccer.vision.noise import corrupt_image  # noqa: E402
 from neatsoccer.world.loading import load_world  # noqa: E402
 from neatsoccer.world.state import Action  # noqa: E402

@@ -5,9 +5,11 @@ per role, 3 trials of 250 control ticks per genome. Each configuration runs ``--
 generations in a fresh run directory; the JSON gives the mean seconds per generation, the split
 into simulation, camera, controllers (networks and the scripted goalie), fitness and NEAT's
 reproduction (summed over workers), ticks per second per core, and the pymunk-only floor for the
-same ticks measured in the same run as the yardstick. The analytic mode runs once per camera
-kernel (``numpy``, and ``numba`` when it imports; see :mod:`neatsoccer.vision.kernels`), so the
-compiled camera's gain is a ratio within one run. Run:
+same ticks measured in the same run as the yardstick. The analytic mode runs once per kernel
+setting (``numpy``, and ``numba`` when it imports; see :mod:`neatsoccer.kernels`: the world's
+tick and the camera compiled or not), so the compiled code's gain is a ratio within one run;
+the image mode (whose camera has no compiled kernels) runs once, on the last of ``--kernels``.
+Run:
 ``python benchmarks/generation.py [--generations 3] [--modes analytic image]``; the first
 generation is a warm-up (pool start, numba cache) and left out when there are more.
 """
@@ -25,7 +27,7 @@ import numpy as np
 
 from neatsoccer.evolution.experiment import load_experiment, with_overrides
 from neatsoccer.evolution.loop import Coevolution
-from neatsoccer.vision.kernels import ENVIRONMENT_VARIABLE, numba_imports
+from neatsoccer.kernels import ENVIRONMENT_VARIABLE, numba_imports
 from neatsoccer.world.loading import load_world
 from neatsoccer.world.world import World
 
@@ -89,7 +91,8 @@ def main() -> None:
     parser.add_argument("--backends", nargs="+", default=["serial", "process"])
     parser.add_argument("--kernels", nargs="+", choices=["numpy", "numba"],
                         default=["numpy", "numba"] if numba_imports() else ["numpy"],
-                        help="camera kernels for the analytic mode (the image mode: numpy)")
+                        help="kernels (world tick and analytic camera) for the analytic mode; "
+                        "the image mode runs on the last")
     args = parser.parse_args()
     if "numba" in args.kernels and not numba_imports():
         parser.error("--kernels numba: numba does not import (pip install 'neatsoccer[fast]')")
@@ -97,9 +100,10 @@ def main() -> None:
     floor = pymunk_floor_us(base.world.id)
     results = []
     settings = [(mode, kernels) for mode in args.modes
-                for kernels in (args.kernels if mode == "analytic" else ["numpy"])]
+                for kernels in (args.kernels if mode == "analytic" else args.kernels[-1:])]
     for mode, kernels in settings:
-        # Worker processes inherit the environment, so this picks every camera's kernels.
+        # Worker processes inherit the environment, so this picks every world's and camera's
+        # kernels.
         os.environ[ENVIRONMENT_VARIABLE] = "1" if kernels == "numba" else "0"
         experiment = with_overrides(base, camera_mode=mode)
         experiment = dataclasses.replace(experiment, config=dataclasses.replace(

@@ -1,7 +1,9 @@
 """Microseconds per control tick of the phase-2 world, against the pymunk-only floor.
 
 Prints JSON. ``world_tick_us`` is ``World.step`` with scripted wheel commands (drive updates,
-kicker, stall detection, collision callbacks, event records); ``pymunk_floor_us`` is Chipmunk's
+kicker, stall detection, collision callbacks, event records), once per kernel setting
+(``numpy``: the Python tick; ``numba``, when it imports: the compiled one, see
+:mod:`neatsoccer.kernels`) in ``world_tick_us_by_kernels``; ``pymunk_floor_us`` is Chipmunk's
 own step (``cpSpaceStep``, what ``space.step`` calls) at the same substeps on the same bodies,
 so the ratio is what our Python layer costs above the physics itself. Also reported:
 building a fresh world (done once per trial). Run: ``python benchmarks/world_step.py``.
@@ -19,8 +21,10 @@ import time
 import numpy as np
 import pymunk
 
+from neatsoccer.kernels import KERNELS, default_kernels, numba_imports
 from neatsoccer.world import chipmunk as cp
 from neatsoccer.world.loading import load_world
+from neatsoccer.world.scenario import draw_scenario
 from neatsoccer.world.state import Action
 from neatsoccer.world.world import World
 
@@ -37,11 +41,11 @@ def scripted_actions(names: list[str], ticks: int) -> list[dict[str, Action]]:
     return plan
 
 
-def time_world(spec, seeds, plan) -> tuple[float, float]:
+def time_world(spec, seeds, plan, kernels: str) -> tuple[float, float]:
     build, tick = [], []
     for seed in seeds:
         t0 = time.perf_counter()
-        world = World.from_rng(spec, np.random.default_rng(seed))
+        world = World(spec, draw_scenario(spec, np.random.default_rng(seed)), kernels)
         t1 = time.perf_counter()
         for actions in plan:
             world.step(actions)
@@ -75,9 +79,12 @@ def main() -> None:
     spec = load_world(args.world)
     seeds = list(range(args.trials))
     plan = scripted_actions(list(spec.robot_names), args.ticks)
-    time_world(spec, seeds[:2], plan)  # warm up
+    kernels = KERNELS if numba_imports() else ("numpy",)
+    for setting in kernels:
+        time_world(spec, seeds[:2], plan, setting)  # warm up (numba: load the cache)
     floor = time_floor(spec, seeds, args.ticks)
-    build, tick = time_world(spec, seeds, plan)
+    timed = {setting: time_world(spec, seeds, plan, setting) for setting in kernels}
+    build, tick = timed[default_kernels()]
     print(json.dumps({
         "benchmark": "world_step",
         "world": spec.id,
@@ -86,8 +93,10 @@ def main() -> None:
         "ticks_per_trial": args.ticks,
         "trials": args.trials,
         "pymunk_floor_us": round(floor, 2),
+        "kernels": default_kernels(),
         "world_tick_us": round(tick, 2),
         "world_tick_over_floor": round(tick / floor, 2),
+        "world_tick_us_by_kernels": {k: round(t, 2) for k, (_, t) in timed.items()},
         "world_build_us": round(build, 1),
         "python": platform.python_version(),
         "pymunk": pymunk.version,

@@ -8,7 +8,7 @@ Entry points: ``Camera(CameraSpec(...), robot_name).observe(view, rng) -> Blobs`
 ``CameraRig(spec, robot_names).observe(view, rng) -> {name: Blobs}``, which gives the same blobs
 for several robots in about half the time per camera. The analytic mode runs on numba-compiled
 kernels when numba imports, several times faster and bit for bit the same
-(``NEATSOCCER_NUMBA=0`` forces numpy; see ``vision.kernels``). Top-down pictures:
+(``NEATSOCCER_NUMBA=0`` forces numpy; see :mod:`neatsoccer.kernels`). Top-down pictures:
 ``vision.render`` and ``vision.snapshot`` (imported on demand).
 """
 

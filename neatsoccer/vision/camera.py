@@ -9,7 +9,7 @@ corrupts those. Both modes then drop sightings and apply perceptual decay.
 A Camera holds per-trial state (the afterimage), so call :meth:`Camera.reset` between trials.
 :class:`CameraRig` runs several robots' cameras of one spec together, with identical results.
 The analytic mode runs on numba-compiled kernels when numba imports, else on numpy, with
-identical results too (see :mod:`neatsoccer.vision.kernels`).
+identical results too (see :mod:`neatsoccer.kernels`).
 """
 
 from __future__ import annotations
@@ -18,11 +18,11 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from neatsoccer.kernels import Kernels, check_kernels, default_kernels
 from neatsoccer.vision.analytic import AnalyticBlobs
 from neatsoccer.vision.blobs import BlobExtractor, Blobs, rows_from_boxes
 from neatsoccer.vision.colours import BACKDROP, BGR_TABLE, COLOUR_NAMES, FLOOR, colour_index
 from neatsoccer.vision.decay import Afterimage
-from neatsoccer.vision.kernels import Kernels, check_kernels, default_kernels
 from neatsoccer.vision.noise import corrupt_image, corrupt_rows, noisy_rows_from_boxes
 from neatsoccer.vision.raycast import WALL_LAYER, CameraPose, Cast, ColumnCaster, Layers
 from neatsoccer.vision.raycast import camera_pose as _camera_pose
@@ -70,7 +70,7 @@ class Painter:
 class Camera:
     """One robot's camera. ``spec`` says what it is; ``robot`` names the robot carrying it;
     ``kernels`` what the analytic mode computes with (default: :func:`default_kernels
-    <neatsoccer.vision.kernels.default_kernels>`)."""
+    <neatsoccer.kernels.default_kernels>`)."""
 
     def __init__(self, spec: CameraSpec, robot: str, kernels: Kernels | None = None) -> None:
         self.spec = spec

@@ -1,6 +1,6 @@
 """The analytic camera's frame in numba-compiled kernels, bit for bit the numpy path's.
 
-Selected by :mod:`neatsoccer.vision.kernels`; this module imports numba. Two compiled calls a
+Selected by :mod:`neatsoccer.kernels`; this module imports numba. Two compiled calls a
 frame do, for all of a rig's cameras at once, what :meth:`ColumnCaster.cast_layer_major
 <neatsoccer.vision.raycast.ColumnCaster.cast_layer_major>`,
 :meth:`AnalyticBlobs.found_of <neatsoccer.vision.analytic.AnalyticBlobs.found_of>` and

@@ -2,7 +2,9 @@
 
 Build a fresh World for every trial (restoring positions into an old Space does not reproduce
 pymunk's contact caches). ``step`` advances one control tick: it takes each robot's Action,
-runs ``spec.physics.substeps`` physics steps, and returns the tick's events.
+runs ``spec.physics.substeps`` physics steps, and returns the tick's events. With the ``numba``
+kernels (the default when numba imports; see :mod:`neatsoccer.kernels`) the tick runs in
+compiled code (:mod:`neatsoccer.world.compiled`) with the same bits.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from collections.abc import Mapping
 import numpy as np
 import pymunk
 
+from neatsoccer.kernels import Kernels, check_kernels, default_kernels
 from neatsoccer.world import chipmunk as cp
 from neatsoccer.world.geometry import FieldGeometry, field_geometry
 from neatsoccer.world.robot import Robot
@@ -32,9 +35,17 @@ def _robot_state(fields: tuple) -> RobotState:
 
 
 class World:
-    """A soccer world built from a WorldSpec and a Scenario (start poses)."""
+    """A soccer world built from a WorldSpec and a Scenario (start poses).
 
-    def __init__(self, spec: WorldSpec, scenario: Scenario) -> None:
+    ``kernels``: what ``step`` and ``view`` compute with (default: :func:`default_kernels
+    <neatsoccer.kernels.default_kernels>`); ``numpy`` is the Python reference."""
+
+    def __init__(self, spec: WorldSpec, scenario: Scenario,
+                 kernels: Kernels | None = None) -> None:
+        self.kernels = default_kernels() if kernels is None else check_kernels(kernels)
+        compiled = None
+        if self.kernels == "numba":
+            from neatsoccer.world import compiled
         self.spec = spec
         self.scenario = scenario
         self.geometry: FieldGeometry = field_geometry(spec)
@@ -56,8 +67,12 @@ class World:
         missing = [r.name for r in spec.robots if r.name not in scenario.robots]
         if missing:
             raise ValueError(f"scenario has no pose for robots {missing}")
-        for robot_spec in spec.robots:
-            robot = Robot(robot_spec, space, scenario.robots[robot_spec.name], ROBOT)
+        # The compiled tick keeps the robots' per-tick state in arrays, one row per robot.
+        arrays = compiled.robot_arrays(len(spec.robots)) if compiled else None
+        for index, robot_spec in enumerate(spec.robots):
+            pose = scenario.robots[robot_spec.name]
+            robot = Robot(robot_spec, space, pose, ROBOT) if compiled is None else \
+                compiled.ArrayRobot(robot_spec, space, pose, ROBOT, arrays, index)
             self.robots[robot.name] = robot
             for shape in robot.shapes:
                 self._robot_of_shape[shape] = robot.name
@@ -76,6 +91,7 @@ class World:
         space.step(0.0)
         self._space = cp.handle(space)
         self._ball = cp.handle(self.ball)
+        self._compiled = None if compiled is None else compiled.CompiledTick(self, arrays)
 
     @classmethod
     def from_rng(cls, spec: WorldSpec, rng: np.random.Generator) -> World:
@@ -174,6 +190,8 @@ class World:
 
         Returns the events of this tick, in the order they happened.
         """
+        if self._compiled is not None:
+            return self._compiled.step(actions)
         self._events = events = []
         self._seen_this_tick = set()
         self._view = None
@@ -240,23 +258,29 @@ class World:
         """A read-only snapshot of the current state (cached until the next ``step``)."""
         if self._view is not None:
             return self._view
-        position = cp.get_position(self._ball)
-        velocity = cp.get_velocity(self._ball)
-        bx, by, bvx, bvy = position.x, position.y, velocity.x, velocity.y
+        # Each body's x, y, angle, vx, vy, angular velocity; the ball's first (no angle).
+        if self._compiled is not None:
+            bodies = self._compiled.read()
+        else:
+            bodies = []
+            get_position, get_velocity = cp.get_position, cp.get_velocity
+            get_angle, get_spin = cp.get_angle, cp.get_angular_velocity
+            for body in (self._ball, *(robot._body for robot in self.robots.values())):
+                position, velocity = get_position(body), get_velocity(body)
+                bodies += (position.x, position.y, get_angle(body), velocity.x, velocity.y,
+                           get_spin(body))
+        bx, by, _, bvx, bvy, _ = bodies[:6]
         radius = self.spec.ball.radius
-        get_position, get_velocity = cp.get_position, cp.get_velocity
-        get_angle, get_spin = cp.get_angle, cp.get_angular_velocity
         pi, tau, make = math.pi, math.tau, _robot_state
         robots = {}
+        k = 6
         for name, robot in self.robots.items():
-            body = robot._body
-            position = get_position(body)
-            velocity = get_velocity(body)
+            x, y, angle, vx, vy, spin = bodies[k:k + 6]
+            k += 6
             role, colour, length, width, attacks, kicks = robot.constants
             # RobotState's fields, in order (see world.state).
             robots[name] = make((
-                name, role, colour, position.x, position.y,
-                (get_angle(body) + pi) % tau - pi, velocity.x, velocity.y, get_spin(body),
+                name, role, colour, x, y, (angle + pi) % tau - pi, vx, vy, spin,
                 length, width, attacks,
                 robot.gripper and robot.breakbeam(bx, by, radius), robot.stalled,
                 robot.ball_contacts > 0, kicks and robot.kick_cooldown == 0))

@@ -7,8 +7,8 @@ import os
 import pytest
 from vision_scenes import ball, robot, view
 
+from neatsoccer.kernels import numba_imports
 from neatsoccer.vision import NOISE_OFF, CameraSpec
-from neatsoccer.vision.kernels import numba_imports
 from neatsoccer.world.geometry import field_geometry
 
 
@@ -25,7 +25,7 @@ def numba_kernels():
 
 @pytest.fixture(params=["numpy", "numba"])
 def kernels(request):
-    """Each camera kernel in turn (see neatsoccer.vision.kernels)."""
+    """Each camera kernel in turn (see neatsoccer.kernels)."""
     if request.param == "numba":
         return request.getfixturevalue("numba_kernels")
     return request.param

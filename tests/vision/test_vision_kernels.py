@@ -1,4 +1,4 @@
-"""The numba camera kernels give exactly what the numpy ones give (neatsoccer.vision.kernels).
+"""The numba camera kernels give exactly what the numpy ones give (neatsoccer.kernels).
 
 Bit for bit: identical blob rows, noisy and clean, from rigs and single cameras, with the noise
 generator left in the same state; on random play, random cameras and scenes, colours split by
@@ -24,8 +24,8 @@ from vision_scenes import (
     view,
 )
 
+from neatsoccer import kernels as camera_kernels
 from neatsoccer.vision import DEFAULT_NOISE, NOISE_OFF, Camera, CameraRig, CameraSpec, NoiseSpec
-from neatsoccer.vision import kernels as camera_kernels
 from neatsoccer.world.world import World
 
 ROBOTS = ("player", "defender", "goalie")
@@ -182,5 +182,5 @@ def test_without_numba_cameras_fall_back_to_numpy(monkeypatch):
 
 
 def test_unknown_kernels_are_refused():
-    with pytest.raises(ValueError, match="camera kernels = 'cuda': must be one of numpy, numba"):
+    with pytest.raises(ValueError, match="kernels = 'cuda': must be one of numpy, numba"):
         Camera(CameraSpec(), "player", "cuda")

@@ -1,16 +1,20 @@
-"""Which arithmetic the analytic camera runs on: numpy, or numba-compiled kernels.
+"""Which arithmetic the world's tick and the analytic camera run on: numpy and Python, or
+numba-compiled kernels.
 
-- ``numpy``: the reference implementation (:mod:`~neatsoccer.vision.raycast` and
-  :mod:`~neatsoccer.vision.analytic`). At a camera's size its cost is mostly per numpy call.
-- ``numba``: the same frame, from the robots' poses to the blob rows, in compiled kernels
-  (:mod:`~neatsoccer.vision.compiled`), several times faster. Same operations in the same
-  order, so the same bits: identical blob rows, and identical draws from the noise generator.
-  The image mode has no compiled kernels: it always runs on numpy and OpenCV.
+- ``numpy``: the reference implementations: :meth:`World.step
+  <neatsoccer.world.world.World.step>` in Python, the camera in numpy
+  (:mod:`~neatsoccer.vision.raycast` and :mod:`~neatsoccer.vision.analytic`). At a camera's
+  size its cost is mostly per numpy call; a tick's is mostly Python's per call.
+- ``numba``: the same tick (:mod:`neatsoccer.world.compiled`, which calls Chipmunk itself) and
+  the same camera frame, from the robots' poses to the blob rows
+  (:mod:`neatsoccer.vision.compiled`), in compiled kernels. Same operations in the same order,
+  so the same bits: identical bodies, blob rows and draws from the noise generator.
+  The image mode has no compiled kernels: its camera always runs on numpy and OpenCV.
 
 The default is ``numba`` when numba imports (``pip install 'neatsoccer[fast]'``), else
 ``numpy``. The environment variable ``NEATSOCCER_NUMBA`` overrides the default: ``0`` forces
-numpy, ``1`` demands numba (an error if it does not import). A camera built with an explicit
-``kernels=`` argument ignores both.
+numpy, ``1`` demands numba (an error if it does not import). A world or camera built with an
+explicit ``kernels=`` argument ignores both.
 """
 
 from __future__ import annotations
@@ -37,7 +41,7 @@ def numba_imports() -> bool:
 
 
 def default_kernels() -> Kernels:
-    """The kernels a camera uses unless told otherwise (see the module docstring)."""
+    """The kernels a world or camera uses unless told otherwise (see the module docstring)."""
     setting = os.environ.get(ENVIRONMENT_VARIABLE)
     if setting is None:
         return "numba" if numba_imports() else "numpy"
@@ -52,9 +56,9 @@ def default_kernels() -> Kernels:
 def check_kernels(kernels: str) -> Kernels:
     """``kernels`` itself, once it is known to be valid and usable here."""
     if kernels not in KERNELS:
-        raise ValueError(f"camera kernels = {kernels!r}: must be one of {', '.join(KERNELS)}")
+        raise ValueError(f"kernels = {kernels!r}: must be one of {', '.join(KERNELS)}")
     if kernels == "numba" and not numba_imports():
-        raise ImportError("camera kernels = 'numba', but numba does not import; install it "
+        raise ImportError("kernels = 'numba', but numba does not import; install it "
                           "with pip install 'neatsoccer[fast]', or set "
                           f"{ENVIRONMENT_VARIABLE}=0")
     return kernels  # type: ignore[return-value]

@@ -1,0 +1,424 @@
+"""The world's control tick in numba-compiled code, bit for bit :meth:`World.step
+<neatsoccer.world.world.World.step>`'s.
+
+Selected by :mod:`neatsoccer.kernels`; this module imports numba. :class:`CompiledTick` does a
+tick in two compiled calls: :func:`command` (each robot's wheel commands through the stuck
+reflex, its control body aimed along the commanded arc, and its kicker's cooldown) and
+:func:`advance` (the ball's rolling friction, the physics steps, each robot's stall flag, and
+the bodies' state read back for the view). The kicks themselves stay in Python between the two:
+they are rare, and they use ``math.hypot``, which CPython computes its own way.
+
+The compiled code calls Chipmunk itself: the very C functions that pymunk's properties and
+:mod:`~neatsoccer.world.chipmunk` call, found in pymunk's own library and called through their
+addresses (:func:`_codegen`), so the physics is the same code on the same bodies. Chipmunk's
+``cpVect`` (two doubles) goes in as two doubles and comes back as a two-double struct, which is
+how C passes it on x86-64 and on ARM64; :func:`check_calls` tries every call on a probe body
+against pymunk's own before a world uses them. Collision callbacks run inside the steps as they
+do when Python calls ``cpSpaceStep``.
+
+What keeps the bits the same: every floating-point operation is the Python path's, in its
+order (no fastmath, so nothing is fused into multiply-adds), and the cosines and sines are the C
+library's ``cos`` and ``sin``, which Python's ``math`` calls, called by address too (a compiled
+``math.cos`` could be vectorized with other last bits).
+
+The compiled functions take every address as an argument, so ``cache=True`` holds: the first
+call in a checkout compiles (a few seconds), later processes load the machine code.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import ctypes.util
+import functools
+import math
+
+import numba
+import numpy as np
+import pymunk
+import pymunk._chipmunk as _chipmunk
+from llvmlite import ir
+from numba import types
+from numba.extending import intrinsic
+from pymunk._chipmunk import ffi
+
+from neatsoccer.world.robot import Robot
+from neatsoccer.world.spec import RobotSpec
+from neatsoccer.world.state import STOP, Event
+
+_POINTER = ir.IntType(8).as_pointer()
+_DOUBLE = ir.DoubleType()
+_VECT = ir.LiteralStructType([_DOUBLE, _DOUBLE])
+
+# -- calling C by address ------------------------------------------------------------------
+
+
+def _codegen(returns: str, takes: str):
+    """The code of a call to the C function whose address is the first argument. ``takes``:
+    one letter per further argument, ``p`` a pointer (an address as an integer) or ``d`` a
+    double; ``returns``: ``v`` nothing, ``d`` a double, ``2`` a two-double struct (a
+    tuple)."""
+    llvm_type = ir.FunctionType({"v": ir.VoidType(), "d": _DOUBLE, "2": _VECT}[returns],
+                                [_POINTER if kind == "p" else _DOUBLE for kind in takes])
+
+    def codegen(context, builder, signature, values):
+        target = builder.inttoptr(values[0], llvm_type.as_pointer())
+        arguments = [builder.inttoptr(value, _POINTER) if kind == "p" else value
+                     for kind, value in zip(takes, values[1:], strict=True)]
+        result = builder.call(target, arguments)
+        if returns == "v":
+            return context.get_dummy_value()
+        if returns == "d":
+            return result
+        return context.make_tuple(builder, signature.return_type,
+                                  [builder.extract_value(result, 0),
+                                   builder.extract_value(result, 1)])
+
+    return codegen
+
+
+_PAIR = types.UniTuple(types.float64, 2)
+
+
+@intrinsic
+def _get_vect(typingctx, function, pointer):
+    """``cpVect f(void *)``."""
+    return _PAIR(types.intp, types.intp), _codegen("2", "p")
+
+
+@intrinsic
+def _get_double(typingctx, function, pointer):
+    """``double f(void *)``."""
+    return types.float64(types.intp, types.intp), _codegen("d", "p")
+
+
+@intrinsic
+def _set_vect(typingctx, function, pointer, x, y):
+    """``void f(void *, cpVect)``."""
+    return types.void(types.intp, types.intp, types.float64, types.float64), \
+        _codegen("v", "pdd")
+
+
+@intrinsic
+def _set_double(typingctx, function, pointer, value):
+    """``void f(void *, double)``."""
+    return types.void(types.intp, types.intp, types.float64), _codegen("v", "pd")
+
+
+@intrinsic
+def _of_double(typingctx, function, value):
+    """``double f(double)``."""
+    return types.float64(types.intp, types.float64), _codegen("d", "d")
+
+
+# Slots of the address table ``functions`` the compiled code takes.
+GET_POSITION, GET_VELOCITY, GET_ROTATION, GET_ANGLE, GET_SPIN = 0, 1, 2, 3, 4
+SET_POSITION, SET_VELOCITY, SET_ANGLE, SET_SPIN, SET_ANCHOR, STEP, COS, SIN = range(5, 13)
+_NAMES = ("cpBodyGetPosition", "cpBodyGetVelocity", "cpBodyGetRotation", "cpBodyGetAngle",
+          "cpBodyGetAngularVelocity", "cpBodySetPosition", "cpBodySetVelocity",
+          "cpBodySetAngle", "cpBodySetAngularVelocity", "cpPivotJointSetAnchorA",
+          "cpSpaceStep")
+
+
+@functools.cache
+def functions() -> np.ndarray:
+    """The address table: pymunk's Chipmunk functions, then the C library's ``cos`` and
+    ``sin`` (the ones Python's ``math`` calls), at the slots named above."""
+    chipmunk = ctypes.CDLL(_chipmunk.__file__)
+    libm = ctypes.CDLL(ctypes.util.find_library("m"))
+    found = [getattr(chipmunk, name) for name in _NAMES] + [libm.cos, libm.sin]
+    table = np.array([ctypes.cast(f, ctypes.c_void_p).value for f in found], dtype=np.intp)
+    table.setflags(write=False)
+    return table
+
+
+def address(handle) -> int:
+    """The address of a Chipmunk handle (a cffi pointer), as the compiled code takes it."""
+    return int(ffi.cast("uintptr_t", handle))
+
+
+# -- the tick --------------------------------------------------------------------------------
+
+# Columns of the robots' parameter, integer-state and float-state arrays.
+TOP, WHEEL_BASE, HALF_WHEEL_BASE, MIN_COMMAND, SPEED_FRACTION = range(5)
+RECOVERS, BLOCKED_TICKS, BACKOFF_TICKS, TURN_TICKS, KICKS, COOLDOWN_TICKS = range(6)
+COOLDOWN, STALLED, STALLED_TICKS, RECOVERY_LEFT = range(4)
+LEFT, RIGHT = range(2)
+BODY, CONTROL, PIVOT = range(3)
+STRAIGHT_RADIUS = 100.0  # robot.STRAIGHT_RADIUS (numba's cache sees this file alone)
+
+
+@numba.njit(cache=True)
+def _clip(value: float) -> float:
+    """robot._clip: NaN is 0, the rest clipped to [-1, 1]."""
+    if value != value:
+        return 0.0
+    return -1.0 if value < -1.0 else 1.0 if value > 1.0 else value
+
+
+@numba.njit(cache=True)
+def _larger(first: float, second: float) -> float:
+    """Python's ``max(first, second)``, NaN and ties included: the first unless the second
+    is greater."""
+    return second if second > first else first
+
+
+@numba.njit(cache=True)
+def command(functions, handles, parameters, settings, counters, wheels, actions, kicks):
+    """Each robot's share of World.step before its kick: Robot.command (the stuck reflex,
+    then Robot._aim) and the kicker's cooldown. ``actions`` (R, 3): left, right, kick (0 or
+    1); ``kicks`` (R,) gets 1 where the robot fires its kicker this tick (World.step then
+    looks for the ball in its zone). Returns how many fire."""
+    fired = 0
+    for i in range(handles.shape[0]):
+        left, right, kick = _clip(actions[i, 0]), _clip(actions[i, 1]), actions[i, 2] != 0.0
+        if settings[i, RECOVERS]:
+            turn_ticks = settings[i, TURN_TICKS]
+            if counters[i, RECOVERY_LEFT] == 0 and \
+                    counters[i, STALLED_TICKS] >= settings[i, BLOCKED_TICKS]:
+                counters[i, RECOVERY_LEFT] = settings[i, BACKOFF_TICKS] + turn_ticks
+                counters[i, STALLED_TICKS] = 0
+            if counters[i, RECOVERY_LEFT] > 0:
+                if counters[i, RECOVERY_LEFT] > turn_ticks:
+                    left, right, kick = -1.0, -1.0, False
+                else:
+                    left, right, kick = 1.0, -1.0, False
+                counters[i, RECOVERY_LEFT] -= 1
+        wheels[i, LEFT] = left
+        wheels[i, RIGHT] = right
+        _aim(functions, handles[i, BODY], handles[i, CONTROL], handles[i, PIVOT],
+             parameters[i, TOP], parameters[i, WHEEL_BASE], left, right)
+        kicks[i] = 0
+        if counters[i, COOLDOWN] > 0:
+            counters[i, COOLDOWN] -= 1
+        elif kick and settings[i, KICKS]:
+            counters[i, COOLDOWN] = settings[i, COOLDOWN_TICKS]
+            kicks[i] = 1
+            fired += 1
+    return fired
+
+
+@numba.njit(cache=True)
+def _aim(functions, body, control, pivot, top, wheel_base, left, right):
+    """Robot._aim: the control body set up for this tick's arc."""
+    forward = 0.5 * (left + right) * top
+    turn = (right - left) * top / wheel_base
+    x, y = _get_vect(functions[GET_POSITION], body)
+    angle = _get_double(functions[GET_ANGLE], body)
+    cos, sin = _of_double(functions[COS], angle), _of_double(functions[SIN], angle)
+    _set_double(functions[SET_ANGLE], control, angle)
+    if abs(forward) >= STRAIGHT_RADIUS * abs(turn):
+        _set_vect(functions[SET_POSITION], control, x, y)
+        _set_vect(functions[SET_VELOCITY], control, forward * cos, forward * sin)
+        _set_double(functions[SET_SPIN], control, 0.0)
+        _set_vect(functions[SET_ANCHOR], pivot, 0.0, 0.0)
+    else:
+        radius = forward / turn
+        _set_vect(functions[SET_POSITION], control, x - radius * sin, y + radius * cos)
+        _set_vect(functions[SET_VELOCITY], control, 0.0, 0.0)
+        _set_double(functions[SET_SPIN], control, turn)
+        _set_vect(functions[SET_ANCHOR], pivot, 0.0, -radius)
+
+
+@numba.njit(cache=True)
+def _damp(functions, ball, decay):
+    """World._damp_ball: half a tick's rolling friction."""
+    vx, vy = _get_vect(functions[GET_VELOCITY], ball)
+    if vx != 0.0 or vy != 0.0:
+        _set_vect(functions[SET_VELOCITY], ball, vx * decay, vy * decay)
+    spin = _get_double(functions[GET_SPIN], ball)
+    if spin != 0.0:
+        _set_double(functions[SET_SPIN], ball, spin * decay)
+
+
+@numba.njit(cache=True)
+def advance(functions, space, ball, decay, substeps, dt, handles, parameters, counters,
+            wheels):
+    """The rest of World.step: the ball's half-decays around the physics steps, then each
+    robot's Robot.update_stall (flags in ``counters``). Returns how many robots stalled."""
+    stalls = 0
+    _damp(functions, ball, decay)
+    for _ in range(substeps):
+        _set_double(functions[STEP], space, dt)
+    _damp(functions, ball, decay)
+    for i in range(handles.shape[0]):
+        commanded = _larger(abs(wheels[i, LEFT]), abs(wheels[i, RIGHT]))
+        if commanded <= parameters[i, MIN_COMMAND]:
+            stalled = False
+        else:
+            body = handles[i, BODY]
+            rx, ry = _get_vect(functions[GET_ROTATION], body)
+            vx, vy = _get_vect(functions[GET_VELOCITY], body)
+            forward = vx * rx + vy * ry
+            spin = _get_double(functions[GET_SPIN], body) * parameters[i, HALF_WHEEL_BASE]
+            achieved = _larger(abs(forward - spin), abs(forward + spin)) / parameters[i, TOP]
+            stalled = achieved < parameters[i, SPEED_FRACTION] * commanded
+        counters[i, STALLED] = stalled
+        counters[i, STALLED_TICKS] = counters[i, STALLED_TICKS] + 1 if stalled else 0
+        stalls += stalled
+    return stalls
+
+
+@numba.njit(cache=True)
+def read(functions, ball, handles, state):
+    """(6 + 6R,) what the world's view reads of the bodies: the ball's then each robot's x, y,
+    angle (unwrapped), vx, vy and angular velocity."""
+    _read_body(functions, ball, state, 0)
+    for i in range(handles.shape[0]):
+        _read_body(functions, handles[i, BODY], state, 6 + 6 * i)
+
+
+@numba.njit(cache=True)
+def _read_body(functions, body, state, k):
+    state[k], state[k + 1] = _get_vect(functions[GET_POSITION], body)
+    state[k + 2] = _get_double(functions[GET_ANGLE], body)
+    state[k + 3], state[k + 4] = _get_vect(functions[GET_VELOCITY], body)
+    state[k + 5] = _get_double(functions[GET_SPIN], body)
+
+
+@numba.njit(cache=True)
+def _probe(functions, body, pivot, values, out):
+    """Every call the tick makes, once, on a probe body and pivot (see check_calls)."""
+    _set_vect(functions[SET_POSITION], body, values[0], values[1])
+    _set_vect(functions[SET_VELOCITY], body, values[2], values[3])
+    _set_double(functions[SET_ANGLE], body, values[4])
+    _set_double(functions[SET_SPIN], body, values[5])
+    _set_vect(functions[SET_ANCHOR], pivot, values[6], values[7])
+    out[0], out[1] = _get_vect(functions[GET_POSITION], body)
+    out[2], out[3] = _get_vect(functions[GET_VELOCITY], body)
+    out[4] = _get_double(functions[GET_ANGLE], body)
+    out[5] = _get_double(functions[GET_SPIN], body)
+    out[6], out[7] = _get_vect(functions[GET_ROTATION], body)
+    out[8] = _of_double(functions[COS], values[4])
+    out[9] = _of_double(functions[SIN], values[4])
+
+
+@functools.cache
+def check_calls() -> None:
+    """Raise RuntimeError unless the compiled calls read and write a probe body exactly as
+    pymunk does (checked once a process)."""
+    space = pymunk.Space()
+    body = pymunk.Body(2.0, 3.0)
+    anchor = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+    pivot = pymunk.PivotJoint(anchor, body, (0, 0), (0, 0))
+    space.add(body, anchor, pivot)
+    values = np.array([0.3, -1.7, 2.25, -0.5, 0.9, -1.3, 0.125, -0.375])
+    out = np.zeros(10)
+    _probe(functions(), address(body._body), address(pivot._constraint), values, out)
+    expected = [*body.position, *body.velocity, body.angle, body.angular_velocity,
+                *body.rotation_vector, math.cos(values[4]), math.sin(values[4])]
+    if out.tolist() != expected or tuple(pivot.anchor_a) != (0.125, -0.375):
+        raise RuntimeError("the compiled world's Chipmunk calls disagree with pymunk's on "
+                           f"this machine ({out.tolist()} against {expected}); set "
+                           "NEATSOCCER_NUMBA=0")
+
+
+# -- the world's side ------------------------------------------------------------------------
+
+
+def robot_arrays(robots: int) -> tuple[np.ndarray, np.ndarray]:
+    """Zeroed per-tick state of ``robots`` robots: (R, 4) integer counters (kick cooldown,
+    stalled, stalled ticks, recovery ticks left) and (R, 2) wheel commands."""
+    return np.zeros((robots, 4), dtype=np.int64), np.zeros((robots, 2))
+
+
+class _Column:
+    """A Robot attribute kept in one cell of the compiled tick's arrays."""
+
+    def __init__(self, array: str, column: int, kind: type) -> None:
+        self.array, self.column, self.kind = array, column, kind
+
+    def __get__(self, robot, owner=None):
+        if robot is None:
+            return self
+        return self.kind(getattr(robot, self.array)[self.column])
+
+    def __set__(self, robot, value) -> None:
+        getattr(robot, self.array)[self.column] = value
+
+
+class ArrayRobot(Robot):
+    """A Robot whose per-tick state (commands, kick cooldown, stall and recovery counters)
+    lives in its row of the compiled tick's arrays, so that :class:`CompiledTick` and Python
+    read and write the same values."""
+
+    left = _Column("_wheels", LEFT, float)
+    right = _Column("_wheels", RIGHT, float)
+    kick_cooldown = _Column("_counters", COOLDOWN, int)
+    stalled = _Column("_counters", STALLED, bool)
+    stalled_ticks = _Column("_counters", STALLED_TICKS, int)
+    recovery_left = _Column("_counters", RECOVERY_LEFT, int)
+
+    def __init__(self, spec: RobotSpec, space: pymunk.Space, pose: tuple[float, float, float],
+                 collision_type: int, arrays: tuple[np.ndarray, np.ndarray],
+                 index: int) -> None:
+        self._counters, self._wheels = arrays[0][index], arrays[1][index]
+        super().__init__(spec, space, pose, collision_type)
+
+
+class CompiledTick:
+    """World.step and the bodies' reads for World.view, compiled, for one world."""
+
+    def __init__(self, world, arrays: tuple[np.ndarray, np.ndarray]) -> None:
+        check_calls()
+        self.world = world
+        robots = list(world.robots.values())
+        self.robots = tuple(world.robots.items())
+        self.functions = functions()
+        self.space = address(world._space)
+        self.ball = address(world._ball)
+        self.handles = np.array([[address(r._body), address(r._control), address(r._pivot)]
+                                 for r in robots], dtype=np.intp).reshape(len(robots), 3)
+        self.parameters = np.array(
+            [[r.spec.max_wheel_speed, r.spec.wheel_base, r.half_wheel_base,
+              r.spec.stall.min_command, r.spec.stall.speed_fraction] for r in robots],
+            dtype=float).reshape(len(robots), 5)
+        self.settings = np.array(
+            [[r.spec.recovery.enabled, r.spec.recovery.blocked_ticks,
+              r.spec.recovery.backoff_ticks, r.spec.recovery.turn_ticks,
+              r.spec.kicker.enabled, r.spec.kicker.cooldown_ticks] for r in robots],
+            dtype=np.int64).reshape(len(robots), 6)
+        self.counters, self.wheels = arrays
+        self.actions = np.zeros((len(robots), 3))
+        self.flat_actions = self.actions.reshape(-1)
+        self.kicks = np.zeros(len(robots), dtype=np.int64)
+        self.state = np.zeros(6 + 6 * len(robots))
+        physics = world.spec.physics
+        self.substeps, self.dt = physics.substeps, physics.physics_dt
+
+    def step(self, actions) -> list:
+        """World.step's tick (see there)."""
+        world = self.world
+        world._events = events = []
+        world._seen_this_tick = set()
+        world._view = None
+        values: list[float] = []
+        for name, _ in self.robots:
+            action = actions.get(name, STOP)
+            values += (action.left, action.right, 1.0 if action.kick else 0.0)
+        self.flat_actions[:] = values
+        functions, handles = self.functions, self.handles
+        if command(functions, handles, self.parameters, self.settings, self.counters,
+                   self.wheels, self.actions, self.kicks):
+            ball, radius = world.ball, world.spec.ball.radius
+            for (name, robot), fired in zip(self.robots, self.kicks.tolist(), strict=True):
+                if fired:
+                    position = ball.position
+                    hit = robot.ball_in_kick_zone(position.x, position.y, radius)
+                    if hit:
+                        world.last_touch = name
+                        rotation = robot.body.rotation_vector
+                        impulse = robot.spec.kicker.impulse
+                        world.kick_ball(rotation.x * impulse, rotation.y * impulse)
+                    events.append(Event("kick", world.tick, robot=name, hit=hit))
+        if advance(functions, self.space, self.ball, world._ball_half_decay, self.substeps,
+                   self.dt, handles, self.parameters, self.counters, self.wheels):
+            for name, robot in self.robots:
+                if robot.stalled:
+                    events.append(Event("stall", world.tick, robot=name))
+        world.tick += 1
+        return events
+
+    def read(self) -> list[float]:
+        """The bodies' state as World.view reads it (see :func:`read`)."""
+        read(self.functions, self.ball, self.handles, self.state)
+        return self.state.tolist()
