@@ -124,21 +124,23 @@ def run_trial(spec: WorldSpec, seed: int | Sequence[int],
     act_every = {n: options.act_every.get(n, 1) for n in controllers}
     networks = {n: c for n, c in controllers.items() if isinstance(c, NetworkController)}
 
-    poses: list[list[tuple[float, float, float]]] = []
-    balls: list[tuple[float, float, float, float]] = []
-    beams: list[list[bool]] = []
-    stalls: list[list[bool]] = []
-    actions_log: list[list[tuple[float, float, float]]] = []
+    # Recorded flat, in the Trace's array order, and shaped once at the end.
+    poses: list[float] = []
+    balls: list[float] = []
+    beams: list[bool] = []
+    stalls: list[bool] = []
+    actions_log: list[float] = []
     blob_log: dict[str, list[np.ndarray]] = {n: [] for n in cameras}
     output_log: dict[str, list[list[float]]] = {n: [] for n in networks}
     events: list[Event] = []
 
     def record_state(view: WorldView) -> None:
         robots = list(map(view.robots.__getitem__, names))
-        poses.append(list(map(_POSE, robots)))
-        balls.append(_BALL(view.ball))
-        beams.append(list(map(_BEAM, robots)))
-        stalls.append(list(map(_STALLED, robots)))
+        for robot in robots:
+            poses.extend(_POSE(robot))
+        balls.extend(_BALL(view.ball))
+        beams.extend(map(_BEAM, robots))
+        stalls.extend(map(_STALLED, robots))
 
     clock = perf_counter if timings is not None else _no_clock
     spent = {"camera": 0.0, "controllers": 0.0, "simulation": 0.0}
@@ -161,8 +163,9 @@ def run_trial(spec: WorldSpec, seed: int | Sequence[int],
                 actions[name] = controller.act(observation(view, name, seen.get(name)))
         for name, network in networks.items():
             output_log[name].append(list(network.last_outputs))
-        taken = [actions.get(n, STOP) for n in names]
-        actions_log.append([(a.left, a.right, 1.0 if a.kick else 0.0) for a in taken])
+        for name in names:
+            action = actions.get(name, STOP)
+            actions_log += (action.left, action.right, 1.0 if action.kick else 0.0)
         decided = clock()
         tick_events = world.step(actions)
         events.extend(tick_events)
@@ -180,7 +183,7 @@ def run_trial(spec: WorldSpec, seed: int | Sequence[int],
         for key, seconds in spent.items():
             timings[key] = timings.get(key, 0.0) + seconds
 
-    played = len(actions_log)
+    played, robots = len(balls) // 4 - 1, len(names)  # ticks played; a state before each
     return Trace(
         world_id=spec.id,
         scenario_seed=seed if isinstance(seed, int) else int(
@@ -192,11 +195,11 @@ def run_trial(spec: WorldSpec, seed: int | Sequence[int],
         roles={r.name: r.role for r in spec.robots},
         attacks={r.name: r.attacks for r in spec.robots},
         geometry=world.geometry,
-        poses=np.asarray(poses, dtype=float),
-        ball=np.asarray(balls, dtype=float),
-        actions=np.asarray(actions_log, dtype=float).reshape(played, len(names), 3),
-        breakbeam=np.asarray(beams, dtype=bool),
-        stalled=np.asarray(stalls, dtype=bool),
+        poses=np.array(poses, dtype=float).reshape(played + 1, robots, 3),
+        ball=np.array(balls, dtype=float).reshape(played + 1, 4),
+        actions=np.array(actions_log, dtype=float).reshape(played, robots, 3),
+        breakbeam=np.array(beams, dtype=bool).reshape(played + 1, robots),
+        stalled=np.array(stalls, dtype=bool).reshape(played + 1, robots),
         events=tuple(events),
         blob_colours=colours,
         blobs={n: np.asarray(rows, dtype=float).reshape(played, len(colours), 6)
