@@ -1,17 +1,16 @@
-"""What the pieces of a compiled control tick would cost: one call of each kind, in microseconds.
+"""What the pieces of a control tick cost from Python: one call of each kind, in microseconds.
 
     .venv/bin/python benchmarks/call_costs.py [--calls 200000]
 
 The trial loop's per-tick Python is what keeps a generation above the co-evolution issue's aim
-(see ``benchmarks/generation.py``). A compiled tick would still have to call Chipmunk through
-pymunk's cffi functions (numba cannot: pymunk's structs do not type), enter one compiled
-function a tick, and draw the camera noise from the trial's generator. This prints the cost of
-each: a Chipmunk getter and setter through cffi, ``cpSpaceStep`` on the phase-2 world at its
-start poses (at rest, so cheaper than in play), a numba
-call with eight small arrays and with a ``numpy.random.Generator`` among its arguments, the
-analytic camera noise's draws for one frame, and how many Chipmunk calls a control tick of the
-world makes today. Each timed figure is the best of five runs of
-``--calls`` calls. Without numba the numba figures are null.
+(see ``benchmarks/generation.py``). This prints the cost of each kind of call it makes or a
+compiled tick would make: a Chipmunk getter and setter through pymunk's cffi functions,
+``cpSpaceStep`` on the phase-2 world at its start poses (at rest, so cheaper than in play), a
+numba call with eight small arrays and with a ``numpy.random.Generator`` among its arguments,
+the analytic camera noise's draws for one frame, and how many Chipmunk calls the Python world
+tick (``kernels="numpy"``) makes; the compiled tick (:mod:`neatsoccer.world.compiled`) makes
+the same calls from compiled code. Each timed figure is the best of five runs of ``--calls``
+calls. Without numba the numba figures are null.
 """
 
 from __future__ import annotations
@@ -31,6 +30,7 @@ from neatsoccer.kernels import numba_imports  # noqa: E402
 from neatsoccer.vision.spec import CameraSpec  # noqa: E402
 from neatsoccer.world import chipmunk as cp  # noqa: E402
 from neatsoccer.world.loading import load_world  # noqa: E402
+from neatsoccer.world.scenario import draw_scenario  # noqa: E402
 from neatsoccer.world.state import Action  # noqa: E402
 from neatsoccer.world.world import World  # noqa: E402
 
@@ -69,11 +69,11 @@ def numba_calls(calls: int) -> dict[str, float | None]:
 
 
 def chipmunk_calls_per_tick(ticks: int = 20) -> dict[str, float]:
-    """How many Chipmunk functions one control tick of the phase-2 world calls (``World.step``
-    and ``World.view``, all three robots driving), counted with a profile hook: the body and
-    joint calls, and the ``cpSpaceStep`` calls apart."""
+    """How many Chipmunk functions one control tick of the phase-2 world calls from Python
+    (``World.step`` and ``World.view`` on the Python tick, all three robots driving), counted
+    with a profile hook: the body and joint calls, and the ``cpSpaceStep`` calls apart."""
     spec = load_world("phase2_v1")
-    world = World.from_rng(spec, np.random.default_rng(0))
+    world = World(spec, draw_scenario(spec, np.random.default_rng(0)), "numpy")
     actions = {name: Action(0.5, 0.3) for name in world.robots}
     counts = {"body": 0, "step": 0}
 

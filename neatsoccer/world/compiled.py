@@ -12,8 +12,9 @@ The compiled code calls Chipmunk itself: the very C functions that pymunk's prop
 :mod:`~neatsoccer.world.chipmunk` call, found in pymunk's own library and called through their
 addresses (:func:`_codegen`), so the physics is the same code on the same bodies. Chipmunk's
 ``cpVect`` (two doubles) goes in as two doubles and comes back as a two-double struct, which is
-how C passes it on x86-64 and on ARM64; :func:`check_calls` tries every call on a probe body
-against pymunk's own before a world uses them. Collision callbacks run inside the steps as they
+how C passes it on x86-64 and on ARM64 (elsewhere the compiled tick is not used);
+:func:`calls_problem` tries every call on a probe body against pymunk's own before a world
+uses them. Collision callbacks run inside the steps as they
 do when Python calls ``cpSpaceStep``.
 
 What keeps the bits the same: every floating-point operation is the Python path's, in its
@@ -31,6 +32,8 @@ import ctypes
 import ctypes.util
 import functools
 import math
+import platform
+import sys
 
 import numba
 import numpy as np
@@ -292,10 +295,21 @@ def _probe(functions, body, pivot, values, out):
     out[9] = _of_double(functions[SIN], values[4])
 
 
+_ABI_MACHINES = ("x86_64", "amd64", "aarch64", "arm64")
+"""Where C passes a two-double struct as two doubles and returns it in two registers (the
+System V x86-64 and the ARM64 calling conventions; not Windows x64, which passes it by
+address)."""
+
+
 @functools.cache
-def check_calls() -> None:
-    """Raise RuntimeError unless the compiled calls read and write a probe body exactly as
-    pymunk does (checked once a process)."""
+def calls_problem() -> str | None:
+    """None when the compiled calls read and write a probe body exactly as pymunk does, else
+    what is wrong (found once a process). Off the platforms whose calling convention the
+    calls assume, nothing is called."""
+    machine = platform.machine().lower()
+    if sys.platform == "win32" or machine not in _ABI_MACHINES:
+        return (f"the compiled world's Chipmunk calls assume the x86-64 or ARM64 calling "
+                f"convention of Linux and macOS, not {sys.platform} on {machine}")
     space = pymunk.Space()
     body = pymunk.Body(2.0, 3.0)
     anchor = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
@@ -307,9 +321,16 @@ def check_calls() -> None:
     expected = [*body.position, *body.velocity, body.angle, body.angular_velocity,
                 *body.rotation_vector, math.cos(values[4]), math.sin(values[4])]
     if out.tolist() != expected or tuple(pivot.anchor_a) != (0.125, -0.375):
-        raise RuntimeError("the compiled world's Chipmunk calls disagree with pymunk's on "
-                           f"this machine ({out.tolist()} against {expected}); set "
-                           "NEATSOCCER_NUMBA=0")
+        return ("the compiled world's Chipmunk calls disagree with pymunk's on this machine "
+                f"({out.tolist()} against {expected})")
+    return None
+
+
+def check_calls() -> None:
+    """Raise RuntimeError if :func:`calls_problem` finds one."""
+    problem = calls_problem()
+    if problem is not None:
+        raise RuntimeError(f"{problem}; set NEATSOCCER_NUMBA=0")
 
 
 # -- the world's side ------------------------------------------------------------------------

@@ -10,6 +10,7 @@ compiled code (:mod:`neatsoccer.world.compiled`) with the same bits.
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Mapping
 
 import numpy as np
@@ -38,7 +39,9 @@ class World:
     """A soccer world built from a WorldSpec and a Scenario (start poses).
 
     ``kernels``: what ``step`` and ``view`` compute with (default: :func:`default_kernels
-    <neatsoccer.kernels.default_kernels>`); ``numpy`` is the Python reference."""
+    <neatsoccer.kernels.default_kernels>`); ``numpy`` is the Python reference. By default, where
+    the compiled tick cannot call Chipmunk (see :func:`~neatsoccer.world.compiled.calls_problem`)
+    the world warns and ticks in Python; asked for ``numba`` by name, it raises."""
 
     def __init__(self, spec: WorldSpec, scenario: Scenario,
                  kernels: Kernels | None = None) -> None:
@@ -46,6 +49,14 @@ class World:
         compiled = None
         if self.kernels == "numba":
             from neatsoccer.world import compiled
+
+            problem = compiled.calls_problem()
+            if problem is not None:
+                if kernels is not None:
+                    compiled.check_calls()  # asked for by name: an error
+                warnings.warn(f"{problem}: the world ticks in Python", RuntimeWarning,
+                              stacklevel=2)
+                self.kernels, compiled = "numpy", None
         self.spec = spec
         self.scenario = scenario
         self.geometry: FieldGeometry = field_geometry(spec)

@@ -106,3 +106,15 @@ def test_default_kernels_pick_the_compiled_tick(phase2):
     world = World.from_rng(phase2, np.random.default_rng(0))
     assert world.kernels == default_kernels()
     assert (world._compiled is not None) == (world.kernels == "numba")
+
+
+def test_a_world_that_cannot_call_chipmunk_warns_and_ticks_in_python(phase2, monkeypatch):
+    from neatsoccer.world import compiled
+
+    monkeypatch.setattr(compiled, "calls_problem", lambda: "the probe disagrees")
+    monkeypatch.delenv("NEATSOCCER_NUMBA", raising=False)
+    with pytest.warns(RuntimeWarning, match="the probe disagrees: the world ticks in Python"):
+        world = World.from_rng(phase2, np.random.default_rng(0))
+    assert world.kernels == "numpy" and world._compiled is None
+    with pytest.raises(RuntimeError, match="the probe disagrees; set NEATSOCCER_NUMBA=0"):
+        World(phase2, draw_scenario(phase2, np.random.default_rng(0)), "numba")
