@@ -263,19 +263,16 @@ def advance(functions, space, ball, decay, substeps, dt, handles, parameters, co
 
 @numba.njit(cache=True)
 def read(functions, ball, handles, state):
-    """(6 + 6R,) what the world's view reads of the bodies: the ball's then each robot's x, y,
-    angle (unwrapped), vx, vy and angular velocity."""
-    _read_body(functions, ball, state, 0)
+    """(4 + 6R,) what the world's view reads of the bodies: the ball's x, y, vx and vy, then
+    each robot's x, y, angle (unwrapped), vx, vy and angular velocity."""
+    state[0], state[1] = _get_vect(functions[GET_POSITION], ball)
+    state[2], state[3] = _get_vect(functions[GET_VELOCITY], ball)
     for i in range(handles.shape[0]):
-        _read_body(functions, handles[i, BODY], state, 6 + 6 * i)
-
-
-@numba.njit(cache=True)
-def _read_body(functions, body, state, k):
-    state[k], state[k + 1] = _get_vect(functions[GET_POSITION], body)
-    state[k + 2] = _get_double(functions[GET_ANGLE], body)
-    state[k + 3], state[k + 4] = _get_vect(functions[GET_VELOCITY], body)
-    state[k + 5] = _get_double(functions[GET_SPIN], body)
+        body, k = handles[i, BODY], 4 + 6 * i
+        state[k], state[k + 1] = _get_vect(functions[GET_POSITION], body)
+        state[k + 2] = _get_double(functions[GET_ANGLE], body)
+        state[k + 3], state[k + 4] = _get_vect(functions[GET_VELOCITY], body)
+        state[k + 5] = _get_double(functions[GET_SPIN], body)
 
 
 @numba.njit(cache=True)
@@ -402,7 +399,7 @@ class CompiledTick:
         self.actions = np.zeros((len(robots), 3))
         self.flat_actions = self.actions.reshape(-1)
         self.kicks = np.zeros(len(robots), dtype=np.int64)
-        self.state = np.zeros(6 + 6 * len(robots))
+        self.state = np.zeros(4 + 6 * len(robots))
         physics = world.spec.physics
         self.substeps, self.dt = physics.substeps, physics.physics_dt
 

@@ -269,22 +269,24 @@ class World:
         """A read-only snapshot of the current state (cached until the next ``step``)."""
         if self._view is not None:
             return self._view
-        # Each body's x, y, angle, vx, vy, angular velocity; the ball's first (no angle).
+        # The ball's x, y, vx, vy, then each robot's x, y, angle, vx, vy, angular velocity.
         if self._compiled is not None:
             bodies = self._compiled.read()
         else:
-            bodies = []
+            position, velocity = cp.get_position(self._ball), cp.get_velocity(self._ball)
+            bodies = [position.x, position.y, velocity.x, velocity.y]
             get_position, get_velocity = cp.get_position, cp.get_velocity
             get_angle, get_spin = cp.get_angle, cp.get_angular_velocity
-            for body in (self._ball, *(robot._body for robot in self.robots.values())):
+            for robot in self.robots.values():
+                body = robot._body
                 position, velocity = get_position(body), get_velocity(body)
                 bodies += (position.x, position.y, get_angle(body), velocity.x, velocity.y,
                            get_spin(body))
-        bx, by, _, bvx, bvy, _ = bodies[:6]
+        bx, by, bvx, bvy = bodies[:4]
         radius = self.spec.ball.radius
         pi, tau, make = math.pi, math.tau, _robot_state
         robots = {}
-        k = 6
+        k = 4
         for name, robot in self.robots.items():
             x, y, angle, vx, vy, spin = bodies[k:k + 6]
             k += 6
