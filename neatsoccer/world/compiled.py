@@ -10,7 +10,7 @@ they are rare, and they use ``math.hypot``, which CPython computes its own way.
 
 The compiled code calls Chipmunk itself: the very C functions that pymunk's properties and
 :mod:`~neatsoccer.world.chipmunk` call, found in pymunk's own library and called through their
-addresses (:func:`_codegen`), so the physics is the same code on the same bodies. Chipmunk's
+addresses (:mod:`neatsoccer.ccall`), so the physics is the same code on the same bodies. Chipmunk's
 ``cpVect`` (two doubles) goes in as two doubles and comes back as a two-double struct, which is
 how C passes it on x86-64 and on ARM64 (elsewhere the compiled tick is not used);
 :func:`calls_problem` tries every call on a probe body against pymunk's own before a world
@@ -39,79 +39,12 @@ import numba
 import numpy as np
 import pymunk
 import pymunk._chipmunk as _chipmunk
-from llvmlite import ir
-from numba import types
-from numba.extending import intrinsic
 from pymunk._chipmunk import ffi
 
+from neatsoccer.ccall import get_double, get_vect, libm, of_double, set_double, set_vect
 from neatsoccer.world.robot import Robot
 from neatsoccer.world.spec import RobotSpec
 from neatsoccer.world.state import STOP, Event
-
-_POINTER = ir.IntType(8).as_pointer()
-_DOUBLE = ir.DoubleType()
-_VECT = ir.LiteralStructType([_DOUBLE, _DOUBLE])
-
-# -- calling C by address ------------------------------------------------------------------
-
-
-def _codegen(returns: str, takes: str):
-    """The code of a call to the C function whose address is the first argument. ``takes``:
-    one letter per further argument, ``p`` a pointer (an address as an integer) or ``d`` a
-    double; ``returns``: ``v`` nothing, ``d`` a double, ``2`` a two-double struct (a
-    tuple)."""
-    llvm_type = ir.FunctionType({"v": ir.VoidType(), "d": _DOUBLE, "2": _VECT}[returns],
-                                [_POINTER if kind == "p" else _DOUBLE for kind in takes])
-
-    def codegen(context, builder, signature, values):
-        target = builder.inttoptr(values[0], llvm_type.as_pointer())
-        arguments = [builder.inttoptr(value, _POINTER) if kind == "p" else value
-                     for kind, value in zip(takes, values[1:], strict=True)]
-        result = builder.call(target, arguments)
-        if returns == "v":
-            return context.get_dummy_value()
-        if returns == "d":
-            return result
-        return context.make_tuple(builder, signature.return_type,
-                                  [builder.extract_value(result, 0),
-                                   builder.extract_value(result, 1)])
-
-    return codegen
-
-
-_PAIR = types.UniTuple(types.float64, 2)
-
-
-@intrinsic
-def _get_vect(typingctx, function, pointer):
-    """``cpVect f(void *)``."""
-    return _PAIR(types.intp, types.intp), _codegen("2", "p")
-
-
-@intrinsic
-def _get_double(typingctx, function, pointer):
-    """``double f(void *)``."""
-    return types.float64(types.intp, types.intp), _codegen("d", "p")
-
-
-@intrinsic
-def _set_vect(typingctx, function, pointer, x, y):
-    """``void f(void *, cpVect)``."""
-    return types.void(types.intp, types.intp, types.float64, types.float64), \
-        _codegen("v", "pdd")
-
-
-@intrinsic
-def _set_double(typingctx, function, pointer, value):
-    """``void f(void *, double)``."""
-    return types.void(types.intp, types.intp, types.float64), _codegen("v", "pd")
-
-
-@intrinsic
-def _of_double(typingctx, function, value):
-    """``double f(double)``."""
-    return types.float64(types.intp, types.float64), _codegen("d", "d")
-
 
 # Slots of the address table ``functions`` the compiled code takes.
 GET_POSITION, GET_VELOCITY, GET_ROTATION, GET_ANGLE, GET_SPIN = 0, 1, 2, 3, 4
@@ -127,9 +60,8 @@ def functions() -> np.ndarray:
     """The address table: pymunk's Chipmunk functions, then the C library's ``cos`` and
     ``sin`` (the ones Python's ``math`` calls), at the slots named above."""
     chipmunk = ctypes.CDLL(_chipmunk.__file__)
-    libm = ctypes.CDLL(ctypes.util.find_library("m"))
-    found = [getattr(chipmunk, name) for name in _NAMES] + [libm.cos, libm.sin]
-    table = np.array([ctypes.cast(f, ctypes.c_void_p).value for f in found], dtype=np.intp)
+    found = [ctypes.cast(getattr(chipmunk, name), ctypes.c_void_p).value for name in _NAMES]
+    table = np.array([*found, *libm("cos", "sin")], dtype=np.intp)
     table.setflags(write=False)
     return table
 
@@ -205,32 +137,32 @@ def _aim(functions, body, control, pivot, top, wheel_base, left, right):
     """Robot._aim: the control body set up for this tick's arc."""
     forward = 0.5 * (left + right) * top
     turn = (right - left) * top / wheel_base
-    x, y = _get_vect(functions[GET_POSITION], body)
-    angle = _get_double(functions[GET_ANGLE], body)
-    cos, sin = _of_double(functions[COS], angle), _of_double(functions[SIN], angle)
-    _set_double(functions[SET_ANGLE], control, angle)
+    x, y = get_vect(functions[GET_POSITION], body)
+    angle = get_double(functions[GET_ANGLE], body)
+    cos, sin = of_double(functions[COS], angle), of_double(functions[SIN], angle)
+    set_double(functions[SET_ANGLE], control, angle)
     if abs(forward) >= STRAIGHT_RADIUS * abs(turn):
-        _set_vect(functions[SET_POSITION], control, x, y)
-        _set_vect(functions[SET_VELOCITY], control, forward * cos, forward * sin)
-        _set_double(functions[SET_SPIN], control, 0.0)
-        _set_vect(functions[SET_ANCHOR], pivot, 0.0, 0.0)
+        set_vect(functions[SET_POSITION], control, x, y)
+        set_vect(functions[SET_VELOCITY], control, forward * cos, forward * sin)
+        set_double(functions[SET_SPIN], control, 0.0)
+        set_vect(functions[SET_ANCHOR], pivot, 0.0, 0.0)
     else:
         radius = forward / turn
-        _set_vect(functions[SET_POSITION], control, x - radius * sin, y + radius * cos)
-        _set_vect(functions[SET_VELOCITY], control, 0.0, 0.0)
-        _set_double(functions[SET_SPIN], control, turn)
-        _set_vect(functions[SET_ANCHOR], pivot, 0.0, -radius)
+        set_vect(functions[SET_POSITION], control, x - radius * sin, y + radius * cos)
+        set_vect(functions[SET_VELOCITY], control, 0.0, 0.0)
+        set_double(functions[SET_SPIN], control, turn)
+        set_vect(functions[SET_ANCHOR], pivot, 0.0, -radius)
 
 
 @numba.njit(cache=True)
 def _damp(functions, ball, decay):
     """World._damp_ball: half a tick's rolling friction."""
-    vx, vy = _get_vect(functions[GET_VELOCITY], ball)
+    vx, vy = get_vect(functions[GET_VELOCITY], ball)
     if vx != 0.0 or vy != 0.0:
-        _set_vect(functions[SET_VELOCITY], ball, vx * decay, vy * decay)
-    spin = _get_double(functions[GET_SPIN], ball)
+        set_vect(functions[SET_VELOCITY], ball, vx * decay, vy * decay)
+    spin = get_double(functions[GET_SPIN], ball)
     if spin != 0.0:
-        _set_double(functions[SET_SPIN], ball, spin * decay)
+        set_double(functions[SET_SPIN], ball, spin * decay)
 
 
 @numba.njit(cache=True)
@@ -241,7 +173,7 @@ def advance(functions, space, ball, decay, substeps, dt, handles, parameters, co
     stalls = 0
     _damp(functions, ball, decay)
     for _ in range(substeps):
-        _set_double(functions[STEP], space, dt)
+        set_double(functions[STEP], space, dt)
     _damp(functions, ball, decay)
     for i in range(handles.shape[0]):
         commanded = _larger(abs(wheels[i, LEFT]), abs(wheels[i, RIGHT]))
@@ -249,10 +181,10 @@ def advance(functions, space, ball, decay, substeps, dt, handles, parameters, co
             stalled = False
         else:
             body = handles[i, BODY]
-            rx, ry = _get_vect(functions[GET_ROTATION], body)
-            vx, vy = _get_vect(functions[GET_VELOCITY], body)
+            rx, ry = get_vect(functions[GET_ROTATION], body)
+            vx, vy = get_vect(functions[GET_VELOCITY], body)
             forward = vx * rx + vy * ry
-            spin = _get_double(functions[GET_SPIN], body) * parameters[i, HALF_WHEEL_BASE]
+            spin = get_double(functions[GET_SPIN], body) * parameters[i, HALF_WHEEL_BASE]
             achieved = _larger(abs(forward - spin), abs(forward + spin)) / parameters[i, TOP]
             stalled = achieved < parameters[i, SPEED_FRACTION] * commanded
         counters[i, STALLED] = stalled
@@ -265,31 +197,31 @@ def advance(functions, space, ball, decay, substeps, dt, handles, parameters, co
 def read(functions, ball, handles, state):
     """(4 + 6R,) what the world's view reads of the bodies: the ball's x, y, vx and vy, then
     each robot's x, y, angle (unwrapped), vx, vy and angular velocity."""
-    state[0], state[1] = _get_vect(functions[GET_POSITION], ball)
-    state[2], state[3] = _get_vect(functions[GET_VELOCITY], ball)
+    state[0], state[1] = get_vect(functions[GET_POSITION], ball)
+    state[2], state[3] = get_vect(functions[GET_VELOCITY], ball)
     for i in range(handles.shape[0]):
         body, k = handles[i, BODY], 4 + 6 * i
-        state[k], state[k + 1] = _get_vect(functions[GET_POSITION], body)
-        state[k + 2] = _get_double(functions[GET_ANGLE], body)
-        state[k + 3], state[k + 4] = _get_vect(functions[GET_VELOCITY], body)
-        state[k + 5] = _get_double(functions[GET_SPIN], body)
+        state[k], state[k + 1] = get_vect(functions[GET_POSITION], body)
+        state[k + 2] = get_double(functions[GET_ANGLE], body)
+        state[k + 3], state[k + 4] = get_vect(functions[GET_VELOCITY], body)
+        state[k + 5] = get_double(functions[GET_SPIN], body)
 
 
 @numba.njit(cache=True)
 def _probe(functions, body, pivot, values, out):
     """Every call the tick makes, once, on a probe body and pivot (see check_calls)."""
-    _set_vect(functions[SET_POSITION], body, values[0], values[1])
-    _set_vect(functions[SET_VELOCITY], body, values[2], values[3])
-    _set_double(functions[SET_ANGLE], body, values[4])
-    _set_double(functions[SET_SPIN], body, values[5])
-    _set_vect(functions[SET_ANCHOR], pivot, values[6], values[7])
-    out[0], out[1] = _get_vect(functions[GET_POSITION], body)
-    out[2], out[3] = _get_vect(functions[GET_VELOCITY], body)
-    out[4] = _get_double(functions[GET_ANGLE], body)
-    out[5] = _get_double(functions[GET_SPIN], body)
-    out[6], out[7] = _get_vect(functions[GET_ROTATION], body)
-    out[8] = _of_double(functions[COS], values[4])
-    out[9] = _of_double(functions[SIN], values[4])
+    set_vect(functions[SET_POSITION], body, values[0], values[1])
+    set_vect(functions[SET_VELOCITY], body, values[2], values[3])
+    set_double(functions[SET_ANGLE], body, values[4])
+    set_double(functions[SET_SPIN], body, values[5])
+    set_vect(functions[SET_ANCHOR], pivot, values[6], values[7])
+    out[0], out[1] = get_vect(functions[GET_POSITION], body)
+    out[2], out[3] = get_vect(functions[GET_VELOCITY], body)
+    out[4] = get_double(functions[GET_ANGLE], body)
+    out[5] = get_double(functions[GET_SPIN], body)
+    out[6], out[7] = get_vect(functions[GET_ROTATION], body)
+    out[8] = of_double(functions[COS], values[4])
+    out[9] = of_double(functions[SIN], values[4])
 
 
 _ABI_MACHINES = ("x86_64", "amd64", "aarch64", "arm64")
