@@ -9,6 +9,7 @@ import numpy as np
 from neatsoccer.control.encoders import Encoder
 from neatsoccer.control.network import CompiledNetwork, NetworkSpec
 from neatsoccer.control.protocol import Observation
+from neatsoccer.kernels import Kernels, check_kernels, default_kernels
 from neatsoccer.world.state import Action
 
 DEFAULT_KICK_THRESHOLD = 0.5
@@ -37,10 +38,14 @@ class NetworkController:
     """Drives a robot with an evolved network. The phenotype is compiled once, at construction.
 
     ``last_outputs`` holds the raw outputs of the latest ``act`` (the trial runner records them).
+    ``kernels`` (default: :func:`default_kernels <neatsoccer.kernels.default_kernels>`): with
+    ``numba``, encoder and network run in one compiled call where both are of the kinds
+    :mod:`neatsoccer.control.compiled` compiles, with the same outputs.
     """
 
     def __init__(self, network: NetworkSpec | CompiledNetwork, encoder: Encoder,
-                 outputs: OutputMap = OutputMap(), label: str = "network") -> None:
+                 outputs: OutputMap = OutputMap(), label: str = "network",
+                 kernels: Kernels | None = None) -> None:
         self.network = network if isinstance(network, CompiledNetwork) else network.compile()
         spec = self.network.spec
         if len(spec.inputs) != len(encoder.input_names):
@@ -53,13 +58,21 @@ class NetworkController:
         self.outputs = outputs
         self.label = label
         self.last_outputs: list[float] = [0.0] * outputs.num_outputs
+        self._policy = None
+        if (default_kernels() if kernels is None else check_kernels(kernels)) == "numba":
+            from neatsoccer.control.compiled import policy_for
+
+            self._policy = policy_for(self.network, encoder)
 
     def reset(self, rng: np.random.Generator) -> None:
         self.network.reset()
         self.encoder.reset()
 
     def act(self, observation: Observation) -> Action:
-        out = self.network.activate(self.encoder.encode(observation))
+        policy = self._policy
+        out = None if policy is None else policy.outputs(observation)
+        if out is None:
+            out = self.network.activate(self.encoder.encode(observation))
         self.last_outputs = out
         kick = self.outputs.kick and out[2] > self.outputs.kick_threshold
         return Action(out[0], out[1], kick)

@@ -1,0 +1,227 @@
+"""A network controller's tick in one numba-compiled call: encoder, then network.
+
+Selected by :mod:`neatsoccer.kernels`; this module imports numba. :func:`policy_for` turns a
+:class:`~neatsoccer.control.network.CompiledNetwork` and its encoder into a :class:`Policy`
+when both are of the kinds compiled here (a feed-forward network of ``sum`` nodes with ``tanh``
+or ``sigmoid`` activations, the ones every shipped INI uses; the ``paper7``, ``blobs`` and
+``blobs_edges`` encoders), else None, and the controller keeps its Python path. A policy reads
+the camera's blob rows as they are, without making a :class:`~neatsoccer.vision.blobs.Blob`
+per colour.
+
+What keeps the bits the same: the encoders' and the generated network code's operations, in
+their order (the network's sums start at 0.0 and add link by link, as the generated code does
+before Python 3.12); Python's ``min`` and ``max`` tie rules; the C library's ``tanh`` and
+``exp``, which Python's ``math`` calls, called by address (:mod:`neatsoccer.ccall`); and the
+ball distance of ``paper7`` computed by Python's ``math.hypot`` outside the kernel (CPython
+computes it its own way, not the C library's).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import sys
+
+import numba
+import numpy as np
+
+from neatsoccer.ccall import libm, of_double
+from neatsoccer.control.encoders import CAMERA_THIRD, BlobsEncoder, Paper7Encoder
+from neatsoccer.control.network import CompiledNetwork
+from neatsoccer.control.protocol import Observation
+from neatsoccer.vision.blobs import AREA, SEEN, WIDTH, Blobs, X
+
+TANH, SIGMOID = 0, 1
+PAPER7, BLOBS = 0, 1
+_ACTIVATIONS = {"tanh": TANH, "sigmoid": SIGMOID}
+_THIRD = CAMERA_THIRD  # numba's cache sees this file alone: a test checks they agree
+
+
+@functools.cache
+def _functions() -> np.ndarray:
+    """The C library's ``tanh`` and ``exp``, by address."""
+    table = np.array(libm("tanh", "exp"), dtype=np.intp)
+    table.setflags(write=False)
+    return table
+
+
+class NetworkArrays:
+    """A feed-forward network as arrays: slots 0..I-1 hold the inputs, then one slot per
+    evaluated node in order, then one that stays 0 (outputs never evaluated read it)."""
+
+    def __init__(self, network: CompiledNetwork) -> None:
+        spec = network.spec
+        slot = {key: i for i, key in enumerate(spec.inputs)}
+        for node in spec.nodes:
+            slot[node.node] = len(slot)
+        zero = len(slot)
+        # An output read before it is evaluated reads 0.0: its slot is zeroed every call.
+        self.size = zero + 1
+        self.inputs = len(spec.inputs)
+        self.bias = np.array([n.bias for n in spec.nodes], dtype=float)
+        self.response = np.array([n.response for n in spec.nodes], dtype=float)
+        self.activation = np.array([_ACTIVATIONS[n.activation] for n in spec.nodes],
+                                   dtype=np.int64)
+        self.start = np.cumsum([0] + [len(n.links) for n in spec.nodes]).astype(np.int64)
+        self.source = np.array([slot[i] for n in spec.nodes for i, _ in n.links],
+                               dtype=np.int64)
+        self.weight = np.array([w for n in spec.nodes for _, w in n.links], dtype=float)
+        self.outputs = np.array([slot.get(k, zero) for k in spec.outputs], dtype=np.int64)
+
+    @staticmethod
+    def supports(network: CompiledNetwork) -> bool:
+        spec = network.spec
+        # Before Python 3.12 the generated code's sums are "+" link by link, as here.
+        return (not spec.recurrent and sys.version_info < (3, 12)
+                and all(n.aggregation == "sum" and n.activation in _ACTIVATIONS
+                        for n in spec.nodes))
+
+
+def _arrays(network: CompiledNetwork) -> NetworkArrays:
+    """The network's arrays, made once per compiled network (matches share them)."""
+    arrays = getattr(network, "_arrays", None)
+    if arrays is None:
+        arrays = network._arrays = NetworkArrays(network)
+    return arrays
+
+
+class Policy:
+    """One controller's encoder and network on the compiled kernel."""
+
+    def __init__(self, network: CompiledNetwork, encoder: Paper7Encoder | BlobsEncoder) -> None:
+        self.net = _arrays(network)
+        self.encoder = encoder
+        if isinstance(encoder, Paper7Encoder):
+            self.kind = PAPER7
+            self.colours = (encoder.goal_colour, encoder.ball_colour)
+            self.constants = np.array([encoder.field_width, encoder.field_diagonal])
+            edges: list[bool] = []
+        else:
+            self.kind = BLOBS
+            self.colours = tuple(colour for _, colour in encoder.targets)
+            self.constants = np.zeros(2)
+            edges = [prefix in encoder.edges for prefix, _ in encoder.targets]
+        self.edges = np.array(edges, dtype=np.bool_)
+        self.rows = np.zeros(len(self.colours), dtype=np.int64)
+        self._rows_for: tuple[str, ...] | None = None
+        self.values = np.zeros(self.net.size)
+        self.out = np.zeros(len(self.net.outputs))
+
+    def outputs(self, observation: Observation) -> list[float] | None:
+        """The network's outputs for this observation, or None where the Python path must
+        answer (blobs that are not a camera's :class:`Blobs`, or that lack a colour
+        ``paper7`` needs: Python raises the error)."""
+        blobs = observation.blobs
+        if type(blobs) is not Blobs:
+            return None
+        if blobs._colours is not self._rows_for:
+            index = blobs._index
+            if self.kind == PAPER7 and not all(c in index for c in self.colours):
+                return None
+            self.rows[:] = [index.get(c, -1) for c in self.colours]
+            self._rows_for = blobs._colours
+        distance = 0.0
+        if self.kind == PAPER7:
+            me, ball = observation.view.robots[observation.robot], observation.view.ball
+            distance = math.hypot(ball.x - me.x, ball.y - me.y)
+        net = self.net
+        policy(self.kind, blobs._rows, self.rows, self.edges, self.constants, distance,
+               observation.breakbeam, observation.stalled, _functions(), net.inputs, net.bias,
+               net.response, net.activation, net.start, net.source, net.weight, net.outputs,
+               self.values, self.out)
+        return self.out.tolist()
+
+
+def policy_for(network: CompiledNetwork, encoder) -> Policy | None:
+    """A :class:`Policy` for this network and encoder, or None where either is of a kind not
+    compiled here."""
+    if type(encoder) not in (Paper7Encoder, BlobsEncoder) or not NetworkArrays.supports(network):
+        return None
+    return Policy(network, encoder)
+
+
+# -- the kernel ------------------------------------------------------------------------------
+
+
+@numba.njit(cache=True)
+def _smaller(first: float, second: float) -> float:
+    """Python's ``min(first, second)``: the first unless the second is less."""
+    return second if second < first else first
+
+
+@numba.njit(cache=True)
+def _larger(first: float, second: float) -> float:
+    """Python's ``max(first, second)``: the first unless the second is greater."""
+    return second if second > first else first
+
+
+@numba.njit(cache=True)
+def _paper7(rows, colour_rows, constants, distance, breakbeam, values):
+    """Paper7Encoder.encode into ``values[:7]``."""
+    width, diagonal = constants[0], constants[1]
+    near = width / (width + _larger(0.0, distance))
+    goal, ball = colour_rows[0], colour_rows[1]
+    values[0] = 1.0 if rows[goal, SEEN] != 0.0 else 0.0
+    values[1] = _smaller(1.0, distance / diagonal)
+    for k in range(2, 6):
+        values[k] = 0.0
+    if rows[ball, SEEN] == 0.0:
+        values[5] = near
+    elif rows[ball, X] < -_THIRD:
+        values[2] = near
+    elif rows[ball, X] > _THIRD:
+        values[4] = near
+    else:
+        values[3] = near
+    values[6] = 1.0 if breakbeam else 0.0
+
+
+@numba.njit(cache=True)
+def _blobs(rows, colour_rows, edges, breakbeam, stalled, values):
+    """BlobsEncoder.encode into ``values``' first slots."""
+    k = 0
+    for t in range(colour_rows.shape[0]):
+        row = colour_rows[t]
+        seen = row >= 0 and rows[row, SEEN] != 0.0
+        if seen:
+            values[k], values[k + 1], values[k + 2] = rows[row, X], math.sqrt(rows[row, AREA]), 1.0
+        else:
+            values[k], values[k + 1], values[k + 2] = 0.0, 0.0, 0.0
+        k += 3
+        if edges[t]:
+            if seen:
+                values[k] = rows[row, X] - rows[row, WIDTH]
+                values[k + 1] = rows[row, X] + rows[row, WIDTH]
+            else:
+                values[k], values[k + 1] = 0.0, 0.0
+            k += 2
+    values[k] = 1.0 if breakbeam else 0.0
+    values[k + 1] = 1.0 if stalled else 0.0
+
+
+@numba.njit(cache=True)
+def policy(kind, rows, colour_rows, edges, constants, distance, breakbeam, stalled, functions,
+           inputs, bias, response, activation, start, source, weight, output_slots, values,
+           out):
+    """Encode (``kind``: PAPER7 or BLOBS) into the first ``inputs`` slots of ``values``, then
+    evaluate the network's nodes in order into the next ones, and copy its outputs into
+    ``out``; the generated code's operations in its order (see the module docstring)."""
+    if kind == PAPER7:
+        _paper7(rows, colour_rows, constants, distance, breakbeam, values)
+    else:
+        _blobs(rows, colour_rows, edges, breakbeam, stalled, values)
+    for k in range(inputs, values.shape[0]):
+        values[k] = 0.0
+    for n in range(bias.shape[0]):
+        total = 0.0
+        for link in range(start[n], start[n + 1]):
+            total = total + values[source[link]] * weight[link]
+        z = bias[n] + response[n] * total
+        if activation[n] == TANH:
+            values[inputs + n] = of_double(functions[0],
+                                           _larger(-60.0, _smaller(60.0, 2.5 * z)))
+        else:
+            values[inputs + n] = 1.0 / (1.0 + of_double(
+                functions[1], -_larger(-60.0, _smaller(60.0, 5.0 * z))))
+    for k in range(output_slots.shape[0]):
+        out[k] = values[output_slots[k]]
