@@ -97,3 +97,73 @@ def libm(*names: str) -> list[int]:
     """The addresses of the C library's functions ``names`` (``cos``, ``exp``, ...)."""
     library = _libm()
     return [ctypes.cast(getattr(library, name), ctypes.c_void_p).value for name in names]
+
+
+_INT32, _INT64 = ir.IntType(32), ir.IntType(64)
+_ROW_MAJOR, _NO_TRANSPOSE = 101, 111
+_DGEMM = ir.FunctionType(ir.VoidType(), [_INT32, _INT32, _INT32, _INT64, _INT64, _INT64,
+                                         _DOUBLE, _POINTER, _INT64, _POINTER, _INT64, _DOUBLE,
+                                         _POINTER, _INT64])
+_DGEMV = ir.FunctionType(ir.VoidType(), [_INT32, _INT32, _INT64, _INT64, _DOUBLE, _POINTER,
+                                         _INT64, _POINTER, _INT64, _DOUBLE, _POINTER, _INT64])
+
+
+def _matrices(*arrays) -> bool:
+    return all(isinstance(t, types.Array) and t.ndim == 2 and t.layout == "C"
+               and t.dtype == types.float64 for t in arrays)
+
+
+@intrinsic
+def matmul(typingctx, dgemm, dgemv, a, b, c):
+    """``c = a @ b`` for C-contiguous float64 matrices, by an ILP64 CBLAS (64-bit integers)
+    at addresses ``dgemm`` and ``dgemv``, with the call numpy's ``matmul`` makes for such
+    matrices: ``cblas_dgemm`` (row-major, neither transposed, alpha 1, beta 0), or
+    ``cblas_dgemv`` when ``b`` is one column. (numpy makes other calls when ``a`` is one row
+    or ``a`` is ``b``'s transpose; :func:`numpy_blas`'s users check their shapes' bits.)"""
+    if not _matrices(a, b, c):
+        return None
+    signature = types.void(types.intp, types.intp, a, b, c)
+
+    def codegen(context, builder, sig, values):
+        from numba.core import cgutils
+
+        arrays = [context.make_array(t)(context, builder, v)
+                  for t, v in zip(sig.args[2:], values[2:], strict=True)]
+        m, k = cgutils.unpack_tuple(builder, arrays[0].shape, 2)
+        n = cgutils.unpack_tuple(builder, arrays[1].shape, 2)[1]
+        a_data, b_data, c_data = (builder.bitcast(array.data, _POINTER) for array in arrays)
+        one_column = builder.icmp_signed("==", n, _INT64(1))
+        with builder.if_else(one_column) as (column, matrix):
+            with column:
+                target = builder.inttoptr(values[1], _DGEMV.as_pointer())
+                builder.call(target, [_INT32(_ROW_MAJOR), _INT32(_NO_TRANSPOSE), m, k,
+                                      _DOUBLE(1.0), a_data, k, b_data, _INT64(1),
+                                      _DOUBLE(0.0), c_data, _INT64(1)])
+            with matrix:
+                target = builder.inttoptr(values[0], _DGEMM.as_pointer())
+                builder.call(target, [_INT32(_ROW_MAJOR), _INT32(_NO_TRANSPOSE),
+                                      _INT32(_NO_TRANSPOSE), m, n, k, _DOUBLE(1.0), a_data, k,
+                                      b_data, n, _DOUBLE(0.0), c_data, n])
+        return context.get_dummy_value()
+
+    return signature, codegen
+
+
+@functools.cache
+def numpy_blas() -> tuple[int, int] | None:
+    """The addresses of ``cblas_dgemm`` and ``cblas_dgemv`` in the OpenBLAS that numpy's own
+    wheel ships and calls (ILP64: 64-bit integers), or None for a numpy built otherwise."""
+    import glob
+    import os
+
+    import numpy
+
+    folder = os.path.join(os.path.dirname(os.path.dirname(numpy.__file__)), "numpy.libs")
+    for path in sorted(glob.glob(os.path.join(folder, "libscipy_openblas64_*.so*"))):
+        try:
+            library = ctypes.CDLL(path)
+            found = (library.scipy_cblas_dgemm64_, library.scipy_cblas_dgemv64_)
+        except (OSError, AttributeError):
+            continue
+        return tuple(ctypes.cast(f, ctypes.c_void_p).value for f in found)
+    return None

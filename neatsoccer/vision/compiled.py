@@ -1,12 +1,13 @@
 """The analytic camera's frame in numba-compiled kernels, bit for bit the numpy path's.
 
-Selected by :mod:`neatsoccer.kernels`; this module imports numba. Two compiled calls a
-frame do, for all of a rig's cameras at once, what :meth:`ColumnCaster.cast_layer_major
+Selected by :mod:`neatsoccer.kernels`; this module imports numba. One compiled call a frame
+(:func:`project_rows`; two where numpy must make the matrix products, see below) does, for
+all of a rig's cameras at once, what :meth:`ColumnCaster.cast_layer_major
 <neatsoccer.vision.raycast.ColumnCaster.cast_layer_major>`,
 :meth:`AnalyticBlobs.found_of <neatsoccer.vision.analytic.AnalyticBlobs.found_of>` and
 :func:`~neatsoccer.vision.noise.noisy_rows_from_boxes` do in numpy: :func:`prepare` works out
 every robot box's frame and every camera's position and rays (:func:`fill_rays`), and after
-numpy's matrix products :func:`frame_rows` does the slab tests, the ball's drum, projection to
+the matrix products :func:`frame_rows` does the slab tests, the ball's drum, projection to
 rows (:func:`cast_layers`), then occlusion, column chains and blob rows with their noise
 (:func:`blob_rows`). What keeps the bits the same:
 
@@ -17,11 +18,13 @@ rows (:func:`cast_layers`), then occlusion, column chains and blob rows with the
 - Sines and cosines are Python's ``math`` (the C library's) on both paths, computed before
   the kernels run: not numpy's vectorized ones, which may pick their bits by CPU, nor
   compiled ones, which numba may vectorize (with Intel's SVML, when installed).
-- What the kernels cannot reproduce stays in numpy and comes in as input: the two matrix
-  products of :meth:`ColumnCaster.project <neatsoccer.vision.raycast.ColumnCaster.project>`
-  (BLAS picks their bits by CPU, fusing multiply-adds or not), and every noise draw, made with
-  the same generator calls in the same order before the kernel runs (a frame's draws never
-  depend on the scene).
+- The two matrix products of :meth:`ColumnCaster.project
+  <neatsoccer.vision.raycast.ColumnCaster.project>` are BLAS's, whose bits depend on the CPU
+  (fusing multiply-adds or not): the kernel calls the very BLAS functions numpy calls for them
+  (:func:`neatsoccer.ccall.matmul`, numpy's own OpenBLAS), where a check on random matrices of
+  the workspace's shapes gives numpy's bits; else numpy makes them between two calls. Every
+  noise draw is made in Python, with the same generator calls in the same order, before the
+  kernel runs (a frame's draws never depend on the scene).
 - The rest is integers: rows, runs and boxes.
 
 Two shortcuts of the numpy path are not taken, because they change no result: the kernel works
@@ -38,11 +41,13 @@ rest comes in as arguments.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numba
 import numpy as np
 
+from neatsoccer.ccall import matmul, numpy_blas
 from neatsoccer.vision.analytic import AnalyticBlobs
 from neatsoccer.vision.raycast import (
     BALL_LAYER,
@@ -81,24 +86,26 @@ class CompiledAnalytic:
         ``rng`` is given: what ``noisy_rows_from_boxes`` gives from the numpy path's boxes,
         with the same draws."""
         spec = self.spec
-        local = self.project(view, robots)[2]
-        prepared = self._prepared[robots]
+        prepared = self._poses(view, robots)
         ball = view.ball
         if rng is None:
-            return frame_rows(local, *prepared.head, float(ball.x), float(ball.y),
-                              float(ball.radius), 2 * ball.radius <= spec.mount_height_m,
-                              *prepared.clean)
-        edges, chance = prepared.edges, prepared.chance
-        jitter, drop = prepared.jitter, prepared.drop
-        if jitter > 0 or drop > 0:
-            for camera in range(len(robots)):  # as noisy_rows_from_boxes draws them
-                if jitter > 0:
-                    rng.standard_normal(out=edges[camera])
-                if drop > 0:
-                    rng.random(out=chance[camera])
-        return frame_rows(local, *prepared.head, float(ball.x), float(ball.y),
-                          float(ball.radius), 2 * ball.radius <= spec.mount_height_m,
-                          *prepared.noisy)
+            tail = prepared.clean
+        else:
+            tail = prepared.noisy
+            edges, chance = prepared.edges, prepared.chance
+            jitter, drop = prepared.jitter, prepared.drop
+            if jitter > 0 or drop > 0:
+                for camera in range(len(robots)):  # as noisy_rows_from_boxes draws them
+                    if jitter > 0:
+                        rng.standard_normal(out=edges[camera])
+                    if drop > 0:
+                        rng.random(out=chance[camera])
+        ball_args = (float(ball.x), float(ball.y), float(ball.radius),
+                     2 * ball.radius <= spec.mount_height_m)
+        if prepared.blas is not None:  # the whole frame in one compiled call
+            return project_rows(*prepared.blas, *prepared.projection, prepared.local,
+                                *prepared.head, *ball_args, *tail)
+        return frame_rows(self._products(prepared)[1], *prepared.head, *ball_args, *tail)
 
     def project(self, view: WorldView, robots: tuple[str, ...]
                 ) -> tuple[_Workspace, np.ndarray, np.ndarray]:
@@ -107,8 +114,15 @@ class CompiledAnalytic:
         (2B, N) ``local``; the workspace's rays and their matrix product as there. One compiled
         call (:func:`prepare`) does the per-robot arithmetic and the rays, and numpy makes the
         same two matrix products, because BLAS decides their bits."""
-        caster = self._caster
-        work = caster._workspace(view, robots)
+        prepared = self._poses(view, robots)
+        positions, local = self._products(prepared)
+        return prepared.work, positions, local
+
+    def _poses(self, view: WorldView, robots: tuple[str, ...]) -> _Prepared:
+        """The prepared workspace for ``view`` and these cameras, with this frame's robot
+        poses in it (x, y, and the heading's cosine and sine: Python's ``math``, as on the
+        numpy path)."""
+        work = self._caster._workspace(view, robots)
         prepared = self._prepared.get(robots)
         if prepared is None or prepared.work is not work:
             prepared = self._prepared[robots] = _Prepared(self, work, view, robots)
@@ -118,12 +132,16 @@ class CompiledAnalytic:
             heading = robot.heading
             values += (robot.x, robot.y, cos(heading), sin(heading))
         prepared.flat_state[:] = values
-        prepare(prepared.state, prepared.cameras, prepared.half_lengths, work.robot_slots,
-                caster.u, work.constants, work.trig, work.rays, prepared.positions)
-        positions = prepared.positions
-        local = work.frame @ positions
+        return prepared
+
+    def _products(self, prepared: _Prepared) -> tuple[np.ndarray, np.ndarray]:
+        """:func:`prepare`, then numpy's two matrix products: (2, N) the cameras' positions
+        and (2B, N) ``local``; the rays' product into the workspace."""
+        prepare(*prepared.projection)
+        work = prepared.work
+        local = work.frame @ prepared.positions
         np.matmul(work.frame, work.rays_flat, out=work.inverse)
-        return work, positions, local
+        return prepared.positions, local
 
     def _cast_arguments(self, view: WorldView, robots: tuple[str, ...]) -> tuple:
         """:func:`cast_layers`' arguments for ``view``; prepares what a new workspace (a new
@@ -153,6 +171,17 @@ class _Prepared:
         self.half_lengths = np.array([view.robots[name].length / 2 for name in robots])
         self.positions = np.zeros((2, len(robots)))
         spec, caster = compiled.spec, compiled._caster
+        self.projection = (self.state, self.cameras, self.half_lengths, work.robot_slots,
+                           caster.u, work.constants, work.trig, work.rays, self.positions)
+        """:func:`prepare`'s arguments."""
+        self.local = np.zeros((work.frame.shape[0], len(robots)))
+        blas = numpy_blas()
+        shapes = ((work.frame.shape, self.positions.shape),
+                  (work.frame.shape, work.rays_flat.shape))
+        self.blas = blas if blas is not None and all(_blas_agrees(blas, *s) for s in shapes) \
+            else None
+        """numpy's BLAS for :func:`project_rows`, where it gives numpy's bits for this
+        workspace's two products; else None, and numpy makes them."""
         self.head = (work.offset, work.inverse_3d, work.half_bounds, caster.depth_limit_above,
                      work.wall_colours, work.n_walls, work.trig, self.positions)
         """:func:`cast_layers`' arguments between ``local`` and the ball's."""
@@ -197,6 +226,52 @@ def prepare(state, cameras, half_lengths, robot_slots, u, constants, trig, rays,
         trig[0, n] = cos
         trig[1, n] = sin
     fill_rays(u, trig, rays)
+
+
+@functools.cache
+def _blas_agrees(blas: tuple[int, int], a_shape: tuple[int, int],
+                 b_shape: tuple[int, int]) -> bool:
+    """Whether :func:`neatsoccer.ccall.matmul` with ``blas`` gives numpy's ``@`` bit for bit
+    on random matrices of these shapes (numpy may call BLAS otherwise, or not at all)."""
+    rng = np.random.default_rng(0)
+    for _ in range(8):
+        a = rng.normal(size=a_shape) * rng.uniform(0.01, 100)
+        b = rng.normal(size=b_shape) * rng.uniform(0.01, 100)
+        c = np.empty((a_shape[0], b_shape[1]))
+        _product(*blas, a, b, c)
+        if not np.array_equal(c, a @ b):
+            return False
+    return True
+
+
+@numba.njit(cache=True)
+def _product(dgemm, dgemv, a, b, c) -> None:
+    matmul(dgemm, dgemv, a, b, c)
+
+
+@numba.njit(cache=True)
+def project_rows(dgemm, dgemv, state, cameras, half_lengths, robot_slots, u, constants, trig,
+                 rays, positions, local, offset, directions, half_bounds, limit, wall_colours,
+                 n_walls, head_trig, head_positions, ball_x, ball_y, ball_radius,
+                 ball_looks_down, robots_look_down, tail_u, norm_sq, inv_norm_sq, top_scales,
+                 bottom_scale, centre, height, near_m, class_layer, class_colour, edges, chance,
+                 jitter, drop, min_blob_px):
+    """A whole frame in one call: :func:`prepare`, the two matrix products of
+    :meth:`ColumnCaster.project <neatsoccer.vision.raycast.ColumnCaster.project>` by numpy's
+    own BLAS (the call numpy makes, so its bits), then :func:`frame_rows`. ``local`` (2B, N)
+    receives the first product; ``directions`` is the workspace's ``inverse_3d``, which the
+    second fills."""
+    prepare(state, cameras, half_lengths, robot_slots, u, constants, trig, rays, positions)
+    axes = offset.shape[0]  # two per box: the workspace's frame is (2B, 2)
+    frame = constants[:2 * axes].reshape(axes, 2)
+    matmul(dgemm, dgemv, frame, positions, local)
+    matmul(dgemm, dgemv, frame, rays.reshape(2, rays.shape[1] * rays.shape[2]),
+           directions.reshape(axes, directions.shape[1] * directions.shape[2]))
+    return frame_rows(local, offset, directions, half_bounds, limit, wall_colours, n_walls,
+                      head_trig, head_positions, ball_x, ball_y, ball_radius, ball_looks_down,
+                      robots_look_down, tail_u, norm_sq, inv_norm_sq, top_scales, bottom_scale,
+                      centre, height, near_m, class_layer, class_colour, edges, chance, jitter,
+                      drop, min_blob_px)
 
 
 @numba.njit(cache=True)

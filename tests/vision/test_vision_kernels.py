@@ -73,6 +73,31 @@ def test_kernels_agree_on_random_play(phase2, numba_kernels, noise):
     assert np.all(seen >= 20), seen  # every colour class, many times over
 
 
+@pytest.mark.parametrize("blas", ["numpy's BLAS", "numpy"])
+def test_kernels_agree_with_and_without_numpy_blas(phase2, numba_kernels, monkeypatch, blas):
+    """The compiled frame makes the camera's two matrix products with the BLAS numpy calls
+    where that gives numpy's bits (checked per shape); without it, numpy makes them."""
+    from neatsoccer.vision import compiled
+
+    if blas == "numpy":
+        monkeypatch.setattr(compiled, "numpy_blas", lambda: None)
+    elif compiled.numpy_blas() is None:
+        pytest.skip("this numpy does not ship its own OpenBLAS")
+    views = []
+    for seed in range(4):
+        rng = np.random.default_rng(seed)
+        world = World.from_rng(phase2, rng)
+        for _ in range(25):
+            views.append(world.view())
+            world.step(random_actions(world, rng))
+    for robots in (ROBOTS, ("player",)):  # one camera: numpy's product is a matrix-vector one
+        rig = CameraRig(CameraSpec(noise=DEFAULT_NOISE), robots, "numba")
+        rig.observe(views[0], np.random.default_rng(0))
+        prepared = next(iter(rig._cameras[0]._compiled._prepared.values()))
+        assert (prepared.blas is None) == (blas == "numpy")
+        assert_kernels_agree(CameraSpec(noise=DEFAULT_NOISE), views, robots)
+
+
 def test_kernels_agree_as_worlds_change(phase1, phase2, numba_kernels):
     """One rig and camera over trials of two worlds in turn, with other robots: every new
     world rebuilds what the compiled frame keeps."""

@@ -1,0 +1,51 @@
+"""Calling C by address from compiled code (neatsoccer.ccall) gives what Python gets."""
+
+import math
+
+import numpy as np
+import pytest
+
+from neatsoccer.kernels import numba_imports
+
+pytestmark = pytest.mark.skipif(not numba_imports(), reason="numba is not installed")
+
+
+def test_libm_by_address_is_pythons_math():
+    import numba
+
+    from neatsoccer.ccall import libm, of_double
+
+    @numba.njit
+    def each(function, values, out):
+        for i in range(values.shape[0]):
+            out[i] = of_double(function, values[i])
+
+    values = np.random.default_rng(0).normal(0.0, 10.0, 2000)
+    for name in ("cos", "sin", "exp", "tanh"):
+        out = np.empty_like(values)
+        each(libm(name)[0], values, out)
+        assert out.tolist() == [getattr(math, name)(v) for v in values.tolist()], name
+
+
+def test_matmul_by_numpy_blas_is_numpys_matmul():
+    import numba
+
+    from neatsoccer.ccall import matmul, numpy_blas
+
+    blas = numpy_blas()
+    if blas is None:
+        pytest.skip("this numpy does not ship its own OpenBLAS")
+
+    @numba.njit
+    def product(dgemm, dgemv, a, b, c):
+        matmul(dgemm, dgemv, a, b, c)
+
+    rng = np.random.default_rng(1)
+    for trial in range(600):
+        m, k = int(rng.integers(2, 40)), int(rng.integers(1, 4))
+        n = 1 if trial % 3 == 0 else int(rng.integers(2, 200))
+        a = rng.normal(size=(m, k)) * rng.uniform(0.01, 10)
+        b = rng.normal(size=(k, n))
+        c = np.empty((m, n))
+        product(*blas, a, b, c)
+        assert np.array_equal(c, a @ b), (m, k, n)
