@@ -4,23 +4,24 @@
 Selected by :mod:`neatsoccer.kernels`; this module imports numba. :class:`CompiledTick` does a
 tick in two compiled calls: :func:`command` (each robot's wheel commands through the stuck
 reflex, its control body aimed along the commanded arc, and its kicker's cooldown) and
-:func:`advance` (the ball's rolling friction, the physics steps, each robot's stall flag, and
-the bodies' state read back for the view). The kicks themselves stay in Python between the two:
-they are rare, and they use ``math.hypot``, which CPython computes its own way.
+:func:`advance` (the ball's rolling friction, the physics steps and each robot's stall flag);
+:func:`read` gives :meth:`World.view <neatsoccer.world.world.World.view>` the bodies' state.
+The kicks themselves stay in Python between the two calls: they are rare, and the kick's
+speed cap uses ``math.hypot``, which CPython computes its own way.
 
 The compiled code calls Chipmunk itself: the very C functions that pymunk's properties and
-:mod:`~neatsoccer.world.chipmunk` call, found in pymunk's own library and called through their
-addresses (:mod:`neatsoccer.ccall`), so the physics is the same code on the same bodies. Chipmunk's
-``cpVect`` (two doubles) goes in as two doubles and comes back as a two-double struct, which is
-how C passes it on x86-64 and on ARM64 (elsewhere the compiled tick is not used);
-:func:`calls_problem` tries every call on a probe body against pymunk's own before a world
-uses them. Collision callbacks run inside the steps as they
-do when Python calls ``cpSpaceStep``.
+:mod:`~neatsoccer.world.chipmunk` call, found in pymunk's own library and called through
+their addresses (:mod:`neatsoccer.ccall`), so the physics is the same code on the same
+bodies. Chipmunk's ``cpVect`` (two doubles) goes in as two doubles and comes back as a
+two-double struct, which is how C passes it on x86-64 and on ARM64 (elsewhere the compiled
+tick is not used); :func:`calls_problem` tries every call on a probe body against pymunk's
+own before a world uses them. Collision callbacks run inside the steps as they do when
+Python calls ``cpSpaceStep``.
 
 What keeps the bits the same: every floating-point operation is the Python path's, in its
-order (no fastmath, so nothing is fused into multiply-adds), and the cosines and sines are the C
-library's ``cos`` and ``sin``, which Python's ``math`` calls, called by address too (a compiled
-``math.cos`` could be vectorized with other last bits).
+order (no fastmath, so nothing is fused into multiply-adds), and the cosines and sines are the
+C library's ``cos`` and ``sin``, which Python's ``math`` calls, called by address too (a
+compiled ``math.cos`` could be vectorized with other last bits).
 
 The compiled functions take every address as an argument, so ``cache=True`` holds: the first
 call in a checkout compiles (a few seconds), later processes load the machine code.
