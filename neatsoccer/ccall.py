@@ -19,6 +19,7 @@ import ctypes
 import ctypes.util
 import functools
 
+import numba
 from llvmlite import ir
 from numba import types
 from numba.extending import intrinsic
@@ -32,11 +33,13 @@ _VECT = ir.LiteralStructType([_DOUBLE, _DOUBLE])
 
 def _codegen(returns: str, takes: str):
     """The code of a call to the C function whose address is the first argument. ``takes``:
-    one letter per further argument, ``p`` a pointer (an address as an integer) or ``d`` a
-    double; ``returns``: ``v`` nothing, ``d`` a double, ``2`` a two-double struct (a
-    tuple)."""
-    llvm_type = ir.FunctionType({"v": ir.VoidType(), "d": _DOUBLE, "2": _VECT}[returns],
-                                [_POINTER if kind == "p" else _DOUBLE for kind in takes])
+    one letter per further argument, ``p`` a pointer (an address as an integer), ``l`` a
+    64-bit integer or ``d`` a double; ``returns``: ``v`` nothing, ``d`` a double, ``p`` a
+    pointer (as an integer), ``2`` a two-double struct (a tuple)."""
+    kinds = {"p": _POINTER, "d": _DOUBLE, "l": ir.IntType(64)}
+    llvm_type = ir.FunctionType(
+        {"v": ir.VoidType(), "d": _DOUBLE, "2": _VECT, "p": _POINTER}[returns],
+        [kinds[kind] for kind in takes])
 
     def codegen(context, builder, signature, values):
         target = builder.inttoptr(values[0], llvm_type.as_pointer())
@@ -47,6 +50,8 @@ def _codegen(returns: str, takes: str):
             return context.get_dummy_value()
         if returns == "d":
             return result
+        if returns == "p":
+            return builder.ptrtoint(result, ir.IntType(64))
         return context.make_tuple(builder, signature.return_type,
                                   [builder.extract_value(result, 0),
                                    builder.extract_value(result, 1)])
@@ -167,3 +172,55 @@ def numpy_blas() -> tuple[int, int] | None:
             continue
         return tuple(ctypes.cast(f, ctypes.c_void_p).value for f in found)
     return None
+
+
+# -- calling a Python function of two floats ------------------------------------------------
+
+
+@intrinsic
+def _new_float(typingctx, function, value):
+    """``PyObject *PyFloat_FromDouble(double)``."""
+    return types.intp(types.intp, types.float64), _codegen("p", "d")
+
+
+@intrinsic
+def _vectorcall(typingctx, function, callable_, arguments, count, names):
+    """``PyObject *PyObject_Vectorcall(PyObject *, PyObject *const *, size_t, PyObject *)``."""
+    return types.intp(types.intp, types.intp, types.intp, types.int64, types.intp), \
+        _codegen("p", "ppl" + "p")
+
+
+@intrinsic
+def _release(typingctx, function, pointer):
+    """``void Py_DecRef(PyObject *)``."""
+    return types.void(types.intp, types.intp), _codegen("v", "p")
+
+
+PY_NEW_FLOAT, PY_VECTORCALL, PY_AS_DOUBLE, PY_RELEASE = range(4)
+
+
+@functools.cache
+def python_api() -> tuple[int, int, int, int]:
+    """The addresses of the C-API functions :func:`call_python` uses, at the slots above."""
+    api = ctypes.pythonapi
+    return tuple(ctypes.cast(getattr(api, name), ctypes.c_void_p).value for name in (
+        "PyFloat_FromDouble", "PyObject_Vectorcall", "PyFloat_AsDouble", "Py_DecRef"))
+
+
+@numba.njit(cache=True)
+def call_python(api, function, x, y, scratch):
+    """``function(x, y)`` for the Python function at address ``function`` (``id`` of a
+    function that lives as long as the process, such as ``math.hypot``) that takes two floats
+    and returns a float and never raises: Python's own result, bits included, from compiled
+    code that holds the GIL (numba's ``nopython`` mode without ``nogil``). ``api`` is
+    :func:`python_api`'s table as an array; ``scratch`` an int64 array of 2, for the
+    arguments."""
+    x_object = _new_float(api[PY_NEW_FLOAT], x)
+    y_object = _new_float(api[PY_NEW_FLOAT], y)
+    scratch[0], scratch[1] = x_object, y_object
+    result = _vectorcall(api[PY_VECTORCALL], function, scratch.ctypes.data, 2, 0)
+    value = get_double(api[PY_AS_DOUBLE], result)
+    _release(api[PY_RELEASE], result)
+    _release(api[PY_RELEASE], x_object)
+    _release(api[PY_RELEASE], y_object)
+    return value

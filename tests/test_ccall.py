@@ -49,3 +49,24 @@ def test_matmul_by_numpy_blas_is_numpys_matmul():
         c = np.empty((m, n))
         product(*blas, a, b, c)
         assert np.array_equal(c, a @ b), (m, k, n)
+
+
+def test_call_python_gives_pythons_own_hypot_and_atan2():
+    import numba
+
+    from neatsoccer.ccall import call_python, python_api
+
+    @numba.njit
+    def each(api, function, xs, ys, scratch, out):
+        for i in range(xs.shape[0]):
+            out[i] = call_python(api, function, xs[i], ys[i], scratch)
+
+    rng = np.random.default_rng(2)
+    xs, ys = rng.normal(0.0, 3.0, 5000), rng.normal(0.0, 3.0, 5000)
+    xs[:10], ys[:10] = 0.0, -0.0  # zeros, both signs
+    api, scratch, out = np.array(python_api(), dtype=np.intp), np.zeros(2, np.int64), \
+        np.empty(5000)
+    for function in (math.hypot, math.atan2):
+        each(api, id(function), xs, ys, scratch, out)
+        expected = [function(x, y) for x, y in zip(xs.tolist(), ys.tolist(), strict=True)]
+        assert out.tolist() == expected

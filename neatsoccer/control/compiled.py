@@ -25,7 +25,7 @@ import sys
 import numba
 import numpy as np
 
-from neatsoccer.ccall import libm, of_double
+from neatsoccer.ccall import call_python, libm, of_double
 from neatsoccer.control.encoders import CAMERA_THIRD, BlobsEncoder, Paper7Encoder
 from neatsoccer.control.network import CompiledNetwork
 from neatsoccer.control.protocol import Observation
@@ -225,3 +225,77 @@ def policy(kind, rows, colour_rows, edges, constants, distance, breakbeam, stall
                 functions[1], -_larger(-60.0, _smaller(60.0, 5.0 * z))))
     for k in range(output_slots.shape[0]):
         out[k] = values[output_slots[k]]
+
+
+# -- the scripted goalie ---------------------------------------------------------------------
+
+STATIC, TRACK, ACTIVE = 0, 1, 2
+GOALIE_MODES = {"static": STATIC, "track": TRACK, "active": ACTIVE}
+COS, SIN, HYPOT, ATAN2 = range(4)
+"""Slots of :func:`goalie_functions`: the C library's cos and sin, and the ids of Python's
+``math.hypot`` and ``math.atan2`` (which CPython computes its own way), called through
+:func:`neatsoccer.ccall.call_python`."""
+
+
+@functools.cache
+def goalie_functions() -> np.ndarray:
+    table = np.array([*libm("cos", "sin"), id(math.hypot), id(math.atan2)], dtype=np.intp)
+    table.setflags(write=False)
+    return table
+
+
+@numba.njit(cache=True)
+def _drive_to(functions, api, scratch, x, y, heading, to_x, to_y, allow_reverse, tolerance,
+              slow_radius, turn_gain):
+    """steering.drive_to's wheel commands (left, right), operation for operation."""
+    dx, dy = to_x - x, to_y - y
+    cos, sin = of_double(functions[COS], heading), of_double(functions[SIN], heading)
+    lx, ly = dx * cos + dy * sin, -dx * sin + dy * cos
+    distance = call_python(api, functions[HYPOT], lx, ly, scratch)
+    if distance < tolerance:
+        return 0.0, 0.0
+    bearing = call_python(api, functions[ATAN2], ly, lx, scratch)
+    direction = 1.0
+    if allow_reverse and abs(bearing) > math.pi / 2:
+        direction = -1.0
+        bearing = (bearing - math.pi + math.pi) % (2 * math.pi) - math.pi
+    turn = _larger(-1.0, _smaller(1.0, turn_gain * bearing))
+    speed = direction * _smaller(1.0, distance / slow_radius) * _larger(
+        0.0, of_double(functions[COS], bearing))
+    left, right = speed - turn, speed + turn
+    scale = _larger(_larger(1.0, abs(left)), abs(right))
+    return left / scale, right / scale
+
+
+@numba.njit(cache=True)
+def goalie(functions, api, scratch, mode, line_offset, hunt_clearance, x, y, heading, length,
+           width, ball_x, ball_y, ball_radius, line_x, inward, mouth_half_width, box_depth,
+           box_half_width):
+    """Goalie.act's wheel commands and its ``hunting`` flag: (left, right, hunting)."""
+    if mode == STATIC:
+        return 0.0, 0.0, False
+    into_field = (ball_x - line_x) * inward
+    hunting = mode == ACTIVE and 0.0 <= into_field <= box_depth and abs(ball_y) <= box_half_width
+    if hunting:  # Goalie._hunt, then steering.push_ball
+        ux, uy = ball_x - line_x, ball_y - 0.0
+        norm = call_python(api, functions[HYPOT], ux, uy, scratch)
+        if norm == 0.0:
+            norm = 1.0
+        ux, uy = ux / norm, uy / norm
+        behind = length / 2 + ball_radius + hunt_clearance
+        rx, ry = x - ball_x, y - ball_y
+        back = -(rx * ux + ry * uy)
+        lateral = abs(-rx * uy + ry * ux)
+        if back > 0.5 * behind and lateral < width / 2:
+            left, right = _drive_to(functions, api, scratch, x, y, heading, ball_x + ux * 0.6,
+                                    ball_y + uy * 0.6, False, 0.05, 0.05, 2.0)
+        else:
+            left, right = _drive_to(functions, api, scratch, x, y, heading,
+                                    ball_x - ux * behind, ball_y - uy * behind, True, 0.02, 0.2,
+                                    2.0)
+        return left, right, True
+    reach = _larger(0.0, mouth_half_width - length / 2)
+    target_y = _larger(-reach, _smaller(reach, ball_y))
+    left, right = _drive_to(functions, api, scratch, x, y, heading,
+                            line_x + inward * line_offset, target_y, True, 0.03, 0.4, 2.0)
+    return left, right, False
