@@ -338,36 +338,54 @@ class CompiledTick:
 
     def step(self, actions) -> list:
         """World.step's tick (see there)."""
-        world = self.world
-        world._events = events = []
-        world._seen_this_tick = set()
-        world._view = None
+        events = self.begin()
         values: list[float] = []
         for name, _ in self.robots:
             action = actions.get(name, STOP)
             values += (action.left, action.right, 1.0 if action.kick else 0.0)
         self.flat_actions[:] = values
-        functions, handles = self.functions, self.handles
-        if command(functions, handles, self.parameters, self.settings, self.counters,
+        if command(self.functions, self.handles, self.parameters, self.settings, self.counters,
                    self.wheels, self.actions, self.kicks):
-            ball, radius = world.ball, world.spec.ball.radius
-            for (name, robot), fired in zip(self.robots, self.kicks.tolist(), strict=True):
-                if fired:
-                    position = ball.position
-                    hit = robot.ball_in_kick_zone(position.x, position.y, radius)
-                    if hit:
-                        world.last_touch = name
-                        rotation = robot.body.rotation_vector
-                        impulse = robot.spec.kicker.impulse
-                        world.kick_ball(rotation.x * impulse, rotation.y * impulse)
-                    events.append(Event("kick", world.tick, robot=name, hit=hit))
-        if advance(functions, self.space, self.ball, world._ball_half_decay, self.substeps,
-                   self.dt, handles, self.parameters, self.counters, self.wheels):
+            self.kick(events)
+        self.end(events, advance(self.functions, self.space, self.ball,
+                                 self.world._ball_half_decay, self.substeps, self.dt,
+                                 self.handles, self.parameters, self.counters, self.wheels))
+        return events
+
+    # The tick's parts around its two compiled calls, for a trial runner that makes those
+    # calls itself (neatsoccer.sim.compiled).
+
+    def begin(self) -> list:
+        """Start a tick: its (empty) event list, which the collision callbacks fill."""
+        world = self.world
+        world._events = events = []
+        world._seen_this_tick = set()
+        world._view = None
+        return events
+
+    def kick(self, events: list) -> None:
+        """The kicks :func:`command` fired (``kicks``): World.step's, in robot order."""
+        world = self.world
+        ball, radius = world.ball, world.spec.ball.radius
+        for (name, robot), fired in zip(self.robots, self.kicks.tolist(), strict=True):
+            if fired:
+                position = ball.position
+                hit = robot.ball_in_kick_zone(position.x, position.y, radius)
+                if hit:
+                    world.last_touch = name
+                    rotation = robot.body.rotation_vector
+                    impulse = robot.spec.kicker.impulse
+                    world.kick_ball(rotation.x * impulse, rotation.y * impulse)
+                events.append(Event("kick", world.tick, robot=name, hit=hit))
+
+    def end(self, events: list, stalls: int) -> None:
+        """Finish a tick after :func:`advance` (which found ``stalls`` stalled robots)."""
+        world = self.world
+        if stalls:
             for name, robot in self.robots:
                 if robot.stalled:
                     events.append(Event("stall", world.tick, robot=name))
         world.tick += 1
-        return events
 
     def read(self) -> list[float]:
         """The bodies' state as World.view reads it (see :func:`read`)."""
