@@ -122,8 +122,60 @@ def run_trial(spec: WorldSpec, seed: int | Sequence[int],
         colours = camera.colours
     noise_rng = streams["camera"] if options.noise else None
     act_every = {n: options.act_every.get(n, 1) for n in controllers}
-    networks = {n: c for n, c in controllers.items() if isinstance(c, NetworkController)}
 
+    clock = perf_counter if timings is not None else _no_clock
+    spent = {"camera": 0.0, "controllers": 0.0, "simulation": 0.0}
+    plan = None
+    if observer is None and world._compiled is not None:
+        # Every part compiled: the ticks run as compiled calls (neatsoccer.sim.compiled).
+        from neatsoccer.sim import compiled
+
+        plan = compiled.plan(world, cameras, controllers, act_every, noise_rng is not None)
+    if plan is not None:
+        recorded = compiled.play(plan, options.ticks, options.stop_on_goal, noise_rng, clock,
+                                 spent)
+    else:
+        recorded = _play(world, controllers, cameras, rig, colours, act_every, noise_rng,
+                         options, observer, clock, spent)
+    if timings is not None:
+        for key, seconds in spent.items():
+            timings[key] = timings.get(key, 0.0) + seconds
+
+    return Trace(
+        world_id=spec.id,
+        scenario_seed=seed if isinstance(seed, int) else int(
+            np.random.SeedSequence([int(s) for s in seed]).generate_state(1)[0]),
+        control_dt=spec.physics.control_dt,
+        max_ticks=options.ticks,
+        ball_colour=spec.ball.colour,
+        robots=names,
+        roles={r.name: r.role for r in spec.robots},
+        attacks={r.name: r.attacks for r in spec.robots},
+        geometry=world.geometry,
+        poses=recorded["poses"],
+        ball=recorded["ball"],
+        actions=recorded["actions"],
+        breakbeam=recorded["breakbeam"],
+        stalled=recorded["stalled"],
+        events=tuple(recorded["events"]),
+        blob_colours=colours,
+        blobs=recorded["blobs"],
+        outputs=recorded["outputs"],
+        controllers={n: repr(c) for n, c in controllers.items()},
+        metadata={"seed": list(seed) if not isinstance(seed, int) else seed,
+                  "scenario": world.scenario.to_json()},
+    )
+
+
+def _play(world: World, controllers: Mapping[str, Controller], cameras: dict[str, Camera],
+          rig: CameraRig | None, colours: tuple[str, ...], act_every: Mapping[str, int],
+          noise_rng: np.random.Generator | None, options: TrialOptions,
+          observer: Callable[[WorldView, Mapping[str, Any] | None], None] | None,
+          clock: Callable[[], float], spent: dict[str, float]) -> dict:
+    """run_trial's ticks in Python; returns the record as neatsoccer.sim.compiled.play
+    does."""
+    names = world.spec.robot_names
+    networks = {n: c for n, c in controllers.items() if isinstance(c, NetworkController)}
     # Recorded flat, in the Trace's array order, and shaped once at the end.
     poses: list[float] = []
     balls: list[float] = []
@@ -142,8 +194,6 @@ def run_trial(spec: WorldSpec, seed: int | Sequence[int],
         beams.extend(map(_BEAM, robots))
         stalls.extend(map(_STALLED, robots))
 
-    clock = perf_counter if timings is not None else _no_clock
-    spent = {"camera": 0.0, "controllers": 0.0, "simulation": 0.0}
     view = world.view()
     record_state(view)
     for tick in range(options.ticks):
@@ -179,33 +229,16 @@ def run_trial(spec: WorldSpec, seed: int | Sequence[int],
             break
     if observer is not None:
         observer(view, None)
-    if timings is not None:
-        for key, seconds in spent.items():
-            timings[key] = timings.get(key, 0.0) + seconds
-
     played, robots = len(balls) // 4 - 1, len(names)  # ticks played; a state before each
-    return Trace(
-        world_id=spec.id,
-        scenario_seed=seed if isinstance(seed, int) else int(
-            np.random.SeedSequence([int(s) for s in seed]).generate_state(1)[0]),
-        control_dt=spec.physics.control_dt,
-        max_ticks=options.ticks,
-        ball_colour=spec.ball.colour,
-        robots=names,
-        roles={r.name: r.role for r in spec.robots},
-        attacks={r.name: r.attacks for r in spec.robots},
-        geometry=world.geometry,
-        poses=np.array(poses, dtype=float).reshape(played + 1, robots, 3),
-        ball=np.array(balls, dtype=float).reshape(played + 1, 4),
-        actions=np.array(actions_log, dtype=float).reshape(played, robots, 3),
-        breakbeam=np.array(beams, dtype=bool).reshape(played + 1, robots),
-        stalled=np.array(stalls, dtype=bool).reshape(played + 1, robots),
-        events=tuple(events),
-        blob_colours=colours,
-        blobs={n: np.asarray(rows, dtype=float).reshape(played, len(colours), 6)
-               for n, rows in blob_log.items()},
-        outputs={n: np.asarray(rows, dtype=float) for n, rows in output_log.items()},
-        controllers={n: repr(c) for n, c in controllers.items()},
-        metadata={"seed": list(seed) if not isinstance(seed, int) else seed,
-                  "scenario": world.scenario.to_json()},
-    )
+    return {
+        "poses": np.array(poses, dtype=float).reshape(played + 1, robots, 3),
+        "ball": np.array(balls, dtype=float).reshape(played + 1, 4),
+        "actions": np.array(actions_log, dtype=float).reshape(played, robots, 3),
+        "breakbeam": np.array(beams, dtype=bool).reshape(played + 1, robots),
+        "stalled": np.array(stalls, dtype=bool).reshape(played + 1, robots),
+        "events": events,
+        "blobs": {n: np.asarray(rows, dtype=float).reshape(played, len(colours), 6)
+                  for n, rows in blob_log.items()},
+        "outputs": {n: np.asarray(rows, dtype=float) for n, rows in output_log.items()},
+    }
+

@@ -1,0 +1,384 @@
+"""A trial's ticks in three compiled calls each, bit for bit :func:`run_trial
+<neatsoccer.sim.trial.run_trial>`'s loop.
+
+Where every part of a trial has a compiled twin (the world's tick, a rig's analytic camera
+with numpy's BLAS, network controllers with compiled policies, the scripted goalie), a tick
+needs no world view, observation or blobs in Python. :func:`plan` says whether a trial
+qualifies and gathers what the calls take; :func:`play` runs it. Each tick, Python draws the
+camera noise (the same generator calls in the same order as the camera makes them) and then
+makes three calls: :func:`sense` (the bodies' poses into the camera's frame, its blob rows
+into the record), :func:`decide` (every controller that acts this tick, then the world's
+commands, :func:`neatsoccer.world.compiled.command`) and :func:`finish` (the physics,
+:func:`neatsoccer.world.compiled.advance`, and the tick's record). Kicks and events stay in
+Python between them, as in :meth:`CompiledTick.step
+<neatsoccer.world.compiled.CompiledTick.step>`.
+
+Each part computes what its twin computes from the same numbers: the poses and headings the
+world's view would give (the heading wrapped as ``World.view`` wraps it, the same float
+operations), the controllers' and the goalie's kernels (:mod:`neatsoccer.control.compiled`),
+the camera's frame (:func:`neatsoccer.vision.compiled.project_rows`). A test plays trials both
+ways and compares the traces; ``benchmarks/trace_digest.py`` hashes them.
+
+What is timed as ``camera`` is the noise draws and :func:`sense`; ``controllers`` is
+:func:`decide`, which also sets up the world's commands (part of ``simulation`` in the
+Python loop); ``simulation`` the rest.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+
+from neatsoccer.ccall import call_python, of_double, python_api
+from neatsoccer.control import compiled as policies
+from neatsoccer.control.compiled import HYPOT, PAPER7, STATIC, goalie, policy
+from neatsoccer.control.goalie import Goalie
+from neatsoccer.control.neat_controller import NetworkController
+from neatsoccer.control.protocol import Controller
+from neatsoccer.vision.camera import Camera
+from neatsoccer.vision.compiled import project_rows
+from neatsoccer.world.compiled import STALLED, advance, command, read
+from neatsoccer.world.world import World
+
+# Columns of the goalies' float parameters.
+(LINE_OFFSET, HUNT_CLEARANCE, LENGTH, WIDTH, LINE_X, INWARD, MOUTH, BOX_DEPTH, BOX_HALF,
+ BALL_RADIUS) = range(10)
+
+
+@dataclass
+class Plan:
+    """What the compiled calls of one trial take (see :func:`plan`)."""
+
+    world: World
+    robots: tuple[str, ...]
+    """The robots with cameras, in the cameras' order."""
+    colours: int
+    camera: tuple
+    """:func:`sense`'s camera arguments: the frame's prepared arrays."""
+    edges: np.ndarray
+    chance: np.ndarray
+    jitter: float
+    drop: float
+    policies: tuple
+    """:func:`decide`'s arrays for the network controllers, packed (see :func:`_pack`)."""
+    goalies: tuple
+    networks: dict[str, tuple[NetworkController, int, int]]
+    """name -> (controller, first output column, output count) in the outputs record."""
+    goalie_objects: list[Goalie]
+
+
+def plan(world: World, cameras: Mapping[str, Camera], controllers: Mapping[str, Controller],
+         act_every: Mapping[str, int], noisy: bool) -> Plan | None:
+    """The compiled calls' arguments for this trial, or None where a part has no compiled
+    twin (then :func:`run_trial <neatsoccer.sim.trial.run_trial>` plays it in Python).
+    ``cameras`` (a rig's, or cameras of one spec) are computed together, as a
+    :class:`~neatsoccer.vision.camera.CameraRig` computes them: the same rows and draws."""
+    tick = world._compiled
+    if tick is None or not cameras:
+        return None
+    robots = tuple(cameras)
+    lead = cameras[robots[0]]
+    if lead._compiled is None or any(c.spec != lead.spec or c._afterimage.ticks
+                                     for c in cameras.values()):
+        return None
+    if any(r.spec.gripper.enabled for r in world.robots.values()):
+        return None  # the breakbeam uses math.hypot on Chipmunk's rotation: not compiled
+    names = list(world.robots)
+    slots = {name: i for i, name in enumerate(robots)}
+    for name, controller in controllers.items():
+        if type(controller) is Goalie:
+            continue
+        if not (isinstance(controller, NetworkController) and controller._policy is not None
+                and name in slots):
+            return None
+    view = world.view()
+    missing = [name for name in robots if name not in view.robots]
+    if missing:
+        return None  # Python raises the error
+    camera = lead._compiled
+    for each in cameras.values():  # what Camera.observe checks
+        each._check_colours(view)
+    prepared = camera._poses(view, robots)
+    if prepared.blas is None:
+        return None
+    index = lead._index
+    networks: dict[str, tuple[NetworkController, int, int]] = {}
+    packed: list[tuple] = []
+    column = 0
+    for name, controller in controllers.items():
+        if isinstance(controller, NetworkController):
+            compiled = controller._policy
+            if compiled.kind == PAPER7 and not all(c in index for c in compiled.colours):
+                return None  # Python raises the missing colour's error
+            count = len(compiled.net.outputs)
+            networks[name] = (controller, column, count)
+            packed.append((compiled, names.index(name), slots[name], act_every[name],
+                           controller.outputs.kick, controller.outputs.kick_threshold,
+                           [index.get(c, -1) for c in compiled.colours], column,
+                           controller.last_outputs))
+            column += count
+    goalie_objects = [c for c in controllers.values() if type(c) is Goalie]
+    goalie_names = [n for n, c in controllers.items() if type(c) is Goalie]
+    goalie_rows, goalie_modes = [], []
+    for name, scripted in zip(goalie_names, goalie_objects, strict=True):
+        robot = world.robots[name]
+        goal = world.geometry.goal("left" if robot.spec.attacks == "right" else "right")
+        goalie_rows.append([scripted.line_offset, scripted.hunt_clearance, robot.spec.length,
+                            robot.spec.width, goal.line_x, goal.inward, goal.mouth_half_width,
+                            goal.box_depth, goal.box_half_width, view.ball.radius])
+        goalie_modes.append([names.index(name), policies.GOALIE_MODES[scripted.mode],
+                             act_every[name]])
+    ball = view.ball
+    spec = camera.spec
+    tail = prepared.noisy if noisy else prepared.clean
+    camera_args = (*prepared.blas, *prepared.projection, prepared.local, *prepared.head,
+                   float(ball.radius), 2 * ball.radius <= spec.mount_height_m, *tail)
+    goalies = (np.array(goalie_rows, dtype=float).reshape(-1, 10),
+               np.array(goalie_modes, dtype=np.int64).reshape(-1, 3),
+               np.zeros(len(goalie_rows), dtype=np.int64))
+    return Plan(world, robots, len(lead.colours), camera_args, prepared.edges,
+                prepared.chance, prepared.jitter, prepared.drop, _pack(packed), goalies,
+                networks, goalie_objects)
+
+
+def _pack(entries: list[tuple]) -> tuple:
+    """The network controllers' arrays, concatenated with offsets, so that one call takes
+    any number of them: per controller (P,) its kind, robot, camera, act_every, kick and
+    threshold, its output column; its colour rows and edge flags; its encoder's constants;
+    its network's input count, nodes (bias, response, activation), link offsets, links
+    (source, weight) and output slots; the offsets of each; its scratch values; and its
+    latest outputs."""
+    kinds, robot, camera, every, kick, threshold, column = ([] for _ in range(7))
+    colour_rows, edges, constants = [], [], []
+    bias, response, activation, starts, source, weight, outputs, last = ([] for _ in range(8))
+    offsets = {key: [0] for key in ("colours", "nodes", "starts", "links", "outputs",
+                                    "values")}
+    for compiled, r, c, k, kicks, limit, rows, out_column, last_outputs in entries:
+        net = compiled.net
+        kinds.append(compiled.kind)
+        robot.append(r)
+        camera.append(c)
+        every.append(k)
+        kick.append(kicks)
+        threshold.append(limit)
+        column.append(out_column)
+        colour_rows += rows
+        edges += compiled.edges.tolist() or [False] * len(rows)
+        constants.append(compiled.constants.tolist())
+        bias += net.bias.tolist()
+        response += net.response.tolist()
+        activation += net.activation.tolist()
+        starts += net.start.tolist()
+        source += net.source.tolist()
+        weight += net.weight.tolist()
+        outputs += net.outputs.tolist()
+        last += list(last_outputs)
+        for key, size in (("colours", len(rows)), ("nodes", len(net.bias)),
+                          ("starts", len(net.start)), ("links", len(net.source)),
+                          ("outputs", len(net.outputs)), ("values", net.size)):
+            offsets[key].append(offsets[key][-1] + size)
+    ints = {"dtype": np.int64}
+    return (np.array(kinds, **ints), np.array(robot, **ints), np.array(camera, **ints),
+            np.array(every, **ints), np.array(kick, dtype=np.bool_), np.array(threshold),
+            np.array(column, **ints), np.array(colour_rows, **ints),
+            np.array(edges, dtype=np.bool_), np.array(constants).reshape(-1, 2),
+            np.array([net_inputs for net_inputs in _inputs(entries)], **ints),
+            np.array(bias), np.array(response), np.array(activation, **ints),
+            np.array(starts, **ints), np.array(source, **ints), np.array(weight),
+            np.array(outputs, **ints), *(np.array(offsets[key], **ints) for key in (
+                "colours", "nodes", "starts", "links", "outputs", "values")),
+            np.zeros(offsets["values"][-1]), np.array(last, dtype=float))
+
+
+def _inputs(entries: list[tuple]) -> list[int]:
+    return [entry[0].net.inputs for entry in entries]
+
+
+@numba.njit(cache=True)
+def _heading(angle: float) -> float:
+    """World.view's heading: the angle wrapped into [-pi, pi), the same float operations."""
+    return (angle + math.pi) % math.tau - math.pi
+
+
+BALL_AT = 20
+"""Where the ball's x and y go among :func:`project_rows`' arguments (after the BLAS pair,
+the nine of the projection, ``local`` and the eight of the cast)."""
+
+
+@numba.njit(cache=True)
+def sense(trig, bodies, tick, blobs, *camera):
+    """The camera's frame of this tick from the bodies' state (World.view's numbers): each
+    robot's x, y and its heading's cosine and sine into the frame's pose array, then
+    :func:`project_rows`; the rows go into ``blobs[tick]`` (N, C, 6)."""
+    state = camera[2]
+    for i in range(state.shape[0]):
+        k = 4 + 6 * i
+        heading = _heading(bodies[k + 2])
+        state[i, 0] = bodies[k]
+        state[i, 1] = bodies[k + 1]
+        state[i, 2] = of_double(trig[0], heading)
+        state[i, 3] = of_double(trig[1], heading)
+    blobs[tick] = project_rows(*camera[:BALL_AT], bodies[0], bodies[1], *camera[BALL_AT:])
+
+
+@numba.njit(cache=True)
+def decide(tick, bodies, counters, rows, net_functions, goalie_functions, api, scratch,
+           kinds, robot, camera, every, kick, threshold, column, colour_rows, edges, constants,
+           inputs, bias, response, activation, starts, source, weight, out_slots, at_colours,
+           at_nodes, at_starts, at_links, at_outputs, at_values, values, last, goalie_floats,
+           goalie_ints, hunting, actions, outputs_log, actions_log, world_functions, handles,
+           parameters, settings, wheels, kicks):
+    """Every controller that acts this tick, from the bodies' state and this tick's blob rows
+    ``rows`` (N, C, 6): the network controllers (:func:`neatsoccer.control.compiled.policy`,
+    packed as :func:`_pack` packs them; their latest outputs in ``last``) and the goalies
+    (:func:`neatsoccer.control.compiled.goalie`); their actions (a robot that does not act
+    stands still) into ``actions`` and the record, the outputs into theirs; then the world's
+    :func:`neatsoccer.world.compiled.command`. Returns how many kicks fire."""
+    for r in range(actions.shape[0]):
+        actions[r, 0], actions[r, 1], actions[r, 2] = 0.0, 0.0, 0.0
+    for p in range(kinds.shape[0]):
+        out = last[at_outputs[p]:at_outputs[p + 1]]
+        if tick % every[p] == 0:
+            r = robot[p]
+            k = 4 + 6 * r
+            distance = 0.0
+            if kinds[p] == PAPER7:  # Paper7Encoder's math.hypot: Python's own
+                distance = call_python(api, goalie_functions[HYPOT], bodies[0] - bodies[k],
+                                       bodies[1] - bodies[k + 1], scratch)
+            policy(kinds[p], rows[camera[p]], colour_rows[at_colours[p]:at_colours[p + 1]],
+                   edges[at_colours[p]:at_colours[p + 1]], constants[p], distance, False,
+                   counters[r, STALLED] != 0, net_functions, inputs[p],
+                   bias[at_nodes[p]:at_nodes[p + 1]], response[at_nodes[p]:at_nodes[p + 1]],
+                   activation[at_nodes[p]:at_nodes[p + 1]],
+                   starts[at_starts[p]:at_starts[p + 1]], source[at_links[p]:at_links[p + 1]],
+                   weight[at_links[p]:at_links[p + 1]],
+                   out_slots[at_outputs[p]:at_outputs[p + 1]],
+                   values[at_values[p]:at_values[p + 1]], out)
+            actions[r, 0], actions[r, 1] = out[0], out[1]
+            actions[r, 2] = 1.0 if kick[p] and out[2] > threshold[p] else 0.0
+        for j in range(out.shape[0]):
+            outputs_log[tick, column[p] + j] = out[j]
+    for g in range(goalie_ints.shape[0]):
+        r, mode = goalie_ints[g, 0], goalie_ints[g, 1]
+        if tick % goalie_ints[g, 2] == 0:
+            k, floats = 4 + 6 * r, goalie_floats[g]
+            left, right, hunts = goalie(
+                goalie_functions, api, scratch, mode, floats[LINE_OFFSET],
+                floats[HUNT_CLEARANCE], bodies[k], bodies[k + 1], _heading(bodies[k + 2]),
+                floats[LENGTH], floats[WIDTH], bodies[0], bodies[1], floats[BALL_RADIUS],
+                floats[LINE_X], floats[INWARD], floats[MOUTH], floats[BOX_DEPTH],
+                floats[BOX_HALF])
+            actions[r, 0], actions[r, 1] = left, right
+            if mode != STATIC:
+                hunting[g] = hunts
+    for r in range(actions.shape[0]):
+        for j in range(3):
+            actions_log[tick, r, j] = actions[r, j]
+    return command(world_functions, handles, parameters, settings, counters, wheels, actions,
+                   kicks)
+
+
+@numba.njit(cache=True)
+def finish(tick, world_functions, space, ball, decay, substeps, dt, handles, parameters,
+           counters, wheels, bodies, poses, balls, stalled):
+    """The physics of the tick (:func:`neatsoccer.world.compiled.advance`), then the bodies'
+    state into ``bodies`` and the record's next row. Returns how many robots stalled."""
+    stalls = advance(world_functions, space, ball, decay, substeps, dt, handles, parameters,
+                     counters, wheels)
+    read(world_functions, ball, handles, bodies)
+    record(tick + 1, bodies, counters, poses, balls, stalled)
+    return stalls
+
+
+@numba.njit(cache=True)
+def record(t, bodies, counters, poses, balls, stalled):
+    """Row ``t`` of the record: what run_trial's record_state takes from the view."""
+    for j in range(4):
+        balls[t, j] = bodies[j]
+    for i in range(poses.shape[1]):
+        k = 4 + 6 * i
+        poses[t, i, 0], poses[t, i, 1] = bodies[k], bodies[k + 1]
+        poses[t, i, 2] = _heading(bodies[k + 2])
+        stalled[t, i] = counters[i, STALLED] != 0
+
+
+def play(plan: Plan, ticks: int, stop_on_goal: bool, noise_rng: np.random.Generator | None,
+         clock: Callable[[], float], spent: dict[str, float]) -> dict:
+    """Play the planned trial; returns its record as run_trial's Trace takes it: ``poses``,
+    ``ball``, ``actions``, ``breakbeam``, ``stalled`` (arrays), ``blobs`` and ``outputs``
+    (name -> array), ``events``. Adds the seconds spent to ``spent``."""
+    world = plan.world
+    tick = world._compiled
+    robots, cameras, colours = len(world.robots), len(plan.robots), plan.colours
+    functions, handles = tick.functions, tick.handles
+    bodies = tick.state
+    poses, balls = np.zeros((ticks + 1, robots, 3)), np.zeros((ticks + 1, 4))
+    stalled = np.zeros((ticks + 1, robots), dtype=np.bool_)
+    blobs = np.zeros((ticks, cameras, colours, 6))
+    actions_log = np.zeros((ticks, robots, 3))
+    width = sum(count for _, _, count in plan.networks.values())
+    outputs_log = np.zeros((ticks, width))
+    read(functions, tick.ball, handles, bodies)
+    record(0, bodies, tick.counters, poses, balls, stalled)
+    trig = _trig()
+    net_functions, goalie_functions = policies._functions(), policies.goalie_functions()
+    api, scratch = np.array(python_api(), dtype=np.intp), np.zeros(2, dtype=np.int64)
+    edges, chance = plan.edges, plan.chance
+    jitter, drop = plan.jitter > 0, plan.drop > 0
+    draws = noise_rng is not None and (jitter or drop)
+    decay, substeps, dt = world._ball_half_decay, tick.substeps, tick.dt
+    goalie_floats, goalie_ints, hunting = plan.goalies
+    events: list = []
+    played = 0
+    for t in range(ticks):
+        started = clock()
+        if draws:
+            for n in range(cameras):  # as CompiledAnalytic.rows draws them
+                if jitter:
+                    noise_rng.standard_normal(out=edges[n])
+                if drop:
+                    noise_rng.random(out=chance[n])
+        sense(trig, bodies, t, blobs, *plan.camera)
+        looked = clock()
+        tick_events = tick.begin()
+        fired = decide(t, bodies, tick.counters, blobs[t], net_functions, goalie_functions, api,
+                       scratch, *plan.policies, goalie_floats, goalie_ints, hunting,
+                       tick.actions, outputs_log, actions_log, functions, handles,
+                       tick.parameters, tick.settings, tick.wheels, tick.kicks)
+        decided = clock()
+        if fired:
+            tick.kick(tick_events)
+        tick.end(tick_events, finish(t, functions, tick.space, tick.ball, decay, substeps, dt,
+                                     handles, tick.parameters, tick.counters, tick.wheels,
+                                     bodies, poses, balls, stalled))
+        events.extend(tick_events)
+        stepped = clock()
+        spent["camera"] += looked - started
+        spent["controllers"] += decided - looked
+        spent["simulation"] += stepped - decided
+        played = t + 1
+        if stop_on_goal and any(e.kind == "goal" for e in tick_events):
+            break
+    last = plan.policies[-1]  # the latest outputs, in the record's column order
+    for controller, column, count in plan.networks.values():
+        controller.last_outputs = last[column:column + count].tolist()
+    for scripted, flag in zip(plan.goalie_objects, hunting.tolist(), strict=True):
+        if scripted.mode != "static":
+            scripted.hunting = bool(flag)
+    return {"poses": poses[:played + 1], "ball": balls[:played + 1],
+            "actions": actions_log[:played], "stalled": stalled[:played + 1],
+            "breakbeam": np.zeros((played + 1, robots), dtype=np.bool_),
+            "blobs": {name: blobs[:played, i].copy() for i, name in enumerate(plan.robots)},
+            "outputs": {name: outputs_log[:played, column:column + count].copy()
+                        for name, (_, column, count) in plan.networks.items()},
+            "events": events}
+
+
+def _trig() -> np.ndarray:
+    from neatsoccer.ccall import libm
+
+    return np.array(libm("cos", "sin"), dtype=np.intp)

@@ -1,0 +1,173 @@
+"""The compiled tick loop (neatsoccer.sim.compiled) records exactly the trial the Python loop
+records, and stands aside where a part has no compiled twin."""
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from neatsoccer.control.genome_file import load_genome_file
+from neatsoccer.control.goalie import Goalie
+from neatsoccer.control.scripted import Chaser
+from neatsoccer.kernels import numba_imports
+from neatsoccer.sim.trial import TrialOptions, run_trial
+from neatsoccer.vision.camera import Camera, CameraRig
+from neatsoccer.vision.spec import NOISE_OFF, CameraSpec
+from neatsoccer.world.loading import load_world
+from neatsoccer.world.spec import GripperSpec
+
+pytestmark = pytest.mark.skipif(not numba_imports(), reason="numba is not installed")
+
+GENOMES = Path(__file__).resolve().parents[2] / "genomes"
+FIELDS = ("poses", "ball", "actions", "breakbeam", "stalled")
+
+
+@pytest.fixture
+def plans(monkeypatch):
+    """Counts the trials the compiled loop plays; ``python()`` turns it off."""
+    from neatsoccer.sim import compiled
+
+    made = {"compiled": 0, "python": 0}
+    original = compiled.plan
+
+    def counting(*args):
+        result = original(*args)
+        made["compiled" if result is not None else "python"] += 1
+        return result
+
+    monkeypatch.setattr(compiled, "plan", counting)
+
+    def python():
+        monkeypatch.setattr(compiled, "plan", lambda *args: None)
+
+    made["off"] = python
+    return made
+
+
+def players(spec, player: str, defender: str | None, goalie: str):
+    controllers = {"player": load_genome_file(GENOMES / player).controller(spec),
+                   "goalie": Goalie(goalie)}
+    if defender is not None:
+        controllers["defender"] = load_genome_file(GENOMES / defender).controller(spec)
+    return controllers
+
+
+def assert_same_trace(first, second) -> None:
+    for field in FIELDS:
+        a, b = getattr(first, field), getattr(second, field)
+        assert a.dtype == b.dtype and a.shape == b.shape, field
+        assert np.array_equal(a, b), field
+    assert first.events == second.events
+    assert first.blobs.keys() == second.blobs.keys() and first.outputs.keys() == \
+        second.outputs.keys()
+    for name in first.blobs:
+        assert first.blobs[name].shape == second.blobs[name].shape
+        assert np.array_equal(first.blobs[name], second.blobs[name]), name
+    for name in first.outputs:
+        assert first.outputs[name].shape == second.outputs[name].shape
+        assert np.array_equal(first.outputs[name], second.outputs[name]), name
+
+
+CASES = [
+    # world, player, defender, goalie mode, rig robots, noise, stop at a goal
+    ("phase2_v1", "phase2-seed1-player.json", "phase2-seed1-defender.json", "active",
+     ("player", "defender"), True, False),
+    ("phase2_wall_v1", "phase2_wall_refined-player.json", "phase2-seed1-defender.json",
+     "track", ("player", "defender"), True, True),
+    ("phase1_static_wall_v1", "phase1_mix-seed1-player.json", None, "static", ("player",),
+     True, True),
+    ("phase1_active_v1", "phase2-seed1-player.json", None, "active", ("player",), False,
+     True),
+]
+
+
+@pytest.mark.parametrize("case", CASES, ids=[c[0] + "-" + c[3] for c in CASES])
+def test_compiled_loop_records_the_python_loops_trial(plans, case):
+    world_id, player, defender, goalie, robots, noise, stop = case
+    spec = load_world(world_id)
+    camera = CameraSpec(noise=CameraSpec().noise if noise else NOISE_OFF)
+    options = TrialOptions(ticks=250, stop_on_goal=stop, act_every={"defender": 4})
+    seeds = [(7, trial) for trial in range(6)]
+    fast = [run_trial(spec, seed, players(spec, player, defender, goalie),
+                      CameraRig(camera, robots), options) for seed in seeds]
+    # Cameras of one spec given one by one are computed together too.
+    alone = [run_trial(spec, seed, players(spec, player, defender, goalie),
+                       {name: Camera(camera, name) for name in robots}, options)
+             for seed in seeds]
+    assert plans["compiled"] == 2 * len(seeds) and plans["python"] == 0
+    plans["off"]()
+    for seed, first, second in zip(seeds, fast, alone, strict=True):
+        reference = run_trial(spec, seed, players(spec, player, defender, goalie),
+                              CameraRig(camera, robots), options)
+        assert_same_trace(first, reference)
+        assert_same_trace(second, reference)
+    assert any(e.kind == "kick" for t in fast for e in t.events)  # the kicks went through
+    if stop:
+        assert any(len(t.actions) < 250 for t in fast)  # a goal ended a trial early
+
+
+def test_controllers_keep_their_state_as_the_python_loop_leaves_it(plans):
+    spec = load_world("phase2_v1")
+    options = TrialOptions(ticks=120, act_every={"defender": 4})
+    states = []
+    for run in range(2):
+        if run:
+            plans["off"]()
+        controllers = players(spec, "phase2-seed1-player.json", "phase2-seed1-defender.json",
+                              "active")
+        run_trial(spec, 11, controllers, CameraRig(CameraSpec(), ("player", "defender")),
+                  options)
+        states.append((controllers["player"].last_outputs,
+                       controllers["defender"].last_outputs, controllers["goalie"].hunting))
+    assert states[0] == states[1]
+    assert all(type(v) is float for v in states[0][0])
+
+
+def test_the_python_loop_plays_what_is_not_compiled(plans):
+    spec = load_world("phase2_v1")
+    rig = ("player", "defender")
+    networks = players(spec, "phase2-seed1-player.json", "phase2-seed1-defender.json",
+                       "active")
+    options = TrialOptions(ticks=5)
+    # A scripted controller without a compiled twin.
+    run_trial(spec, 1, {**networks, "defender": Chaser()}, CameraRig(CameraSpec(), rig),
+              options)
+    # Perceptual decay.
+    run_trial(spec, 1, networks, CameraRig(CameraSpec(decay_ticks=2), rig), options)
+    # A gripper's breakbeam.
+    gripping = dataclasses.replace(spec, robots=tuple(
+        dataclasses.replace(r, gripper=GripperSpec(enabled=True)) for r in spec.robots))
+    run_trial(gripping, 1, players(gripping, "phase2-seed1-player.json",
+                                   "phase2-seed1-defender.json", "active"),
+              CameraRig(CameraSpec(), rig), options)
+    # A network whose robot has no camera: the Python path raises its error.
+    with pytest.raises(ValueError, match="needs a camera"):
+        run_trial(spec, 1, networks, CameraRig(CameraSpec(), ("player",)), options)
+    assert plans == {"compiled": 0, "python": 4, "off": plans["off"]}
+    # An observer (replay) and the image camera never reach the planner.
+    run_trial(spec, 1, networks, CameraRig(CameraSpec(), rig), options,
+              observer=lambda view, seen: None)
+    run_trial(spec, 1, networks, CameraRig(CameraSpec(mode="image"), rig), options)
+    assert plans["compiled"] == 0
+
+
+def test_the_kick_rule_is_the_controllers_to_the_bit(plans):
+    """With the threshold set to the kick output the network gives on the first tick, '>'
+    and '>=' differ there."""
+    spec = load_world("phase2_v1")
+    rig = CameraRig(CameraSpec(), ("player",))
+
+    def trial(threshold=None):
+        controllers = players(spec, "phase2-seed1-player.json", None, "active")
+        if threshold is not None:
+            player = controllers["player"]
+            player.outputs = dataclasses.replace(player.outputs, kick_threshold=threshold)
+        return run_trial(spec, 5, controllers, rig, TrialOptions(ticks=200))
+
+    threshold = float(trial().outputs["player"][0, 2])
+    fast = trial(threshold)
+    plans["off"]()
+    reference = trial(threshold)
+    assert_same_trace(fast, reference)
+    assert fast.outputs["player"][0, 2] == threshold and fast.actions[0, 0, 2] == 0.0
