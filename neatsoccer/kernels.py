@@ -1,20 +1,21 @@
-"""Which arithmetic the world's tick and the analytic camera run on: numpy and Python, or
-numba-compiled kernels.
+"""What a trial computes with: Python and numpy, or numba-compiled kernels.
 
 - ``numpy``: the reference implementations: :meth:`World.step
-  <neatsoccer.world.world.World.step>` in Python, the camera in numpy
-  (:mod:`~neatsoccer.vision.raycast` and :mod:`~neatsoccer.vision.analytic`). At a camera's
-  size its cost is mostly per numpy call; a tick's is mostly Python's per call.
-- ``numba``: the same tick (:mod:`neatsoccer.world.compiled`, which calls Chipmunk itself) and
-  the same camera frame, from the robots' poses to the blob rows
-  (:mod:`neatsoccer.vision.compiled`), in compiled kernels. Same operations in the same order,
-  so the same bits: identical bodies, blob rows and draws from the noise generator.
-  The image mode has no compiled kernels: its camera always runs on numpy and OpenCV.
+  <neatsoccer.world.world.World.step>` and the network controllers in Python, the camera in
+  numpy (:mod:`~neatsoccer.vision.raycast` and :mod:`~neatsoccer.vision.analytic`). At a
+  camera's size its cost is mostly per numpy call; a tick's is mostly Python's per call.
+- ``numba``: the same world tick (:mod:`neatsoccer.world.compiled`, which calls Chipmunk
+  itself), the same network controllers (:mod:`neatsoccer.control.compiled`, with the
+  scripted goalie) and the same camera frame, from the robots' poses to the blob rows
+  (:mod:`neatsoccer.vision.compiled`), in compiled kernels; a trial whose every part has one
+  runs its ticks as compiled calls (:mod:`neatsoccer.sim.compiled`). Same operations in the
+  same order, so the same bits: identical bodies, blob rows, outputs and draws from the noise
+  generator. The image mode has no compiled camera: it always runs on numpy and OpenCV.
 
 The default is ``numba`` when numba imports (``pip install 'neatsoccer[fast]'``), else
 ``numpy``. The environment variable ``NEATSOCCER_NUMBA`` overrides the default: ``0`` forces
-numpy, ``1`` demands numba (an error if it does not import). A world or camera built with an
-explicit ``kernels=`` argument ignores both.
+numpy, ``1`` demands numba (an error if it does not import). A world, camera or network
+controller built with an explicit ``kernels=`` argument ignores both.
 """
 
 from __future__ import annotations
