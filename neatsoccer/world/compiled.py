@@ -365,18 +365,9 @@ class CompiledTick:
 
     def kick(self, events: list) -> None:
         """The kicks :func:`command` fired (``kicks``): World.step's, in robot order."""
-        world = self.world
-        ball, radius = world.ball, world.spec.ball.radius
         for (name, robot), fired in zip(self.robots, self.kicks.tolist(), strict=True):
             if fired:
-                position = ball.position
-                hit = robot.ball_in_kick_zone(position.x, position.y, radius)
-                if hit:
-                    world.last_touch = name
-                    rotation = robot.body.rotation_vector
-                    impulse = robot.spec.kicker.impulse
-                    world.kick_ball(rotation.x * impulse, rotation.y * impulse)
-                events.append(Event("kick", world.tick, robot=name, hit=hit))
+                self.world._fire_kicker(name, robot, events)
 
     def end(self, events: list, stalls: int) -> None:
         """Finish a tick after :func:`advance` (which found ``stalls`` stalled robots)."""

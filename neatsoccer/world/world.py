@@ -206,22 +206,13 @@ class World:
         self._events = events = []
         self._seen_this_tick = set()
         self._view = None
-        ball = self.ball
-        ball_radius = self.spec.ball.radius
         for name, robot in self.robots.items():
             kick = robot.command(actions.get(name, STOP))
             if robot.kick_cooldown > 0:
                 robot.kick_cooldown -= 1
             elif kick and robot.spec.kicker.enabled:
                 robot.kick_cooldown = robot.spec.kicker.cooldown_ticks
-                position = ball.position
-                hit = robot.ball_in_kick_zone(position.x, position.y, ball_radius)
-                if hit:
-                    self.last_touch = name
-                    rotation = robot.body.rotation_vector
-                    impulse = robot.spec.kicker.impulse
-                    self.kick_ball(rotation.x * impulse, rotation.y * impulse)
-                events.append(Event("kick", self.tick, robot=name, hit=hit))
+                self._fire_kicker(name, robot, events)
 
         self._damp_ball()
         step, space, dt = cp.space_step, self._space, self._physics_dt
@@ -234,6 +225,18 @@ class World:
                 events.append(Event("stall", self.tick, robot=name))
         self.tick += 1
         return events
+
+    def _fire_kicker(self, name: str, robot: Robot, events: list[Event]) -> None:
+        """``robot``'s kicker fires: the ball, if in its zone, gets the kick's impulse along
+        the robot's heading; a ``kick`` event either way."""
+        position = self.ball.position
+        hit = robot.ball_in_kick_zone(position.x, position.y, self.spec.ball.radius)
+        if hit:
+            self.last_touch = name
+            rotation = robot.body.rotation_vector
+            impulse = robot.spec.kicker.impulse
+            self.kick_ball(rotation.x * impulse, rotation.y * impulse)
+        events.append(Event("kick", self.tick, robot=name, hit=hit))
 
     def _damp_ball(self) -> None:
         ball, decay = self._ball, self._ball_half_decay

@@ -60,15 +60,21 @@ def with_noise(spec: CameraSpec, noise: NoiseSpec) -> CameraSpec:
     return dataclasses.replace(spec, noise=noise)
 
 
-@pytest.mark.parametrize("noise", [NOISE_OFF, DEFAULT_NOISE, HEAVY_NOISE])
-def test_kernels_agree_on_random_play(phase2, numba_kernels, noise):
+def random_play(spec, trials: int, ticks: int) -> list:
+    """The views of ``trials`` trials of random play, ``ticks`` each, in order."""
     views = []
-    for seed in range(10):
+    for seed in range(trials):
         rng = np.random.default_rng(seed)
-        world = World.from_rng(phase2, rng)
-        for _ in range(30):
+        world = World.from_rng(spec, rng)
+        for _ in range(ticks):
             views.append(world.view())
             world.step(random_actions(world, rng))
+    return views
+
+
+@pytest.mark.parametrize("noise", [NOISE_OFF, DEFAULT_NOISE, HEAVY_NOISE])
+def test_kernels_agree_on_random_play(phase2, numba_kernels, noise):
+    views = random_play(phase2, 10, 30)
     seen = assert_kernels_agree(CameraSpec(noise=noise, decay_ticks=2), views)
     assert np.all(seen >= 20), seen  # every colour class, many times over
 
@@ -83,13 +89,7 @@ def test_kernels_agree_with_and_without_numpy_blas(phase2, numba_kernels, monkey
         monkeypatch.setattr(compiled, "numpy_blas", lambda: None)
     elif compiled.numpy_blas() is None:
         pytest.skip("this numpy does not ship its own OpenBLAS")
-    views = []
-    for seed in range(4):
-        rng = np.random.default_rng(seed)
-        world = World.from_rng(phase2, rng)
-        for _ in range(25):
-            views.append(world.view())
-            world.step(random_actions(world, rng))
+    views = random_play(phase2, 4, 25)
     for robots in (ROBOTS, ("player",)):  # one camera: numpy's product is a matrix-vector one
         rig = CameraRig(CameraSpec(noise=DEFAULT_NOISE), robots, "numba")
         rig.observe(views[0], np.random.default_rng(0))
