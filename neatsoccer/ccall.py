@@ -24,6 +24,10 @@ from llvmlite import ir
 from numba import types
 from numba.extending import intrinsic
 
+from neatsoccer.kernels import fresh_caches
+
+fresh_caches()  # before any kernel here loads its cache (see neatsoccer.kernels)
+
 _POINTER = ir.IntType(8).as_pointer()
 _DOUBLE = ir.DoubleType()
 _VECT = ir.LiteralStructType([_DOUBLE, _DOUBLE])
@@ -95,7 +99,20 @@ def of_double(typingctx, function, value):
 
 @functools.cache
 def _libm() -> ctypes.CDLL:
-    return ctypes.CDLL(ctypes.util.find_library("m"))
+    name = ctypes.util.find_library("m")
+    if name is None:
+        raise OSError("no C math library found (find_library('m'))")
+    return ctypes.CDLL(name)
+
+
+@functools.cache
+def libm_found() -> bool:
+    """Whether :func:`libm` can give addresses here (not on Windows, which has no ``libm``)."""
+    try:
+        _libm()
+    except OSError:
+        return False
+    return True
 
 
 def libm(*names: str) -> list[int]:

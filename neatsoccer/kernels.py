@@ -21,7 +21,9 @@ controller built with an explicit ``kernels=`` argument ignores both.
 from __future__ import annotations
 
 import functools
+import hashlib
 import os
+from pathlib import Path
 from typing import Literal, get_args
 
 Kernels = Literal["numpy", "numba"]
@@ -63,3 +65,47 @@ def check_kernels(kernels: str) -> Kernels:
                           "with pip install 'neatsoccer[fast]', or set "
                           f"{ENVIRONMENT_VARIABLE}=0")
     return kernels  # type: ignore[return-value]
+
+
+COMPILED_SOURCES = ("ccall.py", "world/compiled.py", "world/robot.py", "control/compiled.py",
+                    "control/encoders.py", "vision/blobs.py", "vision/compiled.py",
+                    "vision/raycast.py", "sim/compiled.py")
+"""The package's files whose code or constants numba compiles into another file's kernels."""
+_STAMP = "numba-sources.sha256"
+
+
+@functools.cache
+def fresh_caches() -> None:
+    """Clear the package's numba caches when :data:`COMPILED_SOURCES` have changed since
+    they were written (checked once a process; each compiled module calls this on import).
+
+    numba keys a cached kernel on its own file alone, but the kernels here call kernels and
+    read constants of other files: after an edit there, a kernel would load old machine code
+    and silently compute the old way. A stamp of all these files' contents in the package's
+    ``__pycache__`` catches that; the next calls compile afresh (a few seconds per module).
+    Caches numba keeps elsewhere (``NUMBA_CACHE_DIR``, or an unwritable install) are not
+    touched: there the files change only with a new install."""
+    refresh_caches(Path(__file__).resolve().parent)
+
+
+def refresh_caches(root: Path) -> bool:
+    """:func:`fresh_caches` for the package at ``root``; returns whether it cleared them."""
+    digest = hashlib.sha256()
+    for name in COMPILED_SOURCES:
+        digest.update(name.encode() + b"\0" + (root / name).read_bytes())
+    stamp = root / "__pycache__" / _STAMP
+    try:
+        if stamp.read_text() == digest.hexdigest():
+            return False
+    except OSError:
+        pass
+    try:
+        for cached in root.rglob("__pycache__/*.nb[ic]"):
+            cached.unlink(missing_ok=True)
+        stamp.parent.mkdir(exist_ok=True)
+        partial = stamp.with_suffix(f".{os.getpid()}")
+        partial.write_text(digest.hexdigest())
+        partial.replace(stamp)
+    except OSError:
+        return False  # a read-only install: numba keeps its caches elsewhere
+    return True

@@ -70,3 +70,19 @@ def test_call_python_gives_pythons_own_hypot_and_atan2():
         each(api, id(function), xs, ys, scratch, out)
         expected = [function(x, y) for x, y in zip(xs.tolist(), ys.tolist(), strict=True)]
         assert out.tolist() == expected
+
+
+def test_numba_caches_are_cleared_when_a_compiled_source_changes(tmp_path):
+    from neatsoccer.kernels import COMPILED_SOURCES, refresh_caches
+
+    for name in COMPILED_SOURCES:
+        (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / name).write_text(f"# {name}\n")
+    cache = tmp_path / "sim" / "__pycache__"
+    cache.mkdir()
+    kernel = cache / "compiled.decide-1.py311.nbi"
+    assert refresh_caches(tmp_path)  # no stamp yet
+    kernel.write_text("index")
+    assert not refresh_caches(tmp_path) and kernel.exists()  # nothing changed
+    (tmp_path / "world" / "robot.py").write_text("STRAIGHT_RADIUS = 99.0\n")
+    assert refresh_caches(tmp_path) and not kernel.exists()  # another file's constant changed

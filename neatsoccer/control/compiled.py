@@ -25,11 +25,14 @@ import sys
 import numba
 import numpy as np
 
-from neatsoccer.ccall import call_python, libm, of_double
+from neatsoccer.ccall import call_python, libm, libm_found, of_double
 from neatsoccer.control.encoders import CAMERA_THIRD, BlobsEncoder, Paper7Encoder
 from neatsoccer.control.network import CompiledNetwork
 from neatsoccer.control.protocol import Observation
+from neatsoccer.kernels import fresh_caches
 from neatsoccer.vision.blobs import AREA, SEEN, WIDTH, Blobs, X
+
+fresh_caches()  # before any kernel here loads its cache (see neatsoccer.kernels)
 
 TANH, SIGMOID = 0, 1
 PAPER7, BLOBS = 0, 1
@@ -135,7 +138,8 @@ class Policy:
 def policy_for(network: CompiledNetwork, encoder) -> Policy | None:
     """A :class:`Policy` for this network and encoder, or None where either is of a kind not
     compiled here."""
-    if type(encoder) not in (Paper7Encoder, BlobsEncoder) or not NetworkArrays.supports(network):
+    if type(encoder) not in (Paper7Encoder, BlobsEncoder) or not NetworkArrays.supports(network) \
+            or not libm_found():
         return None
     return Policy(network, encoder)
 
@@ -237,9 +241,13 @@ COS, SIN, HYPOT, ATAN2 = range(4)
 :func:`neatsoccer.ccall.call_python`."""
 
 
+_PYTHON_FUNCTIONS = (math.hypot, math.atan2)
+"""Held here, so that the ids in the table stay valid whatever happens to ``math``'s names."""
+
+
 @functools.cache
 def goalie_functions() -> np.ndarray:
-    table = np.array([*libm("cos", "sin"), id(math.hypot), id(math.atan2)], dtype=np.intp)
+    table = np.array([*libm("cos", "sin"), *map(id, _PYTHON_FUNCTIONS)], dtype=np.intp)
     table.setflags(write=False)
     return table
 

@@ -58,18 +58,32 @@ class NetworkController:
         self.outputs = outputs
         self.label = label
         self.last_outputs: list[float] = [0.0] * outputs.num_outputs
+        self._kernels = default_kernels() if kernels is None else check_kernels(kernels)
         self._policy = None
-        if (default_kernels() if kernels is None else check_kernels(kernels)) == "numba":
+        self._policy_of: tuple = ()
+
+    @property
+    def policy(self):
+        """The compiled encoder and network (:mod:`neatsoccer.control.compiled`) for the
+        current ``network`` and ``encoder``, or None where they have none or the kernels are
+        numpy; made again when either attribute is reassigned."""
+        if self._kernels != "numba":
+            return None
+        network, encoder = self.network, self.encoder
+        of = self._policy_of
+        if not of or of[0] is not network or of[1] is not encoder:
             from neatsoccer.control.compiled import policy_for
 
-            self._policy = policy_for(self.network, encoder)
+            self._policy = policy_for(network, encoder)
+            self._policy_of = (network, encoder)
+        return self._policy
 
     def reset(self, rng: np.random.Generator) -> None:
         self.network.reset()
         self.encoder.reset()
 
     def act(self, observation: Observation) -> Action:
-        policy = self._policy
+        policy = self.policy
         out = None if policy is None else policy.outputs(observation)
         if out is None:
             out = self.network.activate(self.encoder.encode(observation))

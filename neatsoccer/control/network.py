@@ -177,7 +177,9 @@ class CompiledNetwork:
         spec.validate()
         self.spec = spec
         self.num_inputs = len(spec.inputs)
-        namespace: dict[str, Any] = {"tanh": math.tanh, "exp": math.exp}
+        # A weight, bias or response of inf or nan is written as its repr: the names resolve.
+        namespace: dict[str, Any] = {"tanh": math.tanh, "exp": math.exp, "inf": math.inf,
+                                     "nan": math.nan}
         self.source = _generate(spec, namespace)
         exec(compile(self.source, "<neatsoccer-network>", "exec"), namespace)
         self._activate = namespace["activate"]

@@ -33,16 +33,19 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from neatsoccer.ccall import call_python, of_double, python_api
+from neatsoccer.ccall import call_python, numpy_blas, of_double, python_api
 from neatsoccer.control import compiled as policies
 from neatsoccer.control.compiled import HYPOT, PAPER7, STATIC, goalie, policy
 from neatsoccer.control.goalie import Goalie
 from neatsoccer.control.neat_controller import NetworkController
 from neatsoccer.control.protocol import Controller
+from neatsoccer.kernels import fresh_caches
 from neatsoccer.vision.camera import Camera
 from neatsoccer.vision.compiled import project_rows
 from neatsoccer.world.compiled import STALLED, advance, command, read
 from neatsoccer.world.world import World
+
+fresh_caches()  # before any kernel here loads its cache (see neatsoccer.kernels)
 
 # Columns of the goalies' float parameters.
 (LINE_OFFSET, HUNT_CLEARANCE, LENGTH, WIDTH, LINE_X, INWARD, MOUTH, BOX_DEPTH, BOX_HALF,
@@ -82,17 +85,24 @@ def plan(world: World, cameras: Mapping[str, Camera], controllers: Mapping[str, 
         return None
     robots = tuple(cameras)
     lead = cameras[robots[0]]
-    if lead._compiled is None or any(c.spec != lead.spec or c._afterimage.ticks
-                                     for c in cameras.values()):
+    if lead._compiled is None or any(
+            type(c) is not Camera or c.robot != name or c.spec != lead.spec
+            or c._afterimage.ticks for name, c in cameras.items()):
         return None
     if any(r.spec.gripper.enabled for r in world.robots.values()):
         return None  # the breakbeam uses math.hypot on Chipmunk's rotation: not compiled
+    if len({id(c) for c in controllers.values()}) < len(controllers):
+        return None  # one object driving two robots: Python's order of acts decides its state
     names = list(world.robots)
     slots = {name: i for i, name in enumerate(robots)}
     for name, controller in controllers.items():
         if type(controller) is Goalie:
+            if controller.mode not in policies.GOALIE_MODES:
+                return None
+            if controller.mode != "static" and not _defends(world, name):
+                return None
             continue
-        if not (isinstance(controller, NetworkController) and controller._policy is not None
+        if not (type(controller) is NetworkController and controller.policy is not None
                 and name in slots):
             return None
     view = world.view()
@@ -103,7 +113,7 @@ def plan(world: World, cameras: Mapping[str, Camera], controllers: Mapping[str, 
     for each in cameras.values():  # what Camera.observe checks
         each._check_colours(view)
     prepared = camera._poses(view, robots)
-    if prepared.blas is None:
+    if not prepared.blas_agrees:
         return None
     index = lead._index
     networks: dict[str, tuple[NetworkController, int, int]] = {}
@@ -111,32 +121,36 @@ def plan(world: World, cameras: Mapping[str, Camera], controllers: Mapping[str, 
     column = 0
     for name, controller in controllers.items():
         if isinstance(controller, NetworkController):
-            compiled = controller._policy
+            compiled = controller.policy
             if compiled.kind == PAPER7 and not all(c in index for c in compiled.colours):
                 return None  # Python raises the missing colour's error
             count = len(compiled.net.outputs)
             networks[name] = (controller, column, count)
             packed.append((compiled, names.index(name), slots[name], act_every[name],
                            controller.outputs.kick, controller.outputs.kick_threshold,
-                           [index.get(c, -1) for c in compiled.colours], column,
-                           controller.last_outputs))
+                           [index.get(c, -1) for c in compiled.colours], column))
             column += count
     goalie_objects = [c for c in controllers.values() if type(c) is Goalie]
     goalie_names = [n for n, c in controllers.items() if type(c) is Goalie]
     goalie_rows, goalie_modes = [], []
     for name, scripted in zip(goalie_names, goalie_objects, strict=True):
         robot = world.robots[name]
-        goal = world.geometry.goal("left" if robot.spec.attacks == "right" else "right")
+        goal = _defends(world, name)  # None only for a static goalie, which never looks
+        sides = (0.0,) * 5 if goal is None else (goal.line_x, goal.inward,
+                                                 goal.mouth_half_width, goal.box_depth,
+                                                 goal.box_half_width)
         goalie_rows.append([scripted.line_offset, scripted.hunt_clearance, robot.spec.length,
-                            robot.spec.width, goal.line_x, goal.inward, goal.mouth_half_width,
-                            goal.box_depth, goal.box_half_width, view.ball.radius])
+                            robot.spec.width, *sides, view.ball.radius])
         goalie_modes.append([names.index(name), policies.GOALIE_MODES[scripted.mode],
                              act_every[name]])
     ball = view.ball
     spec = camera.spec
     tail = prepared.noisy if noisy else prepared.clean
-    camera_args = (*prepared.blas, *prepared.projection, prepared.local, *prepared.head,
+    camera_args = (*numpy_blas(), *prepared.projection, prepared.local, *prepared.head,
                    float(ball.radius), 2 * ball.radius <= spec.mount_height_m, *tail)
+    # sense() fills the poses (the projection's first array) and puts the ball's x and y at
+    # BALL_AT, where project_rows takes them.
+    assert camera_args[2] is prepared.state and camera_args[BALL_AT - 1] is prepared.head[-1]
     goalies = (np.array(goalie_rows, dtype=float).reshape(-1, 10),
                np.array(goalie_modes, dtype=np.int64).reshape(-1, 3),
                np.zeros(len(goalie_rows), dtype=np.int64))
@@ -157,7 +171,7 @@ def _pack(entries: list[tuple]) -> tuple:
     bias, response, activation, starts, source, weight, outputs, last = ([] for _ in range(8))
     offsets = {key: [0] for key in ("colours", "nodes", "starts", "links", "outputs",
                                     "values")}
-    for compiled, r, c, k, kicks, limit, rows, out_column, last_outputs in entries:
+    for compiled, r, c, k, kicks, limit, rows, out_column in entries:
         net = compiled.net
         kinds.append(compiled.kind)
         robot.append(r)
@@ -176,7 +190,7 @@ def _pack(entries: list[tuple]) -> tuple:
         source += net.source.tolist()
         weight += net.weight.tolist()
         outputs += net.outputs.tolist()
-        last += list(last_outputs)
+        last += [0.0] * len(net.outputs)  # tick 0 always acts: never read
         for key, size in (("colours", len(rows)), ("nodes", len(net.bias)),
                           ("starts", len(net.start)), ("links", len(net.source)),
                           ("outputs", len(net.outputs)), ("values", net.size)):
@@ -192,6 +206,13 @@ def _pack(entries: list[tuple]) -> tuple:
             np.array(outputs, **ints), *(np.array(offsets[key], **ints) for key in (
                 "colours", "nodes", "starts", "links", "outputs", "values")),
             np.zeros(offsets["values"][-1]), np.array(last, dtype=float))
+
+
+def _defends(world: World, name: str):
+    """The geometry of the goal robot ``name`` defends, or None where the world has none (a
+    static goalie never looks)."""
+    attacks = world.robots[name].spec.attacks
+    return world.geometry.goals.get("left" if attacks == "right" else "right")
 
 
 def _inputs(entries: list[tuple]) -> list[int]:

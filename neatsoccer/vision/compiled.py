@@ -48,6 +48,7 @@ import numba
 import numpy as np
 
 from neatsoccer.ccall import matmul, numpy_blas
+from neatsoccer.kernels import fresh_caches
 from neatsoccer.vision.analytic import AnalyticBlobs
 from neatsoccer.vision.raycast import (
     BALL_LAYER,
@@ -59,6 +60,8 @@ from neatsoccer.vision.raycast import (
 )
 from neatsoccer.vision.spec import CameraSpec
 from neatsoccer.world.state import WorldView
+
+fresh_caches()  # before any kernel here loads its cache (see neatsoccer.kernels)
 
 
 class CompiledAnalytic:
@@ -102,8 +105,8 @@ class CompiledAnalytic:
                         rng.random(out=chance[camera])
         ball_args = (float(ball.x), float(ball.y), float(ball.radius),
                      2 * ball.radius <= spec.mount_height_m)
-        if prepared.blas is not None:  # the whole frame in one compiled call
-            return project_rows(*prepared.blas, *prepared.projection, prepared.local,
+        if prepared.blas_agrees:  # the whole frame in one compiled call
+            return project_rows(*numpy_blas(), *prepared.projection, prepared.local,
                                 *prepared.head, *ball_args, *tail)
         return frame_rows(self._products(prepared)[1], *prepared.head, *ball_args, *tail)
 
@@ -178,10 +181,11 @@ class _Prepared:
         blas = numpy_blas()
         shapes = ((work.frame.shape, self.positions.shape),
                   (work.frame.shape, work.rays_flat.shape))
-        self.blas = blas if blas is not None and all(_blas_agrees(blas, *s) for s in shapes) \
-            else None
-        """numpy's BLAS for :func:`project_rows`, where it gives numpy's bits for this
-        workspace's two products; else None, and numpy makes them."""
+        self.blas_agrees = blas is not None and all(_blas_agrees(blas, *s) for s in shapes)
+        """Whether numpy's BLAS (:func:`~neatsoccer.ccall.numpy_blas`, whose addresses are
+        this process's: they are looked up at each call, never kept) gives numpy's bits for
+        this workspace's two products, so that :func:`project_rows` makes them; else numpy
+        does."""
         self.head = (work.offset, work.inverse_3d, work.half_bounds, caster.depth_limit_above,
                      work.wall_colours, work.n_walls, work.trig, self.positions)
         """:func:`cast_layers`' arguments between ``local`` and the ball's."""

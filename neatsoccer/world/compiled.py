@@ -43,9 +43,12 @@ import pymunk._chipmunk as _chipmunk
 from pymunk._chipmunk import ffi
 
 from neatsoccer.ccall import get_double, get_vect, libm, of_double, set_double, set_vect
+from neatsoccer.kernels import fresh_caches
 from neatsoccer.world.robot import Robot
 from neatsoccer.world.spec import RobotSpec
 from neatsoccer.world.state import STOP, Event
+
+fresh_caches()  # before any kernel here loads its cache (see neatsoccer.kernels)
 
 # Slots of the address table ``functions`` the compiled code takes.
 GET_POSITION, GET_VELOCITY, GET_ROTATION, GET_ANGLE, GET_SPIN = 0, 1, 2, 3, 4

@@ -2,6 +2,7 @@
 Python: same outputs, bit for bit, on random networks, blobs and poses."""
 
 import math
+import zlib
 
 import numpy as np
 import pytest
@@ -58,14 +59,14 @@ def random_blobs(rng: np.random.Generator) -> Blobs:
 def both(network: NetworkSpec, encoder, outputs: OutputMap):
     python = NetworkController(network, encoder, outputs, kernels="numpy")
     compiled = NetworkController(network, encoder, outputs, kernels="numba")
-    assert python._policy is None and compiled._policy is not None
+    assert python.policy is None and compiled.policy is not None
     return python, compiled
 
 
 @pytest.mark.parametrize("encoder_name", ["paper7", "blobs", "blobs_edges"])
 @pytest.mark.parametrize("role", ["player", "defender"])
 def test_compiled_policy_acts_as_python(phase2, encoder_name, role):
-    rng = np.random.default_rng(abs(hash((encoder_name, role))) % 2**32)
+    rng = np.random.default_rng(zlib.crc32(f"{encoder_name}-{role}".encode()))
     encoder = make_encoder(encoder_name, phase2, role)
     outputs = OutputMap(kick=role == "player")
     for _ in range(30):
@@ -107,7 +108,7 @@ def test_what_the_kernel_does_not_compile_stays_in_python(phase2):
     motion = make_encoder("blobs_edges_motion", phase2, "player")
     wide = random_network(rng, len(motion.input_names), 3)
     for spec, encoder in ((relu, paper7), (recurrent, paper7), (wide, motion)):
-        assert NetworkController(spec, encoder, kernels="numba")._policy is None
+        assert NetworkController(spec, encoder, kernels="numba").policy is None
     # Blobs without paper7's colours: the Python path answers (and raises its error).
     controller = NetworkController(network, paper7, kernels="numba")
     view = World(phase2, draw_scenario(phase2, rng)).view()

@@ -61,3 +61,14 @@ def test_wrong_input_count_and_bad_json(neat_config, grown_genomes):
     data["nodes"][0]["activation"] = "warp"
     with pytest.raises(ValueError, match="unknown activation 'warp'"):
         NetworkSpec.from_json(data)
+
+
+def test_infinite_and_nan_parameters_compile():
+    from neatsoccer.control.network import NodeEval
+
+    spec = NetworkSpec((-1, -2), (0, 1), (
+        NodeEval(0, "tanh", "sum", float("inf"), 1.0, ((-1, float("-inf")),)),
+        NodeEval(1, "tanh", "sum", 0.0, float("nan"), ((-2, 1.0),))))
+    out = spec.compile().activate([0.5, 0.25])
+    # inf - inf and nan * 0.25 are nan, which neat's clamp, min(60.0, z), turns into 60.0.
+    assert out == [1.0, 1.0]

@@ -145,11 +145,12 @@ def test_the_python_loop_plays_what_is_not_compiled(plans):
     with pytest.raises(ValueError, match="needs a camera"):
         run_trial(spec, 1, networks, CameraRig(CameraSpec(), ("player",)), options)
     assert plans == {"compiled": 0, "python": 4, "off": plans["off"]}
-    # An observer (replay) and the image camera never reach the planner.
+    # An observer (replay) never reaches the planner; the image camera is refused by it.
     run_trial(spec, 1, networks, CameraRig(CameraSpec(), rig), options,
               observer=lambda view, seen: None)
+    assert plans["python"] == 4
     run_trial(spec, 1, networks, CameraRig(CameraSpec(mode="image"), rig), options)
-    assert plans["compiled"] == 0
+    assert plans["compiled"] == 0 and plans["python"] == 5
 
 
 def test_the_kick_rule_is_the_controllers_to_the_bit(plans):
@@ -171,3 +172,48 @@ def test_the_kick_rule_is_the_controllers_to_the_bit(plans):
     reference = trial(threshold)
     assert_same_trace(fast, reference)
     assert fast.outputs["player"][0, 2] == threshold and fast.actions[0, 0, 2] == 0.0
+
+
+def test_cases_the_compiled_loop_would_get_wrong_go_to_python(plans):
+    """One controller object for two robots (Python's order of acts decides what it keeps),
+    cameras keyed by another robot's name, and a NetworkController subclass all play the
+    Python loop; a stale or short ``last_outputs`` changes nothing."""
+    spec = load_world("phase2_v1")
+    rig = CameraRig(CameraSpec(), ("player", "defender"))
+    options = TrialOptions(ticks=30, act_every={"defender": 4})
+    networks = players(spec, "phase2-seed1-player.json", "phase2-seed1-defender.json",
+                       "active")
+    goalie = Goalie("active")
+    run_trial(spec, 1, {**networks, "goalie": goalie, "defender": goalie}, rig, options)
+    run_trial(spec, 1, networks, {"player": Camera(CameraSpec(), "defender"),
+                                  "defender": Camera(CameraSpec(), "player")}, options)
+
+    class Halved(type(networks["player"])):
+        def act(self, observation):
+            action = super().act(observation)
+            return dataclasses.replace(action, left=action.left / 2)
+
+    halved = Halved(networks["player"].network, networks["player"].encoder,
+                    networks["player"].outputs)
+    run_trial(spec, 1, {**networks, "player": halved}, rig, options)
+    assert plans["compiled"] == 0 and plans["python"] == 3
+    networks["player"].last_outputs = []
+    fast = run_trial(spec, 1, networks, rig, options)
+    plans["off"]()
+    assert_same_trace(fast, run_trial(spec, 1, players(
+        spec, "phase2-seed1-player.json", "phase2-seed1-defender.json", "active"), rig,
+        options))
+
+
+def test_a_reassigned_network_is_the_one_that_plays(plans):
+    spec = load_world("phase2_wall_v1")
+    rig = CameraRig(CameraSpec(), ("player",))
+    options = TrialOptions(ticks=40)
+    controllers = players(spec, "phase2_wall_refined-player.json", None, "active")
+    other = load_genome_file(GENOMES / "phase2_wall_soup-player.json").controller(spec)
+    controllers["player"].network = other.network
+    swapped = run_trial(spec, 2, controllers, rig, options)
+    assert plans["compiled"] == 1
+    plans["off"]()
+    assert_same_trace(swapped, run_trial(spec, 2, {**controllers, "player": other}, rig,
+                                         options))

@@ -94,7 +94,7 @@ def test_kernels_agree_with_and_without_numpy_blas(phase2, numba_kernels, monkey
         rig = CameraRig(CameraSpec(noise=DEFAULT_NOISE), robots, "numba")
         rig.observe(views[0], np.random.default_rng(0))
         prepared = next(iter(rig._cameras[0]._compiled._prepared.values()))
-        assert (prepared.blas is None) == (blas == "numpy")
+        assert prepared.blas_agrees == (blas != "numpy")
         assert_kernels_agree(CameraSpec(noise=DEFAULT_NOISE), views, robots)
 
 
