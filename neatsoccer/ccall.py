@@ -9,8 +9,8 @@ functions Python's ``math`` calls, so the bits are Python's) through :func:`libm
 
 The types are those of C on x86-64 and ARM64 (Linux, macOS): a pointer is an address, and a
 struct of two doubles travels as two doubles and comes back in two registers. numba's cache
-checks only the file of the function it compiles, so a change here needs the caches of the
-modules that use these cleared (``find . -name '*.nbi' -delete``).
+checks only the file of the function it compiles; :func:`neatsoccer.kernels.fresh_caches`
+clears the caches of the modules that use these when this file changes.
 """
 
 from __future__ import annotations
@@ -20,6 +20,7 @@ import ctypes.util
 import functools
 
 import numba
+import numpy as np
 from llvmlite import ir
 from numba import types
 from numba.extending import intrinsic
@@ -31,6 +32,7 @@ fresh_caches()  # before any kernel here loads its cache (see neatsoccer.kernels
 _POINTER = ir.IntType(8).as_pointer()
 _DOUBLE = ir.DoubleType()
 _VECT = ir.LiteralStructType([_DOUBLE, _DOUBLE])
+_INT32, _INT64 = ir.IntType(32), ir.IntType(64)
 
 # -- calling C by address ------------------------------------------------------------------
 
@@ -40,7 +42,7 @@ def _codegen(returns: str, takes: str):
     one letter per further argument, ``p`` a pointer (an address as an integer), ``l`` a
     64-bit integer or ``d`` a double; ``returns``: ``v`` nothing, ``d`` a double, ``p`` a
     pointer (as an integer), ``2`` a two-double struct (a tuple)."""
-    kinds = {"p": _POINTER, "d": _DOUBLE, "l": ir.IntType(64)}
+    kinds = {"p": _POINTER, "d": _DOUBLE, "l": _INT64}
     llvm_type = ir.FunctionType(
         {"v": ir.VoidType(), "d": _DOUBLE, "2": _VECT, "p": _POINTER}[returns],
         [kinds[kind] for kind in takes])
@@ -55,7 +57,7 @@ def _codegen(returns: str, takes: str):
         if returns == "d":
             return result
         if returns == "p":
-            return builder.ptrtoint(result, ir.IntType(64))
+            return builder.ptrtoint(result, _INT64)
         return context.make_tuple(builder, signature.return_type,
                                   [builder.extract_value(result, 0),
                                    builder.extract_value(result, 1)])
@@ -121,7 +123,6 @@ def libm(*names: str) -> list[int]:
     return [ctypes.cast(getattr(library, name), ctypes.c_void_p).value for name in names]
 
 
-_INT32, _INT64 = ir.IntType(32), ir.IntType(64)
 _ROW_MAJOR, _NO_TRANSPOSE = 101, 111
 _DGEMM = ir.FunctionType(ir.VoidType(), [_INT32, _INT32, _INT32, _INT64, _INT64, _INT64,
                                          _DOUBLE, _POINTER, _INT64, _POINTER, _INT64, _DOUBLE,
@@ -204,7 +205,7 @@ def _new_float(typingctx, function, value):
 def _vectorcall(typingctx, function, callable_, arguments, count, names):
     """``PyObject *PyObject_Vectorcall(PyObject *, PyObject *const *, size_t, PyObject *)``."""
     return types.intp(types.intp, types.intp, types.intp, types.int64, types.intp), \
-        _codegen("p", "ppl" + "p")
+        _codegen("p", "pplp")
 
 
 @intrinsic
@@ -217,11 +218,14 @@ PY_NEW_FLOAT, PY_VECTORCALL, PY_AS_DOUBLE, PY_RELEASE = range(4)
 
 
 @functools.cache
-def python_api() -> tuple[int, int, int, int]:
+def python_api() -> np.ndarray:
     """The addresses of the C-API functions :func:`call_python` uses, at the slots above."""
     api = ctypes.pythonapi
-    return tuple(ctypes.cast(getattr(api, name), ctypes.c_void_p).value for name in (
-        "PyFloat_FromDouble", "PyObject_Vectorcall", "PyFloat_AsDouble", "Py_DecRef"))
+    table = np.array([ctypes.cast(getattr(api, name), ctypes.c_void_p).value for name in (
+        "PyFloat_FromDouble", "PyObject_Vectorcall", "PyFloat_AsDouble", "Py_DecRef")],
+        dtype=np.intp)
+    table.setflags(write=False)
+    return table
 
 
 @numba.njit(cache=True)
@@ -230,8 +234,7 @@ def call_python(api, function, x, y, scratch):
     function that lives as long as the process, such as ``math.hypot``) that takes two floats
     and returns a float and never raises: Python's own result, bits included, from compiled
     code that holds the GIL (numba's ``nopython`` mode without ``nogil``). ``api`` is
-    :func:`python_api`'s table as an array; ``scratch`` an int64 array of 2, for the
-    arguments."""
+    :func:`python_api`'s table; ``scratch`` an int64 array of 2, for the arguments."""
     x_object = _new_float(api[PY_NEW_FLOAT], x)
     y_object = _new_float(api[PY_NEW_FLOAT], y)
     scratch[0], scratch[1] = x_object, y_object

@@ -64,7 +64,7 @@ def test_call_python_gives_pythons_own_hypot_and_atan2():
     rng = np.random.default_rng(2)
     xs, ys = rng.normal(0.0, 3.0, 5000), rng.normal(0.0, 3.0, 5000)
     xs[:10], ys[:10] = 0.0, -0.0  # zeros, both signs
-    api, scratch, out = np.array(python_api(), dtype=np.intp), np.zeros(2, np.int64), \
+    api, scratch, out = python_api(), np.zeros(2, np.int64), \
         np.empty(5000)
     for function in (math.hypot, math.atan2):
         each(api, id(function), xs, ys, scratch, out)

@@ -93,12 +93,11 @@ class Policy:
 
     def __init__(self, network: CompiledNetwork, encoder: Paper7Encoder | BlobsEncoder) -> None:
         self.net = _arrays(network)
-        self.encoder = encoder
         if isinstance(encoder, Paper7Encoder):
             self.kind = PAPER7
             self.colours = (encoder.goal_colour, encoder.ball_colour)
             self.constants = np.array([encoder.field_width, encoder.field_diagonal])
-            edges: list[bool] = []
+            edges = [False] * len(self.colours)
         else:
             self.kind = BLOBS
             self.colours = tuple(colour for _, colour in encoder.targets)
@@ -110,6 +109,14 @@ class Policy:
         self.values = np.zeros(self.net.size)
         self.out = np.zeros(len(self.net.outputs))
 
+    def colour_rows(self, index: dict[str, int]) -> list[int] | None:
+        """The blob row of each colour the encoder reads, from a camera's colour ``index``
+        (-1 for a colour the camera does not see); None where ``paper7`` lacks one (Python
+        raises that error)."""
+        if self.kind == PAPER7 and not all(c in index for c in self.colours):
+            return None
+        return [index.get(c, -1) for c in self.colours]
+
     def outputs(self, observation: Observation) -> list[float] | None:
         """The network's outputs for this observation, or None where the Python path must
         answer (blobs that are not a camera's :class:`Blobs`, or that lack a colour
@@ -118,10 +125,10 @@ class Policy:
         if type(blobs) is not Blobs:
             return None
         if blobs._colours is not self._rows_for:
-            index = blobs._index
-            if self.kind == PAPER7 and not all(c in index for c in self.colours):
+            rows = self.colour_rows(blobs._index)
+            if rows is None:
                 return None
-            self.rows[:] = [index.get(c, -1) for c in self.colours]
+            self.rows[:] = rows
             self._rows_for = blobs._colours
         distance = 0.0
         if self.kind == PAPER7:

@@ -29,13 +29,14 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import numba
 import numpy as np
 
 from neatsoccer.ccall import call_python, numpy_blas, of_double, python_api
 from neatsoccer.control import compiled as policies
-from neatsoccer.control.compiled import HYPOT, PAPER7, STATIC, goalie, policy
+from neatsoccer.control.compiled import COS, HYPOT, PAPER7, SIN, STATIC, goalie, policy
 from neatsoccer.control.goalie import Goalie
 from neatsoccer.control.neat_controller import NetworkController
 from neatsoccer.control.protocol import Controller
@@ -62,10 +63,8 @@ class Plan:
     colours: int
     camera: tuple
     """:func:`sense`'s camera arguments: the frame's prepared arrays."""
-    edges: np.ndarray
-    chance: np.ndarray
-    jitter: float
-    drop: float
+    frame: Any
+    """The camera frame's prepared workspace (its noise draws)."""
     policies: tuple
     """:func:`decide`'s arrays for the network controllers, packed (see :func:`_pack`)."""
     goalies: tuple
@@ -122,13 +121,13 @@ def plan(world: World, cameras: Mapping[str, Camera], controllers: Mapping[str, 
     for name, controller in controllers.items():
         if isinstance(controller, NetworkController):
             compiled = controller.policy
-            if compiled.kind == PAPER7 and not all(c in index for c in compiled.colours):
+            rows = compiled.colour_rows(index)
+            if rows is None:
                 return None  # Python raises the missing colour's error
             count = len(compiled.net.outputs)
             networks[name] = (controller, column, count)
             packed.append((compiled, names.index(name), slots[name], act_every[name],
-                           controller.outputs.kick, controller.outputs.kick_threshold,
-                           [index.get(c, -1) for c in compiled.colours], column))
+                           controller.outputs.kick, controller.outputs.kick_threshold, rows))
             column += count
     goalie_objects = [c for c in controllers.values() if type(c) is Goalie]
     goalie_names = [n for n, c in controllers.items() if type(c) is Goalie]
@@ -154,24 +153,23 @@ def plan(world: World, cameras: Mapping[str, Camera], controllers: Mapping[str, 
     goalies = (np.array(goalie_rows, dtype=float).reshape(-1, 10),
                np.array(goalie_modes, dtype=np.int64).reshape(-1, 3),
                np.zeros(len(goalie_rows), dtype=np.int64))
-    return Plan(world, robots, len(lead.colours), camera_args, prepared.edges,
-                prepared.chance, prepared.jitter, prepared.drop, _pack(packed), goalies,
-                networks, goalie_objects)
+    return Plan(world, robots, len(lead.colours), camera_args, prepared, _pack(packed),
+                goalies, networks, goalie_objects)
 
 
 def _pack(entries: list[tuple]) -> tuple:
     """The network controllers' arrays, concatenated with offsets, so that one call takes
     any number of them: per controller (P,) its kind, robot, camera, act_every, kick and
-    threshold, its output column; its colour rows and edge flags; its encoder's constants;
-    its network's input count, nodes (bias, response, activation), link offsets, links
-    (source, weight) and output slots; the offsets of each; its scratch values; and its
-    latest outputs."""
-    kinds, robot, camera, every, kick, threshold, column = ([] for _ in range(7))
+    threshold; its colour rows and edge flags; its encoder's constants; its network's input
+    count, nodes (bias, response, activation), link offsets, links (source, weight) and
+    output slots; the offsets of each (the outputs' are also their columns in the outputs
+    record); its scratch values; and its latest outputs."""
+    kinds, robot, camera, every, kick, threshold, inputs = ([] for _ in range(7))
     colour_rows, edges, constants = [], [], []
-    bias, response, activation, starts, source, weight, outputs, last = ([] for _ in range(8))
+    bias, response, activation, starts, source, weight, outputs = ([] for _ in range(7))
     offsets = {key: [0] for key in ("colours", "nodes", "starts", "links", "outputs",
                                     "values")}
-    for compiled, r, c, k, kicks, limit, rows, out_column in entries:
+    for compiled, r, c, k, kicks, limit, rows in entries:
         net = compiled.net
         kinds.append(compiled.kind)
         robot.append(r)
@@ -179,9 +177,9 @@ def _pack(entries: list[tuple]) -> tuple:
         every.append(k)
         kick.append(kicks)
         threshold.append(limit)
-        column.append(out_column)
+        inputs.append(net.inputs)
         colour_rows += rows
-        edges += compiled.edges.tolist() or [False] * len(rows)
+        edges += compiled.edges.tolist()
         constants.append(compiled.constants.tolist())
         bias += net.bias.tolist()
         response += net.response.tolist()
@@ -190,7 +188,6 @@ def _pack(entries: list[tuple]) -> tuple:
         source += net.source.tolist()
         weight += net.weight.tolist()
         outputs += net.outputs.tolist()
-        last += [0.0] * len(net.outputs)  # tick 0 always acts: never read
         for key, size in (("colours", len(rows)), ("nodes", len(net.bias)),
                           ("starts", len(net.start)), ("links", len(net.source)),
                           ("outputs", len(net.outputs)), ("values", net.size)):
@@ -198,14 +195,14 @@ def _pack(entries: list[tuple]) -> tuple:
     ints = {"dtype": np.int64}
     return (np.array(kinds, **ints), np.array(robot, **ints), np.array(camera, **ints),
             np.array(every, **ints), np.array(kick, dtype=np.bool_), np.array(threshold),
-            np.array(column, **ints), np.array(colour_rows, **ints),
-            np.array(edges, dtype=np.bool_), np.array(constants).reshape(-1, 2),
-            np.array([net_inputs for net_inputs in _inputs(entries)], **ints),
-            np.array(bias), np.array(response), np.array(activation, **ints),
-            np.array(starts, **ints), np.array(source, **ints), np.array(weight),
-            np.array(outputs, **ints), *(np.array(offsets[key], **ints) for key in (
+            np.array(colour_rows, **ints), np.array(edges, dtype=np.bool_),
+            np.array(constants).reshape(-1, 2), np.array(inputs, **ints), np.array(bias),
+            np.array(response), np.array(activation, **ints), np.array(starts, **ints),
+            np.array(source, **ints), np.array(weight), np.array(outputs, **ints),
+            *(np.array(offsets[key], **ints) for key in (
                 "colours", "nodes", "starts", "links", "outputs", "values")),
-            np.zeros(offsets["values"][-1]), np.array(last, dtype=float))
+            np.zeros(offsets["values"][-1]),
+            np.zeros(offsets["outputs"][-1]))  # tick 0 always acts: never read
 
 
 def _defends(world: World, name: str):
@@ -213,10 +210,6 @@ def _defends(world: World, name: str):
     static goalie never looks)."""
     attacks = world.robots[name].spec.attacks
     return world.geometry.goals.get("left" if attacks == "right" else "right")
-
-
-def _inputs(entries: list[tuple]) -> list[int]:
-    return [entry[0].net.inputs for entry in entries]
 
 
 @numba.njit(cache=True)
@@ -233,24 +226,25 @@ the nine of the projection, ``local`` and the eight of the cast)."""
 @numba.njit(cache=True)
 def sense(trig, bodies, tick, blobs, *camera):
     """The camera's frame of this tick from the bodies' state (World.view's numbers): each
-    robot's x, y and its heading's cosine and sine into the frame's pose array, then
-    :func:`project_rows`; the rows go into ``blobs[tick]`` (N, C, 6)."""
+    robot's x, y and its heading's cosine and sine (the C library's at ``trig``'s COS and SIN
+    slots) into the frame's pose array, then :func:`project_rows`; the rows go into
+    ``blobs[tick]`` (N, C, 6)."""
     state = camera[2]
     for i in range(state.shape[0]):
         k = 4 + 6 * i
         heading = _heading(bodies[k + 2])
         state[i, 0] = bodies[k]
         state[i, 1] = bodies[k + 1]
-        state[i, 2] = of_double(trig[0], heading)
-        state[i, 3] = of_double(trig[1], heading)
+        state[i, 2] = of_double(trig[COS], heading)
+        state[i, 3] = of_double(trig[SIN], heading)
     blobs[tick] = project_rows(*camera[:BALL_AT], bodies[0], bodies[1], *camera[BALL_AT:])
 
 
 @numba.njit(cache=True)
 def decide(tick, bodies, counters, rows, net_functions, goalie_functions, api, scratch,
-           kinds, robot, camera, every, kick, threshold, column, colour_rows, edges, constants,
-           inputs, bias, response, activation, starts, source, weight, out_slots, at_colours,
-           at_nodes, at_starts, at_links, at_outputs, at_values, values, last, goalie_floats,
+           kinds, robot, camera, every, kick, threshold, colour_rows, edges, constants, inputs,
+           bias, response, activation, starts, source, weight, out_slots, at_colours, at_nodes,
+           at_starts, at_links, at_outputs, at_values, values, last, goalie_floats,
            goalie_ints, hunting, actions, outputs_log, actions_log, world_functions, handles,
            parameters, settings, wheels, kicks):
     """Every controller that acts this tick, from the bodies' state and this tick's blob rows
@@ -281,8 +275,8 @@ def decide(tick, bodies, counters, rows, net_functions, goalie_functions, api, s
                    values[at_values[p]:at_values[p + 1]], out)
             actions[r, 0], actions[r, 1] = out[0], out[1]
             actions[r, 2] = 1.0 if kick[p] and out[2] > threshold[p] else 0.0
-        for j in range(out.shape[0]):
-            outputs_log[tick, column[p] + j] = out[j]
+    for j in range(last.shape[0]):  # every network's latest outputs, acted this tick or not
+        outputs_log[tick, j] = last[j]
     for g in range(goalie_ints.shape[0]):
         r, mode = goalie_ints[g, 0], goalie_ints[g, 1]
         if tick % goalie_ints[g, 2] == 0:
@@ -345,25 +339,18 @@ def play(plan: Plan, ticks: int, stop_on_goal: bool, noise_rng: np.random.Genera
     outputs_log = np.zeros((ticks, width))
     read(functions, tick.ball, handles, bodies)
     record(0, bodies, tick.counters, poses, balls, stalled)
-    trig = _trig()
     net_functions, goalie_functions = policies._functions(), policies.goalie_functions()
-    api, scratch = np.array(python_api(), dtype=np.intp), np.zeros(2, dtype=np.int64)
-    edges, chance = plan.edges, plan.chance
-    jitter, drop = plan.jitter > 0, plan.drop > 0
-    draws = noise_rng is not None and (jitter or drop)
+    api, scratch = python_api(), np.zeros(2, dtype=np.int64)
+    draw = plan.frame.draw if noise_rng is not None else None
     decay, substeps, dt = world._ball_half_decay, tick.substeps, tick.dt
     goalie_floats, goalie_ints, hunting = plan.goalies
     events: list = []
     played = 0
     for t in range(ticks):
         started = clock()
-        if draws:
-            for n in range(cameras):  # as CompiledAnalytic.rows draws them
-                if jitter:
-                    noise_rng.standard_normal(out=edges[n])
-                if drop:
-                    noise_rng.random(out=chance[n])
-        sense(trig, bodies, t, blobs, *plan.camera)
+        if draw is not None:
+            draw(noise_rng)  # as CompiledAnalytic.rows draws them
+        sense(goalie_functions, bodies, t, blobs, *plan.camera)
         looked = clock()
         tick_events = tick.begin()
         fired = decide(t, bodies, tick.counters, blobs[t], net_functions, goalie_functions, api,
@@ -397,9 +384,3 @@ def play(plan: Plan, ticks: int, stop_on_goal: bool, noise_rng: np.random.Genera
             "outputs": {name: outputs_log[:played, column:column + count].copy()
                         for name, (_, column, count) in plan.networks.items()},
             "events": events}
-
-
-def _trig() -> np.ndarray:
-    from neatsoccer.ccall import libm
-
-    return np.array(libm("cos", "sin"), dtype=np.intp)

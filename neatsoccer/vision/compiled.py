@@ -95,14 +95,7 @@ class CompiledAnalytic:
             tail = prepared.clean
         else:
             tail = prepared.noisy
-            edges, chance = prepared.edges, prepared.chance
-            jitter, drop = prepared.jitter, prepared.drop
-            if jitter > 0 or drop > 0:
-                for camera in range(len(robots)):  # as noisy_rows_from_boxes draws them
-                    if jitter > 0:
-                        rng.standard_normal(out=edges[camera])
-                    if drop > 0:
-                        rng.random(out=chance[camera])
+            prepared.draw(rng)
         ball_args = (float(ball.x), float(ball.y), float(ball.radius),
                      2 * ball.radius <= spec.mount_height_m)
         if prepared.blas_agrees:  # the whole frame in one compiled call
@@ -200,6 +193,19 @@ class _Prepared:
         """:func:`frame_rows`' arguments after the ball's, with the spec's blob noise."""
         self.clean = (*self.tail, *blobs, 0.0, 0.0, spec.min_blob_px)
         """The same without noise."""
+        cameras = range(len(robots))
+        self._draws = [*((self.edges[n], self.chance[n]) for n in cameras)] \
+            if self.jitter > 0 or self.drop > 0 else []
+
+    def draw(self, rng: np.random.Generator) -> None:
+        """A frame's noise draws into ``edges`` and ``chance``, camera by camera, as
+        ``noisy_rows_from_boxes`` makes them (none when the spec has no blob noise)."""
+        jitter, drop = self.jitter > 0, self.drop > 0
+        for edges, chance in self._draws:
+            if jitter:
+                rng.standard_normal(out=edges)
+            if drop:
+                rng.random(out=chance)
 
 
 @numba.njit(cache=True)

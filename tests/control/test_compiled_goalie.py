@@ -21,7 +21,7 @@ def compiled_act(goalie: Goalie, view) -> tuple[float, float, bool]:
     me, ball = view.robots["goalie"], view.ball
     goal = view.geometry.goal(me.defends)
     return compiled.goalie(
-        compiled.goalie_functions(), np.array(python_api(), dtype=np.intp),
+        compiled.goalie_functions(), python_api(),
         np.zeros(2, dtype=np.int64), compiled.GOALIE_MODES[goalie.mode], goalie.line_offset,
         goalie.hunt_clearance, me.x, me.y, me.heading, me.length, me.width, ball.x, ball.y,
         ball.radius, goal.line_x, goal.inward, goal.mouth_half_width, goal.box_depth,
