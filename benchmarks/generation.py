@@ -5,10 +5,10 @@ per role, 3 trials of 250 control ticks per genome. Each configuration runs ``--
 generations in a fresh run directory; the JSON gives the mean seconds per generation, the split
 into simulation, camera, controllers (networks and the scripted goalie), fitness and NEAT's
 reproduction (summed over workers), ticks per second per core, and the pymunk-only floor for the
-same ticks measured in the same run as the yardstick. The analytic mode runs once per kernel
+same ticks measured in the same run as the yardstick. Each camera mode runs once per kernel
 setting (``numpy``, and ``numba`` when it imports; see :mod:`neatsoccer.kernels`: the world's
-tick and the camera compiled or not), so the compiled code's gain is a ratio within one run;
-the image mode (whose camera has no compiled kernels) runs once, on the last of ``--kernels``.
+tick, the controllers and the camera compiled or not), so the compiled code's gain is a ratio
+within one run.
 Run:
 ``python benchmarks/generation.py [--generations 3] [--modes analytic image]``; the first
 generation is a warm-up (pool start, numba cache) and left out when there are more.
@@ -91,16 +91,15 @@ def main() -> None:
     parser.add_argument("--backends", nargs="+", default=["serial", "process"])
     parser.add_argument("--kernels", nargs="+", choices=["numpy", "numba"],
                         default=["numpy", "numba"] if numba_imports() else ["numpy"],
-                        help="kernels (world tick and analytic camera) for the analytic mode; "
-                        "the image mode runs on the last")
+                        help="kernels (world tick, controllers and camera) to run each mode "
+                        "on")
     args = parser.parse_args()
     if "numba" in args.kernels and not numba_imports():
         parser.error("--kernels numba: numba does not import (pip install 'neatsoccer[fast]')")
     base = load_experiment(args.experiment)
     floor = pymunk_floor_us(base.world.id)
     results = []
-    settings = [(mode, kernels) for mode in args.modes
-                for kernels in (args.kernels if mode == "analytic" else args.kernels[-1:])]
+    settings = [(mode, kernels) for mode in args.modes for kernels in args.kernels]
     for mode, kernels in settings:
         # Worker processes inherit the environment, so this picks every world's and camera's
         # kernels.

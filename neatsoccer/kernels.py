@@ -69,7 +69,7 @@ def check_kernels(kernels: str) -> Kernels:
 
 COMPILED_SOURCES = ("ccall.py", "world/compiled.py", "world/robot.py", "control/compiled.py",
                     "control/encoders.py", "vision/blobs.py", "vision/compiled.py",
-                    "vision/raycast.py", "sim/compiled.py")
+                    "vision/compiled_image.py", "vision/raycast.py", "sim/compiled.py")
 """The package's files whose code or constants numba compiles into another file's kernels."""
 _STAMP = "numba-sources.sha256"
 

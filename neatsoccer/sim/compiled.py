@@ -1,8 +1,8 @@
 """A trial's ticks in three compiled calls each, bit for bit :func:`run_trial
 <neatsoccer.sim.trial.run_trial>`'s loop.
 
-Where every part of a trial has a compiled twin (the world's tick, a rig's analytic camera
-with numpy's BLAS, network controllers with compiled policies, the scripted goalie), a tick
+Where every part of a trial has a compiled twin (the world's tick, a rig's camera with
+numpy's BLAS, network controllers with compiled policies, the scripted goalie), a tick
 needs no world view, observation or blobs in Python. :func:`plan` says whether a trial
 qualifies and gathers what the calls take; :func:`play` runs it. Each tick, Python draws the
 camera noise (the same generator calls in the same order as the camera makes them) and then
@@ -16,8 +16,9 @@ Python between them, as in :meth:`CompiledTick.step
 Each part computes what its twin computes from the same numbers: the poses and headings the
 world's view would give (the heading wrapped as ``World.view`` wraps it, the same float
 operations), the controllers' and the goalie's kernels (:mod:`neatsoccer.control.compiled`),
-the camera's frame (:func:`neatsoccer.vision.compiled.project_rows`). A test plays trials both
-ways and compares the traces; ``benchmarks/trace_digest.py`` hashes them.
+the camera's frame (:func:`neatsoccer.vision.compiled.project_rows`, or
+:func:`neatsoccer.vision.compiled_image.project_image_rows` for image cameras). A test plays
+trials both ways and compares the traces; ``benchmarks/trace_digest.py`` hashes them.
 
 What is timed as ``camera`` is the noise draws and :func:`sense`; ``controllers`` is
 :func:`decide`, which also sets up the world's commands (part of ``simulation`` in the
@@ -43,6 +44,7 @@ from neatsoccer.control.protocol import Controller
 from neatsoccer.kernels import fresh_caches
 from neatsoccer.vision.camera import Camera
 from neatsoccer.vision.compiled import project_rows
+from neatsoccer.vision.compiled_image import check_painted, project_image_rows
 from neatsoccer.world.compiled import STALLED, advance, command, read
 from neatsoccer.world.world import World
 
@@ -61,8 +63,12 @@ class Plan:
     robots: tuple[str, ...]
     """The robots with cameras, in the cameras' order."""
     colours: int
+    image: bool
+    """Whether the cameras are image cameras (:func:`sense_image`), else analytic
+    (:func:`sense`)."""
     camera: tuple
-    """:func:`sense`'s camera arguments: the frame's prepared arrays."""
+    """:func:`sense`'s or :func:`sense_image`'s camera arguments: the frame's prepared
+    arrays."""
     frame: Any
     """The camera frame's prepared workspace (its noise draws)."""
     policies: tuple
@@ -109,8 +115,10 @@ def plan(world: World, cameras: Mapping[str, Camera], controllers: Mapping[str, 
     if missing:
         return None  # Python raises the error
     camera = lead._compiled
+    image = lead.spec.mode == "image"
     for each in cameras.values():  # what Camera.observe checks
-        each._check_colours(view)
+        if not image:
+            each._check_colours(view)
     prepared = camera._poses(view, robots)
     if not prepared.blas_agrees:
         return None
@@ -153,7 +161,7 @@ def plan(world: World, cameras: Mapping[str, Camera], controllers: Mapping[str, 
     goalies = (np.array(goalie_rows, dtype=float).reshape(-1, 10),
                np.array(goalie_modes, dtype=np.int64).reshape(-1, 3),
                np.zeros(len(goalie_rows), dtype=np.int64))
-    return Plan(world, robots, len(lead.colours), camera_args, prepared, _pack(packed),
+    return Plan(world, robots, len(lead.colours), image, camera_args, prepared, _pack(packed),
                 goalies, networks, goalie_objects)
 
 
@@ -225,11 +233,28 @@ the nine of the projection, ``local`` and the eight of the cast)."""
 
 @numba.njit(cache=True)
 def sense(trig, bodies, tick, blobs, *camera):
-    """The camera's frame of this tick from the bodies' state (World.view's numbers): each
-    robot's x, y and its heading's cosine and sine (the C library's at ``trig``'s COS and SIN
-    slots) into the frame's pose array, then :func:`project_rows`; the rows go into
+    """The analytic cameras' frame of this tick from the bodies' state (World.view's
+    numbers): the poses (:func:`_poses`), then :func:`project_rows`; the rows go into
     ``blobs[tick]`` (N, C, 6)."""
-    state = camera[2]
+    _poses(trig, bodies, camera[2])
+    blobs[tick] = project_rows(*camera[:BALL_AT], bodies[0], bodies[1], *camera[BALL_AT:])
+
+
+@numba.njit(cache=True)
+def sense_image(trig, bodies, tick, blobs, *camera):
+    """:func:`sense` for image cameras: :func:`project_image_rows
+    <neatsoccer.vision.compiled_image.project_image_rows>`. Returns its painting flag."""
+    _poses(trig, bodies, camera[2])
+    rows, painted = project_image_rows(*camera[:BALL_AT], bodies[0], bodies[1],
+                                       *camera[BALL_AT:])
+    blobs[tick] = rows
+    return painted
+
+
+@numba.njit(cache=True)
+def _poses(trig, bodies, state) -> None:
+    """Each robot's x, y and its heading's cosine and sine (the C library's at ``trig``'s
+    COS and SIN slots) into the frame's pose array ``state``."""
     for i in range(state.shape[0]):
         k = 4 + 6 * i
         heading = _heading(bodies[k + 2])
@@ -237,7 +262,6 @@ def sense(trig, bodies, tick, blobs, *camera):
         state[i, 1] = bodies[k + 1]
         state[i, 2] = of_double(trig[COS], heading)
         state[i, 3] = of_double(trig[SIN], heading)
-    blobs[tick] = project_rows(*camera[:BALL_AT], bodies[0], bodies[1], *camera[BALL_AT:])
 
 
 @numba.njit(cache=True)
@@ -350,7 +374,10 @@ def play(plan: Plan, ticks: int, stop_on_goal: bool, noise_rng: np.random.Genera
         started = clock()
         if draw is not None:
             draw(noise_rng)  # as CompiledAnalytic.rows draws them
-        sense(goalie_functions, bodies, t, blobs, *plan.camera)
+        if not plan.image:
+            sense(goalie_functions, bodies, t, blobs, *plan.camera)
+        else:
+            check_painted(sense_image(goalie_functions, bodies, t, blobs, *plan.camera))
         looked = clock()
         tick_events = tick.begin()
         fired = decide(t, bodies, tick.counters, blobs[t], net_functions, goalie_functions, api,

@@ -8,7 +8,8 @@ the blob's bounding box in [-1, 1] (x = -1 the image's left edge, +1 its right; 
 and height; ``area``, the blob's pixel count as a fraction of the image's. Unseen is all zeros.
 
 "Largest" is by pixel count; equal counts go to the blob whose bounding box starts higher, then
-further left, so the choice never depends on a labelling algorithm's numbering.
+further left, then whose first pixel in reading order comes first, so the choice never depends
+on a labelling algorithm's numbering.
 """
 
 from __future__ import annotations
@@ -182,15 +183,9 @@ class BlobExtractor:
                 mask = cv2.inRange(image, low, high)
                 if cv2.countNonZero(mask) < self.min_blob_px:
                     continue
-                count, _, stats, _ = cv2.connectedComponentsWithStatsWithAlgorithm(
+                count, labels, stats, _ = cv2.connectedComponentsWithStatsWithAlgorithm(
                     mask, 8, cv2.CV_32S, cv2.CCL_GRANA)
-                stats = stats[1:count]
-                if len(stats) > 1:
-                    best = np.lexsort((stats[:, cv2.CC_STAT_LEFT], stats[:, cv2.CC_STAT_TOP],
-                                       -stats[:, cv2.CC_STAT_AREA]))[0]
-                else:
-                    best = 0
-                boxes[i] = stats[best]
+                boxes[i] = stats[_largest(labels, stats[:count])]
         finally:
             cv2.setNumThreads(threads)
         return boxes
@@ -200,3 +195,21 @@ class BlobExtractor:
         height, width = image.shape[:2]
         rows = rows_from_boxes(self.boxes(image), width, height, self.min_blob_px)
         return Blobs(self.colours, rows)
+
+
+def _largest(labels: np.ndarray, stats: np.ndarray) -> int:
+    """The label of the largest component (see the module: by count, then the higher box,
+    then the one further left, then the first pixel in reading order) among OpenCV's
+    ``stats`` rows 1 on (row 0 is the background) of the label image ``labels``."""
+    if len(stats) == 2:
+        return 1
+    key = np.lexsort((stats[1:, cv2.CC_STAT_LEFT], stats[1:, cv2.CC_STAT_TOP],
+                      -stats[1:, cv2.CC_STAT_AREA]))
+    best = int(key[0]) + 1
+    ties = [int(k) + 1 for k in key[1:]
+            if (stats[k + 1, [cv2.CC_STAT_AREA, cv2.CC_STAT_TOP, cv2.CC_STAT_LEFT]]
+                == stats[best, [cv2.CC_STAT_AREA, cv2.CC_STAT_TOP, cv2.CC_STAT_LEFT]]).all()]
+    if not ties:
+        return best
+    flat = labels.ravel()
+    return min([best, *ties], key=lambda label: int(np.argmax(flat == label)))

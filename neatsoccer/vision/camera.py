@@ -8,8 +8,10 @@ corrupts those. Both modes then drop sightings and apply perceptual decay.
 
 A Camera holds per-trial state (the afterimage), so call :meth:`Camera.reset` between trials.
 :class:`CameraRig` runs several robots' cameras of one spec together, with identical results.
-The analytic mode runs on numba-compiled kernels when numba imports, else on numpy, with
-identical results too (see :mod:`neatsoccer.kernels`).
+Both modes run on numba-compiled kernels when numba imports (:mod:`neatsoccer.vision.compiled`
+and :mod:`neatsoccer.vision.compiled_image`), else on numpy and OpenCV, with identical results
+too (see :mod:`neatsoccer.kernels`); :meth:`Camera.image` and :meth:`Camera.extract`, for
+replay and debugging, are always numpy's and OpenCV's.
 """
 
 from __future__ import annotations
@@ -69,7 +71,7 @@ class Painter:
 
 class Camera:
     """One robot's camera. ``spec`` says what it is; ``robot`` names the robot carrying it;
-    ``kernels`` what the analytic mode computes with (default: :func:`default_kernels
+    ``kernels`` what its observations compute with (default: :func:`default_kernels
     <neatsoccer.kernels.default_kernels>`)."""
 
     def __init__(self, spec: CameraSpec, robot: str, kernels: Kernels | None = None) -> None:
@@ -91,12 +93,20 @@ class Camera:
         self._afterimage = Afterimage(spec.decay_ticks, decaying)
         self._checked_geometry: object = None
         self.kernels = default_kernels() if kernels is None else check_kernels(kernels)
-        """``numpy`` or ``numba``: what the analytic mode computes with."""
+        """``numpy`` or ``numba``: what the observations compute with (numpy and OpenCV, or
+        the compiled kernels)."""
         self._compiled = None
         if self.kernels == "numba" and spec.mode == "analytic":
             from neatsoccer.vision.compiled import CompiledAnalytic
 
             self._compiled = CompiledAnalytic(spec, self._caster, self._analytic)
+        elif self.kernels == "numba":
+            from neatsoccer.vision.compiled_image import CompiledImage
+
+            painter = self._painter
+            self._compiled = CompiledImage(spec, self._caster, self._analytic,
+                                           self._extractor, painter._above, painter._below,
+                                           painter.horizon)
 
     # -- the observation ------------------------------------------------------------------
 
@@ -246,6 +256,10 @@ def _observe(cameras: Sequence[Camera], robots: tuple[str, ...], view: WorldView
     lead = cameras[0]
     spec = lead.spec
     caster = lead._caster
+    tick = view.tick
+    if spec.mode == "image" and lead._compiled is not None:
+        rows = lead._compiled.rows(view, robots, rng)
+        return [camera._remember(rows[i], tick) for i, camera in enumerate(cameras)]
     if spec.mode == "image":
         cast = caster.cast_layer_major(view, robots)
         bottom = lead._analytic.bottom_of(cast, cast.layer_colours)
@@ -262,5 +276,4 @@ def _observe(cameras: Sequence[Camera], robots: tuple[str, ...], view: WorldView
             found, classes = np.zeros((len(cameras), 0, 5), dtype=np.int64), _NO_CLASSES
         rows = noisy_rows_from_boxes(found, classes, len(spec.colours), spec.noise, rng,
                                      spec.width_px, spec.height_px, spec.min_blob_px)
-    tick = view.tick
     return [camera._remember(rows[i], tick) for i, camera in enumerate(cameras)]

@@ -121,7 +121,7 @@ class CompiledAnalytic:
         work = self._caster._workspace(view, robots)
         prepared = self._prepared.get(robots)
         if prepared is None or prepared.work is not work:
-            prepared = self._prepared[robots] = _Prepared(self, work, view, robots)
+            prepared = self._prepared[robots] = self._prepare(work, view, robots)
         cos, sin = math.cos, math.sin
         values: list[float] = []
         for robot in view.robots.values():
@@ -129,6 +129,10 @@ class CompiledAnalytic:
             values += (robot.x, robot.y, cos(heading), sin(heading))
         prepared.flat_state[:] = values
         return prepared
+
+    def _prepare(self, work: _Workspace, view: WorldView, robots: tuple[str, ...]
+                 ) -> _Prepared:
+        return _Prepared(self, work, view, robots)
 
     def _products(self, prepared: _Prepared) -> tuple[np.ndarray, np.ndarray]:
         """:func:`prepare`, then numpy's two matrix products: (2, N) the cameras' positions
@@ -484,19 +488,12 @@ def _ball(cos, sin, qx, qy, radius, looks_down, u, norm_sq, inv_norm_sq, limit, 
 
 
 @numba.njit(cache=True)
-def blob_rows(near, start, end, wall_colour, height, class_layer, class_colour, edges, chance,
-              jitter, drop, min_blob_px):
-    """(N, C, 6) blob rows from :func:`cast_layers`' layers, as the numpy path's
-    :meth:`AnalyticBlobs.found_of <neatsoccer.vision.analytic.AnalyticBlobs.found_of>` then
-    :func:`~neatsoccer.vision.noise.noisy_rows_from_boxes` give them. ``class_layer`` (C,) is
-    the layer that can show each class, ``class_colour`` (C,) its colour index; ``edges``
-    (N, C, 4) and ``chance`` (N, C) are the noise draws, read when ``jitter`` or ``drop`` is
-    positive."""
+def occlude(near, start, end, height):
+    """(L, N, W) one-past-last row of what occlusion leaves of each layer of :func:`cast_layers`
+    (its first row is ``start``), as :meth:`AnalyticBlobs.bottom_of
+    <neatsoccer.vision.analytic.AnalyticBlobs.bottom_of>` gives it: down to the highest top of
+    the layers in front of it, (depth, layer) before its own."""
     layers, cameras, width = near.shape
-    classes = class_layer.shape[0]
-
-    # What occlusion leaves of each layer: down to the highest top of the layers in front of
-    # it, (depth, layer) before its own.
     bottom = end.copy()
     cover = np.empty(width, dtype=np.int64)
     for n in range(cameras):
@@ -514,6 +511,21 @@ def blob_rows(near, start, end, wall_colour, height, class_layer, class_colour, 
             layer_start, layer_bottom = start[layer, n], bottom[layer, n]
             for c in range(width):
                 layer_bottom[c] = max(min(layer_bottom[c], cover[c]), layer_start[c])
+    return bottom
+
+
+@numba.njit(cache=True)
+def blob_rows(near, start, end, wall_colour, height, class_layer, class_colour, edges, chance,
+              jitter, drop, min_blob_px):
+    """(N, C, 6) blob rows from :func:`cast_layers`' layers, as the numpy path's
+    :meth:`AnalyticBlobs.found_of <neatsoccer.vision.analytic.AnalyticBlobs.found_of>` then
+    :func:`~neatsoccer.vision.noise.noisy_rows_from_boxes` give them. ``class_layer`` (C,) is
+    the layer that can show each class, ``class_colour`` (C,) its colour index; ``edges``
+    (N, C, 4) and ``chance`` (N, C) are the noise draws, read when ``jitter`` or ``drop`` is
+    positive."""
+    layers, cameras, width = near.shape
+    classes = class_layer.shape[0]
+    bottom = occlude(near, start, end, height)
 
     # Each class's largest column chain, then its blob row.
     rows = np.zeros((cameras, classes, 6))

@@ -6,23 +6,75 @@ the same generator state always gives the same corrupted frame.
 
 - Image mode: :func:`corrupt_image` adds a per-frame colour shift (lighting) and per-pixel
   Gaussian noise before extraction, so blobs fray, shrink or break up as a real camera's do.
+  The pixel noise is the normal distribution made discrete: each pixel and channel draws one of
+  65,536 equally likely values, the normal quantiles at their midpoints (:func:`grain_table`),
+  which reach 4.3 standard deviations either way and whose standard deviation is the
+  distribution's to 1e-5. Three 16-bit draws come from one uniform double, which costs
+  a tenth of the three normals they replace.
 - Both modes: :func:`corrupt_rows` drops sightings; in analytic mode it also jitters each edge of
   a blob's bounding box, the analytic stand-in for the ragged edges pixel noise gives an image.
 """
 
 from __future__ import annotations
 
+import functools
+import statistics
+
 import numpy as np
 
 from neatsoccer.vision.blobs import SEEN
 from neatsoccer.vision.spec import CameraMode, NoiseSpec
 
+GRAIN_LEVELS = 65536
+"""How many values a pixel's noise can take: one 16-bit draw picks one."""
+
+
+@functools.cache
+def grain_table() -> np.ndarray:
+    """(GRAIN_LEVELS,) float32: the standard normal's quantiles at the midpoints
+    ``(k + 0.5) / GRAIN_LEVELS``, in order; a uniform index into it is a discrete normal
+    variate. Read-only; made once a process (Python's :class:`statistics.NormalDist`)."""
+    half = GRAIN_LEVELS // 2
+    normal = statistics.NormalDist()
+    lower = [normal.inv_cdf((k + 0.5) / GRAIN_LEVELS) for k in range(half)]
+    # The midpoints are symmetric about 1/2, and so are the quantiles.
+    table = np.array(lower + [-q for q in reversed(lower)], dtype=np.float32)
+    table.setflags(write=False)
+    return table
+
+
+GRAINS_PER_DRAW = 3
+"""Indices one double of ``Generator.random`` gives: three 16-bit fields of its 53 bits."""
+
+
+def draw_grain(rng: np.random.Generator, size: int) -> np.ndarray:
+    """``size`` uniform 16-bit indices into :func:`grain_table`, one frame's pixel noise: the
+    fields of :func:`grain_draws` ``(size)`` doubles (:func:`grain_index`)."""
+    return grain_index(rng.random(grain_draws(size)), size)
+
+
+def grain_draws(size: int) -> int:
+    """How many doubles :func:`draw_grain` draws for ``size`` indices."""
+    return -(-size // GRAINS_PER_DRAW)
+
+
+def grain_index(doubles: np.ndarray, size: int) -> np.ndarray:
+    """The first ``size`` 16-bit indices of ``Generator.random`` doubles: each double ``u``
+    is ``k / 2**53`` for a uniform 53-bit integer ``k``, and gives the lowest three 16-bit
+    fields of ``k``, lowest first."""
+    whole = (doubles * 2.0 ** 53).astype(np.uint64)
+    fields = (whole[:, None] >> np.array([0, 16, 32], dtype=np.uint64)) & np.uint64(0xFFFF)
+    return fields.reshape(-1)[:size]
+
 
 def corrupt_image(image: np.ndarray, noise: NoiseSpec, rng: np.random.Generator) -> np.ndarray:
     """A corrupted copy of a BGR uint8 image (the image itself when the spec adds nothing).
 
-    Draws: 3 uniforms (colour jitter) if ``colour_jitter > 0``, then one normal per pixel and
-    channel if ``pixel_sigma > 0``. Intensities are 0-255.
+    Draws: 3 uniforms (colour jitter) if ``colour_jitter > 0``, then a 16-bit index per
+    pixel and channel, in the image's order, three to a uniform (:func:`draw_grain`), if
+    ``pixel_sigma > 0``.
+    Intensities are 0-255: each channel of a pixel becomes ``rint(value + shift + sigma *
+    grain)`` in float32 arithmetic, clipped to 0-255.
     """
     if noise.colour_jitter <= 0 and noise.pixel_sigma <= 0:
         return image
@@ -34,7 +86,7 @@ def corrupt_image(image: np.ndarray, noise: NoiseSpec, rng: np.random.Generator)
             plane = noisy[..., channel]
             np.add(plane, value, out=plane)
     if noise.pixel_sigma > 0:
-        grain = rng.standard_normal(image.shape, dtype=np.float32)
+        grain = grain_table()[draw_grain(rng, image.size)].reshape(image.shape)
         noisy += np.multiply(grain, np.float32(noise.pixel_sigma), out=grain)
     np.rint(noisy, out=noisy)
     np.clip(noisy, 0, 255, out=noisy)

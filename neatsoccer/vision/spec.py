@@ -29,7 +29,8 @@ class NoiseSpec:
 
     pixel_sigma: float = 0.0
     """Standard deviation of Gaussian noise added to every pixel and channel, in 0-255
-    intensity units. Image mode only."""
+    intensity units (a discrete normal of 65,536 levels, see :mod:`neatsoccer.vision.noise`).
+    Image mode only."""
     colour_jitter: float = 0.0
     """Half-width of a uniform per-frame, per-channel shift of the whole image (lighting), in
     0-255 intensity units. Image mode only."""

@@ -70,23 +70,27 @@ def assert_same_trace(first, second) -> None:
 
 
 CASES = [
-    # world, player, defender, goalie mode, rig robots, noise, stop at a goal
+    # world, player, defender, goalie mode, rig robots, noise, stop at a goal, camera mode
     ("phase2_v1", "phase2-seed1-player.json", "phase2-seed1-defender.json", "active",
-     ("player", "defender"), True, False),
+     ("player", "defender"), True, False, "analytic"),
     ("phase2_wall_v1", "phase2_wall_refined-player.json", "phase2-seed1-defender.json",
-     "track", ("player", "defender"), True, True),
+     "track", ("player", "defender"), True, True, "analytic"),
     ("phase1_static_wall_v1", "phase1_mix-seed1-player.json", None, "static", ("player",),
-     True, True),
+     True, True, "analytic"),
     ("phase1_active_v1", "phase2-seed1-player.json", None, "active", ("player",), False,
-     True),
+     True, "analytic"),
+    ("phase2_v1", "phase2-seed1-player.json", "phase2-seed1-defender.json", "active",
+     ("player", "defender"), True, False, "image"),
+    ("phase1_track_wall_v1", "phase2_wall_refined-player.json", None, "track", ("player",),
+     False, True, "image"),
 ]
 
 
-@pytest.mark.parametrize("case", CASES, ids=[c[0] + "-" + c[3] for c in CASES])
+@pytest.mark.parametrize("case", CASES, ids=[c[0] + "-" + c[3] + "-" + c[7] for c in CASES])
 def test_compiled_loop_records_the_python_loops_trial(plans, case):
-    world_id, player, defender, goalie, robots, noise, stop = case
+    world_id, player, defender, goalie, robots, noise, stop, mode = case
     spec = load_world(world_id)
-    camera = CameraSpec(noise=CameraSpec().noise if noise else NOISE_OFF)
+    camera = CameraSpec(mode=mode, noise=CameraSpec().noise if noise else NOISE_OFF)
     options = TrialOptions(ticks=250, stop_on_goal=stop, act_every={"defender": 4})
     seeds = [(7, trial) for trial in range(6)]
     fast = [run_trial(spec, seed, players(spec, player, defender, goalie),
@@ -145,11 +149,11 @@ def test_the_python_loop_plays_what_is_not_compiled(plans):
     with pytest.raises(ValueError, match="needs a camera"):
         run_trial(spec, 1, networks, CameraRig(CameraSpec(), ("player",)), options)
     assert plans == {"compiled": 0, "python": 4, "off": plans["off"]}
-    # An observer (replay) never reaches the planner; the image camera is refused by it.
+    # An observer (replay) never reaches the planner; nor do numpy cameras.
     run_trial(spec, 1, networks, CameraRig(CameraSpec(), rig), options,
               observer=lambda view, seen: None)
     assert plans["python"] == 4
-    run_trial(spec, 1, networks, CameraRig(CameraSpec(mode="image"), rig), options)
+    run_trial(spec, 1, networks, CameraRig(CameraSpec(mode="image"), rig, "numpy"), options)
     assert plans["compiled"] == 0 and plans["python"] == 5
 
 

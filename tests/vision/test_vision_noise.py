@@ -7,6 +7,7 @@ import pytest
 
 from neatsoccer.vision import NOISE_OFF, Camera, CameraSpec, NoiseSpec
 from neatsoccer.vision.decay import Afterimage
+from neatsoccer.vision.noise import GRAIN_LEVELS, corrupt_image, draw_grain, grain_table
 
 BALL_AHEAD = (1.2, 0.1)
 NOISY = NoiseSpec(pixel_sigma=8.0, colour_jitter=12.0, drop_probability=0.1,
@@ -93,6 +94,32 @@ def test_analytic_blob_jitter_moves_edges_by_about_the_stated_pixels(scene):
     image_mode = camera("image", NoiseSpec(blob_jitter_px=0.5))
     assert image_mode.observe(frame, rng)["red"] == camera("image", NOISE_OFF).observe(
         frame)["red"]
+
+
+def test_the_grain_is_a_discrete_normal():
+    table = grain_table()
+    assert table.dtype == np.float32 and table.shape == (GRAIN_LEVELS,)
+    assert np.all(np.diff(table) > 0) and np.array_equal(table, -table[::-1])
+    assert abs(float(table.astype(float).std()) - 1.0) < 1e-4
+    assert -4.4 < table[0] < -4.3  # the quantile of 0.5 / 65536
+    # Its midpoint quantiles: a quarter of the levels lie below the lower quartile.
+    assert np.searchsorted(table, -0.6744897501960817) == GRAIN_LEVELS // 4
+
+
+def test_pixel_noise_draws_three_indices_per_uniform_and_has_the_stated_sigma():
+    rng, twin = np.random.default_rng(4), np.random.default_rng(4)
+    indices = draw_grain(rng, 3 * 40_000 - 1)
+    twin.random(40_000)
+    assert rng.bit_generator.state == twin.bit_generator.state
+    assert indices.shape == (3 * 40_000 - 1,) and indices.max() < GRAIN_LEVELS
+    for field in range(3):  # each of a double's fields is uniform over the levels
+        counts = np.bincount(indices[field::3] >> 12, minlength=16)
+        assert counts.min() > 0.9 * counts.mean() and counts.max() < 1.1 * counts.mean()
+    grey = np.full((120, 160, 3), 128, dtype=np.uint8)
+    noisy = corrupt_image(grey, NoiseSpec(pixel_sigma=6.0), np.random.default_rng(1))
+    error = noisy.astype(float) - 128
+    assert abs(error.mean()) < 0.05
+    assert abs(error.std() - np.hypot(6.0, 1 / np.sqrt(12))) < 0.05  # rint adds 1/12
 
 
 def test_noise_spec_rejects_bad_values():
