@@ -2,21 +2,22 @@
 
     .venv/bin/python benchmarks/camera.py [--quick] [--out FILE]
 
-Prints JSON: microseconds per frame for the analytic camera, the image camera (render alone,
-extraction alone, both, and both with noise), and both modes in a CameraRig of the three robots'
-cameras (per camera frame), at the default resolution and at 2x and 4x it; ``rig_call_us``, the
-reference workload's rig (the player's and the defender's cameras, default resolution) per
-``CameraRig.observe`` call, noise-free and with the default noise, in both modes; and
+Prints JSON: microseconds per frame for the analytic camera, the image camera (whole, and on
+numpy and OpenCV also its render alone, extraction alone and noise alone), and both modes in a
+CameraRig of the three robots' cameras (per camera frame), at the default resolution and at 2x
+and 4x it; ``rig_call_us``, the reference workload's rig (the player's and the defender's
+cameras, default resolution) per ``CameraRig.observe`` call, noise-free and with the default
+noise, in both modes; and
 the physics measured in the same run: ``pymunk_step_us`` (one ``Space.step`` of the phase-2
 world) and ``world_tick_us`` (one ``World.step`` control tick: 5 physics steps plus the world's
 own bookkeeping). ``ratios`` divide each camera figure by both. ``image_noise_us`` is the
-image mode's pixel noise and colour jitter alone, ``pixel_noise_draws_us`` the draws of its
-per-pixel normals alone (which no faster code can skip: the noise is those bits), and
+image mode's pixel noise and colour jitter alone (numpy), ``pixel_noise_draws_us`` the generator
+calls of its pixel noise alone (which no faster code can skip: the noise is those bits), and
 ``reference_generation_s`` those and a whole noisy image frame at the default resolution times
 the reference workload's camera frames per generation (2 cameras x 90 matches x 250 ticks).
 
-The analytic figures come once per camera kernel (``numpy``, and ``numba`` when it imports; see
-``neatsoccer.kernels``), timed alternately in the same run, and ``numba_speedup``
+The figures of both modes come once per camera kernel (``numpy``, and ``numba`` when it
+imports; see ``neatsoccer.kernels``), timed alternately in the same run, and ``numba_speedup``
 divides each numpy figure by its numba twin.
 
 Frames are the three robots' views of 180 phase-2 scenes: 12 trials (start poses drawn from the
@@ -47,7 +48,7 @@ from neatsoccer.vision import (  # noqa: E402
     CameraRig,
     CameraSpec,
 )
-from neatsoccer.vision.noise import corrupt_image  # noqa: E402
+from neatsoccer.vision.noise import corrupt_image, grain_draws  # noqa: E402
 from neatsoccer.world.loading import load_world  # noqa: E402
 from neatsoccer.world.state import Action  # noqa: E402
 from neatsoccer.world.world import World  # noqa: E402
@@ -77,7 +78,7 @@ def best_of(runs: dict[str, Callable[[], int]], repeats: int) -> dict[str, float
 
 
 KERNELS = ("numpy", "numba") if numba_imports() else ("numpy",)
-"""The analytic camera's kernels measured here."""
+"""The cameras' kernels measured here."""
 
 
 def speedups(figures: dict[str, float]) -> dict[str, float]:
@@ -144,7 +145,7 @@ def camera_figures(width: int, height: int, views: list, repeats: int) -> dict[s
         return {name: Camera(spec, name, kernels) for name in views[0].robots}
 
     frames = [(name, view) for view in views for name in view.robots]
-    image, image_noisy = camera("image"), camera("image", DEFAULT_NOISE)
+    image = camera("image")
     images = [image[name].image(view) for name, view in frames]
 
     def each(cameras: dict[str, Camera], call: str, rng=None) -> Callable[[], int]:
@@ -163,10 +164,12 @@ def camera_figures(width: int, height: int, views: list, repeats: int) -> dict[s
 
     noise_rng = np.random.default_rng(3)
 
+    doubles = np.empty(grain_draws(height * width * 3))
+
     def pixel_noise_draws() -> int:
-        # The draws corrupt_image makes per frame: one float32 normal per pixel and channel.
+        # The generator calls of a frame's pixel noise: its doubles, three 16-bit indices each.
         for _ in images:
-            noise_rng.standard_normal((height, width, 3), dtype=np.float32)
+            noise_rng.random(out=doubles)
         return len(images)
 
     def image_noise() -> int:
@@ -186,24 +189,22 @@ def camera_figures(width: int, height: int, views: list, repeats: int) -> dict[s
         return run
 
     rng = np.random.default_rng(1)
-    analytic = {}
-    for kernels in KERNELS:
-        analytic |= {
-            f"analytic_rig_{kernels}_us": rig("analytic", kernels=kernels),
-            f"analytic_rig_noisy_{kernels}_us": rig("analytic", DEFAULT_NOISE, kernels),
-            f"analytic_{kernels}_us": each(camera("analytic", kernels=kernels), "observe"),
-            f"analytic_noisy_{kernels}_us": each(camera("analytic", DEFAULT_NOISE, kernels),
-                                                 "observe", rng)}
+    observed = {}
+    for mode in ("analytic", "image"):
+        for kernels in KERNELS:
+            observed |= {
+                f"{mode}_rig_{kernels}_us": rig(mode, kernels=kernels),
+                f"{mode}_rig_noisy_{kernels}_us": rig(mode, DEFAULT_NOISE, kernels),
+                f"{mode}_{kernels}_us": each(camera(mode, kernels=kernels), "observe"),
+                f"{mode}_noisy_{kernels}_us": each(camera(mode, DEFAULT_NOISE, kernels),
+                                                   "observe", rng)}
     return {
-        **best_of(analytic, repeats),
-        "image_rig_us": best_us(rig("image"), repeats),
+        **best_of(observed, repeats),
         "layers_us": best_us(each(camera("analytic"), "layers"), repeats),
         "image_render_us": best_us(each(image, "image"), repeats),
         "extraction_us": best_us(extraction, repeats),
         "image_noise_us": best_us(image_noise, repeats),
         "pixel_noise_draws_us": best_us(pixel_noise_draws, repeats),
-        "image_us": best_us(each(image, "observe"), repeats),
-        "image_noisy_us": best_us(each(image_noisy, "observe", rng), repeats),
     }
 
 
@@ -212,7 +213,7 @@ def rig_calls(views: list, repeats: int) -> dict[str, float]:
     and the defender's cameras at the default resolution."""
     robots = ("player", "defender")
     runs = {}
-    for mode, kernels in [*(("analytic", k) for k in KERNELS), ("image", "numpy")]:
+    for mode, kernels in [(m, k) for m in ("analytic", "image") for k in KERNELS]:
         for label, noise in (("", NOISE_OFF), ("_noisy", DEFAULT_NOISE)):
             rig = CameraRig(CameraSpec(mode=mode, noise=noise), robots, kernels)
             generator = None if noise is NOISE_OFF else np.random.default_rng(2)
@@ -222,8 +223,7 @@ def rig_calls(views: list, repeats: int) -> dict[str, float]:
                     rig.observe(view, generator)
                 return len(views)
 
-            kernel = f"_{kernels}" if mode == "analytic" else ""
-            runs[f"{mode}{label}{kernel}_us"] = run
+            runs[f"{mode}{label}_{kernels}_us"] = run
     return {key: round(value, 1) for key, value in best_of(runs, repeats).items()}
 
 
@@ -268,7 +268,8 @@ def main(argv: list[str] | None = None) -> int:
     default = result["resolutions"]["64x48"]
     result["reference_generation_s"] = {
         key: round(default[f"{key}_us"] * REFERENCE_FRAMES / 1e6, 2)
-        for key in ("image_noisy", "image_noise", "pixel_noise_draws")}
+        for key in (*(f"image_noisy_{k}" for k in KERNELS), "image_noise",
+                    "pixel_noise_draws")}
     result["pymunk_step_us"] = round(result["pymunk_step_us"], 2)
     result["world_tick_us"] = round(result["world_tick_us"], 1)
     text = json.dumps(result, indent=2)

@@ -82,16 +82,17 @@ def test_process_backend_equals_serial_for_any_worker_count(tiny_experiment, tmp
     assert champions_of(tmp_path / "p2") == champions_of(tmp_path / "serial")
 
 
+@pytest.mark.parametrize("camera", ["analytic", "image"])
 def test_compiled_and_python_kernels_evolve_the_same_run(tiny_experiment, tmp_path,
-                                                         monkeypatch):
-    """NEATSOCCER_NUMBA=0 (world, networks and camera in Python and numpy, trials in the
-    Python loop) and the compiled default give the same statistics and champions."""
+                                                         monkeypatch, camera):
+    """NEATSOCCER_NUMBA=0 (world, networks and camera in Python, numpy and OpenCV, trials in
+    the Python loop) and the compiled default give the same statistics and champions."""
     pytest.importorskip("numba")
     exp = tiny_experiment(ticks=60)
     monkeypatch.setenv("NEATSOCCER_NUMBA", "1")
-    assert evolve(exp, "--run-dir", tmp_path / "compiled") == 0
+    assert evolve(exp, "--run-dir", tmp_path / "compiled", "--camera", camera) == 0
     monkeypatch.setenv("NEATSOCCER_NUMBA", "0")
-    assert evolve(exp, "--run-dir", tmp_path / "python") == 0
+    assert evolve(exp, "--run-dir", tmp_path / "python", "--camera", camera) == 0
     assert stats_of(tmp_path / "python") == stats_of(tmp_path / "compiled")
     assert champions_of(tmp_path / "python") == champions_of(tmp_path / "compiled")
 
