@@ -147,7 +147,8 @@ class _ImagePrepared(_Prepared):
         span = float(noise.colour_jitter) - low  # Generator.uniform's high - low
         head = (work.layer_colours, compiled.above, compiled.below, compiled.horizon,
                 compiled.channel_bits, compiled.bounds)
-        tail = (self.shifts, self.grains, grain_table(), self.chance, spec.min_blob_px,
+        work = np.empty(scratch_size(spec.height_px, spec.width_px), dtype=np.int64)
+        tail = (self.shifts, self.grains, grain_table(), self.chance, spec.min_blob_px, work,
                 False, self.images)
         self.noisy = (*self.tail, *head, self.jitters, low, span, self.grainy,
                       float(noise.pixel_sigma), float(noise.drop_probability), *tail)
@@ -177,8 +178,8 @@ def project_image_rows(dgemm, dgemv, state, cameras, half_lengths, robot_slots, 
                        ball_radius, ball_looks_down, robots_look_down, tail_u, norm_sq,
                        inv_norm_sq, top_scales, bottom_scale, centre, height, near_m,
                        layer_colours, above, below, horizon, bits, bounds, jitters, low, span,
-                       grainy, sigma, drop, shifts, grains, table, chance, min_blob_px, full,
-                       images):
+                       grainy, sigma, drop, shifts, grains, table, chance, min_blob_px, work,
+                       full, images):
     """A whole image frame in one call: :func:`~neatsoccer.vision.compiled.prepare`, the two
     matrix products by numpy's own BLAS (as
     :func:`~neatsoccer.vision.compiled.project_rows` makes them), then :func:`image_frame`.
@@ -194,7 +195,7 @@ def project_image_rows(dgemm, dgemv, state, cameras, half_lengths, robot_slots, 
                        robots_look_down, tail_u, norm_sq, inv_norm_sq, top_scales, bottom_scale,
                        centre, height, near_m, layer_colours, above, below, horizon, bits,
                        bounds, jitters, low, span, grainy, sigma, drop, shifts, grains, table,
-                       chance, min_blob_px, full, images)
+                       chance, min_blob_px, work, full, images)
 
 
 @numba.njit(cache=True)
@@ -202,7 +203,7 @@ def image_frame(local, offset, directions, half_bounds, limit, wall_colours, n_w
                 positions, ball_x, ball_y, ball_radius, ball_looks_down, robots_look_down,
                 u, norm_sq, inv_norm_sq, top_scales, bottom_scale, centre, height, near_m,
                 layer_colours, above, below, horizon, bits, bounds, jitters, low, span, grainy,
-                sigma, drop, shifts, grains, table, chance, min_blob_px, full, images):
+                sigma, drop, shifts, grains, table, chance, min_blob_px, work, full, images):
     """(N, C, 6) blob rows of N image cameras and the painting flag: the cast
     (:func:`~neatsoccer.vision.compiled.cast_layers`), occlusion, then :func:`image_rows`."""
     near, start, end, wall_colour = cast_layers(
@@ -212,13 +213,13 @@ def image_frame(local, offset, directions, half_bounds, limit, wall_colours, n_w
     bottom = occlude(near, start, end, height)
     return image_rows(start, bottom, wall_colour, layer_colours, above, below, horizon, bits,
                       bounds, jitters, low, span, grainy, sigma, drop, shifts, grains, table,
-                      chance, min_blob_px, full, images)
+                      chance, min_blob_px, work, full, images)
 
 
 @numba.njit(cache=True)
 def image_rows(start, bottom, wall_colour, layer_colours, above, below, horizon, bits, bounds,
                jitters, low, span, grainy, sigma, drop, shifts, grains, table, chance,
-               min_blob_px, full, images):
+               min_blob_px, work, full, images):
     """(N, C, 6) blob rows of N cameras' images and whether every pixel got a palette colour.
 
     ``start`` and ``bottom`` (L, N, W) are each layer's visible runs (``wall_colour`` (N, W)
@@ -229,20 +230,23 @@ def image_rows(start, bottom, wall_colour, layer_colours, above, below, horizon,
     :func:`~neatsoccer.vision.noise.grain_index`), the pixels' channels in order) and classed
     by ``bits`` (:func:`channel_bits`); then each class's largest 8-connected component is
     its blob, unless it covers fewer than ``min_blob_px`` pixels or its ``chance`` (N, C)
-    falls below ``drop``. With ``full`` every pixel's corrupted value goes into ``images``
-    (N, H, W, 3); without, a pixel whose class no draw could change (:func:`_fixed_classes`)
-    is classed without its arithmetic, and ``images`` holds only what was computed."""
+    falls below ``drop``. ``work`` is int64 scratch of :func:`scratch_size`. With ``full``
+    every pixel's corrupted value goes into ``images`` (N, H, W, 3); without, a pixel whose
+    class no draw could change (:func:`_fixed_classes`) is classed without its arithmetic,
+    and ``images`` holds only what was computed."""
     layers, cameras, width = start.shape
     height = images.shape[1]
     classes = chance.shape[1]
     labels = above.shape[0]
     pixels = height * width
     rows = np.zeros((cameras, classes, 6))
-    steps = np.empty((height + 1, width), dtype=np.int64)
-    pixel_class = np.empty(pixels, dtype=np.int64)
-    parent = np.empty(pixels, dtype=np.int64)
-    count = np.empty(pixels, dtype=np.int64)
-    box = np.empty((pixels, 4), dtype=np.int64)
+    if work.shape[0] < scratch_size(height, width):
+        raise ValueError("the image kernel's scratch is too small for the image")
+    steps = work[:(height + 1) * width].reshape(height + 1, width)
+    at = (height + 1) * width
+    pixel_class, parent = work[at:at + pixels], work[at + pixels:at + 2 * pixels]
+    count = work[at + 2 * pixels:at + 3 * pixels]
+    box = work[at + 3 * pixels:at + 7 * pixels].reshape(pixels, 4)
     found = np.zeros((classes, 5), dtype=np.int64)
     shift = np.zeros(3, dtype=np.float32)
     scale = np.float32(sigma)
@@ -300,6 +304,14 @@ def image_rows(start, bottom, wall_colour, layer_colours, above, below, horizon,
             row[1], row[2] = (2 * left + w) / width - 1.0, (2 * top + h) / height - 1.0
             row[3], row[4], row[5] = w / width, h / height, size / pixels
     return rows, painted
+
+
+@numba.njit(cache=True)
+def scratch_size(height: int, width: int) -> int:
+    """int64 values of :func:`image_rows`' scratch (``work``) for a height x width image:
+    the difference image, and per pixel its class, its parent, its component's count and
+    box."""
+    return (height + 1) * width + 7 * height * width
 
 
 @numba.njit(cache=True)
