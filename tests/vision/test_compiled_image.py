@@ -9,6 +9,7 @@ images against OpenCV's labelling, ties included.
 from __future__ import annotations
 
 import dataclasses
+import itertools
 
 import cv2
 import numpy as np
@@ -19,6 +20,7 @@ from vision_scenes import ball, random_scene, random_spec, robot, view
 from neatsoccer.vision import DEFAULT_NOISE, NOISE_OFF, Camera, CameraSpec, NoiseSpec
 from neatsoccer.vision.blobs import BlobExtractor, _largest
 from neatsoccer.vision.colours import bgr
+from neatsoccer.vision.noise import grain_table
 from neatsoccer.vision.spec import DEFAULT_COLOURS
 
 ROBOTS = ("player", "defender", "goalie")
@@ -143,3 +145,22 @@ def test_a_full_tie_goes_to_the_first_pixel_in_reading_order(numba_kernels):
     swapped = np.choose(labels, [0, 2, 1]).astype(np.int32)
     assert _largest(swapped, stats[[0, 2, 1]]) == 2
     assert _largest(labels, stats) == 1
+
+
+def test_the_default_pixel_noise_never_changes_a_pixels_class(numba_kernels):
+    """What the README says: at the default noise and tolerance, every palette colour keeps
+    its class whatever the frame's shift and grain (the kernel then skips the arithmetic);
+    a pixel sigma of 7 frays blobs."""
+    from neatsoccer.vision.compiled_image import UNFIXED, _fixed_classes
+
+    compiled = Camera(IMAGE, "player", "numba")._compiled
+    fixed = np.empty((2, len(compiled.above)), dtype=np.int64)
+    extremes = [np.array(shift, dtype=np.float32)
+                for shift in itertools.product((-10.0, 0.0, 10.0), repeat=3)]
+    for shift in extremes:
+        _fixed_classes(compiled.above, compiled.below, compiled.bounds, shift, grain_table(),
+                       np.float32(DEFAULT_NOISE.pixel_sigma), True, True, fixed)
+        assert not np.any(fixed == UNFIXED), shift
+    _fixed_classes(compiled.above, compiled.below, compiled.bounds, extremes[-1],
+                   grain_table(), np.float32(7.0), True, True, fixed)
+    assert np.any(fixed == UNFIXED)
