@@ -203,13 +203,11 @@ def _largest(labels: np.ndarray, stats: np.ndarray) -> int:
     ``stats`` rows 1 on (row 0 is the background) of the label image ``labels``."""
     if len(stats) == 2:
         return 1
-    key = np.lexsort((stats[1:, cv2.CC_STAT_LEFT], stats[1:, cv2.CC_STAT_TOP],
-                      -stats[1:, cv2.CC_STAT_AREA]))
-    best = int(key[0]) + 1
-    ties = [int(k) + 1 for k in key[1:]
-            if (stats[k + 1, [cv2.CC_STAT_AREA, cv2.CC_STAT_TOP, cv2.CC_STAT_LEFT]]
-                == stats[best, [cv2.CC_STAT_AREA, cv2.CC_STAT_TOP, cv2.CC_STAT_LEFT]]).all()]
-    if not ties:
-        return best
+    keys = np.stack((-stats[1:, cv2.CC_STAT_AREA], stats[1:, cv2.CC_STAT_TOP],
+                     stats[1:, cv2.CC_STAT_LEFT]), axis=1)
+    best = keys[np.lexsort(keys.T[::-1])[0]]
+    tied = np.flatnonzero((keys == best).all(axis=1)) + 1
+    if len(tied) == 1:
+        return int(tied[0])
     flat = labels.ravel()
-    return min([best, *ties], key=lambda label: int(np.argmax(flat == label)))
+    return min(tied.tolist(), key=lambda label: int(np.argmax(flat == label)))
