@@ -2,15 +2,17 @@
 
 - ``numpy``: the reference implementations: :meth:`World.step
   <neatsoccer.world.world.World.step>` and the network controllers in Python, the camera in
-  numpy (:mod:`~neatsoccer.vision.raycast` and :mod:`~neatsoccer.vision.analytic`). At a
-  camera's size its cost is mostly per numpy call; a tick's is mostly Python's per call.
+  numpy (:mod:`~neatsoccer.vision.raycast`, :mod:`~neatsoccer.vision.analytic`) and, in image
+  mode, OpenCV (:mod:`~neatsoccer.vision.blobs`). At a camera's size its cost is mostly per
+  numpy call; a tick's is mostly Python's per call.
 - ``numba``: the same world tick (:mod:`neatsoccer.world.compiled`, which calls Chipmunk
   itself), the same network controllers (:mod:`neatsoccer.control.compiled`, with the
   scripted goalie) and the same camera frame, from the robots' poses to the blob rows
-  (:mod:`neatsoccer.vision.compiled`), in compiled kernels; a trial whose every part has one
-  runs its ticks as compiled calls (:mod:`neatsoccer.sim.compiled`). Same operations in the
-  same order, so the same bits: identical bodies, blob rows, outputs and draws from the noise
-  generator. The image mode has no compiled camera: it always runs on numpy and OpenCV.
+  (:mod:`neatsoccer.vision.compiled`; in image mode through the pixels,
+  :mod:`neatsoccer.vision.compiled_image`), in compiled kernels; a trial whose every part has
+  one runs its ticks as compiled calls (:mod:`neatsoccer.sim.compiled`). Same operations in
+  the same order, so the same bits: identical bodies, blob rows, outputs and draws from the
+  noise generator.
 
 The default is ``numba`` when numba imports (``pip install 'neatsoccer[fast]'``), else
 ``numpy``. The environment variable ``NEATSOCCER_NUMBA`` overrides the default: ``0`` forces
@@ -84,7 +86,8 @@ def fresh_caches() -> None:
     and silently compute the old way. A stamp of all these files' contents in the package's
     ``__pycache__`` catches that; the next calls compile afresh (a few seconds per module).
     Caches numba keeps elsewhere (``NUMBA_CACHE_DIR``, or an unwritable install) are not
-    touched: there the files change only with a new install."""
+    touched: in an install the files change only with a new install, but a checkout run with
+    ``NUMBA_CACHE_DIR`` set must have that folder cleared after an edit to these files."""
     refresh_caches(Path(__file__).resolve().parent)
 
 

@@ -116,8 +116,8 @@ def plan(world: World, cameras: Mapping[str, Camera], controllers: Mapping[str, 
         return None  # Python raises the error
     camera = lead._compiled
     image = lead.spec.mode == "image"
-    for each in cameras.values():  # what Camera.observe checks
-        if not image:
+    if not image:  # what Camera.observe checks: the analytic mode's one object per colour
+        for each in cameras.values():
             each._check_colours(view)
     prepared = camera._poses(view, robots)
     if not prepared.blas_agrees:
@@ -373,7 +373,7 @@ def play(plan: Plan, ticks: int, stop_on_goal: bool, noise_rng: np.random.Genera
     for t in range(ticks):
         started = clock()
         if draw is not None:
-            draw(noise_rng)  # as CompiledAnalytic.rows draws them
+            draw(noise_rng)  # as the compiled camera's rows() draws them
         if not plan.image:
             sense(goalie_functions, bodies, t, blobs, *plan.camera)
         else:

@@ -226,7 +226,7 @@ class CameraRig:
         self.colours = spec.colours
         self.cameras = {name: Camera(spec, name, kernels) for name in self.robots}
         self.kernels = self.cameras[self.robots[0]].kernels
-        """``numpy`` or ``numba``: what the analytic mode computes with."""
+        """``numpy`` or ``numba``: what the observations compute with."""
         self._cameras = tuple(self.cameras.values())
 
     def observe(self, view: WorldView, rng: np.random.Generator | None = None

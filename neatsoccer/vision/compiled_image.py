@@ -77,8 +77,8 @@ class CompiledImage(CompiledAnalytic):
     def frame(self, view: WorldView, robots: tuple[str, ...],
               rng: np.random.Generator | None) -> tuple[np.ndarray, np.ndarray]:
         """:meth:`rows`, and (N, H, W, 3) the cameras' corrupted BGR uint8 images, as
-        :meth:`Camera.image <neatsoccer.vision.camera.Camera.image>` gives them (a copy);
-        the same draws."""
+        :meth:`Camera.image <neatsoccer.vision.camera.Camera.image>` gives them (a copy).
+        The draws are :meth:`rows`' (each camera's image's, then its dropped sightings')."""
         rows, prepared = self._frame(view, robots, rng, True)
         return rows, prepared.images.copy()
 
@@ -111,7 +111,8 @@ class CompiledImage(CompiledAnalytic):
 
 def check_painted(painted: bool) -> None:
     """The kernels' painting flag: False where the runs overlapped into a colour the palette
-    lacks (the Painter's ``np.take`` raises there too; the cast never makes such runs)."""
+    lacks (the cast never makes such runs; where they sum past the palette the Painter's
+    ``np.take`` raises too, though below it, it wraps)."""
     if not painted:
         raise IndexError("the camera's runs overlap into a colour index outside the palette")
 
@@ -147,9 +148,9 @@ class _ImagePrepared(_Prepared):
         span = float(noise.colour_jitter) - low  # Generator.uniform's high - low
         head = (work.layer_colours, compiled.above, compiled.below, compiled.horizon,
                 compiled.channel_bits, compiled.bounds)
-        work = np.empty(scratch_size(spec.height_px, spec.width_px), dtype=np.int64)
-        tail = (self.shifts, self.grains, grain_table(), self.chance, spec.min_blob_px, work,
-                False, self.images)
+        scratch = np.empty(scratch_size(spec.height_px, spec.width_px), dtype=np.int64)
+        tail = (self.shifts, self.grains, grain_table(), self.chance, spec.min_blob_px,
+                scratch, False, self.images)
         self.noisy = (*self.tail, *head, self.jitters, low, span, self.grainy,
                       float(noise.pixel_sigma), float(noise.drop_probability), *tail)
         """:func:`image_frame`'s arguments after the ball's, with noise (and ``full``
@@ -286,9 +287,11 @@ def image_rows(start, bottom, wall_colour, layer_colours, above, below, horizon,
                 member = -1
                 for channel in range(3):
                     value = palette[label, channel]
-                    if jitters or grainy:
-                        value = _corrupted(value, shift[channel], grainy,
+                    if grainy:
+                        value = _corrupted(value, shift[channel], True,
                                            table[_grain_index(grain, 3 * i + channel)], scale)
+                    elif jitters:
+                        value = _corrupted(value, shift[channel], False, 0.0, scale)
                     image[r, c, channel] = value
                     member &= bits[channel, value]
                 pixel_class[i] = _lowest_bit(member, classes)

@@ -9,7 +9,7 @@ the same generator state always gives the same corrupted frame.
   The pixel noise is the normal distribution made discrete: each pixel and channel draws one of
   65,536 equally likely values, the normal quantiles at their midpoints (:func:`grain_table`),
   which reach 4.3 standard deviations either way and whose standard deviation is the
-  distribution's to 1e-5. Three 16-bit draws come from one uniform double, which costs
+  distribution's to about 1e-5. Three 16-bit draws come from one uniform double, which costs
   a tenth of the three normals they replace.
 - Both modes: :func:`corrupt_rows` drops sightings; in analytic mode it also jitters each edge of
   a blob's bounding box, the analytic stand-in for the ragged edges pixel noise gives an image.
