@@ -156,16 +156,19 @@ def _camera_spec(args: argparse.Namespace, player: str | None = None,
                  defender: str | None = None):
     """The trial's camera for ``player`` and ``defender`` (the one their genome files record,
     see :func:`~neatsoccer.evaluation.benchmark.recorded_camera`; the default camera, noise on
-    as in training, without a player), in ``--camera``'s mode if given, and noise-free with
-    ``--no-noise``."""
+    as in training, without a player), in ``--camera``'s mode if given, with the default
+    camera's noise with ``--default-noise`` (a player trained with more noise, judged with the
+    sensor's), and noise-free with ``--no-noise``."""
     import dataclasses
 
     from neatsoccer.evaluation.benchmark import recorded_camera
-    from neatsoccer.vision.spec import NOISE_OFF, CameraSpec
+    from neatsoccer.vision.spec import DEFAULT_NOISE, NOISE_OFF, CameraSpec
 
     camera = recorded_camera(player, defender) if player else CameraSpec()
     if args.camera is not None:
         camera = dataclasses.replace(camera, mode=args.camera)
+    if getattr(args, "default_noise", False):
+        camera = dataclasses.replace(camera, noise=DEFAULT_NOISE)
     return dataclasses.replace(camera, noise=NOISE_OFF) if args.no_noise else camera
 
 
@@ -180,6 +183,12 @@ def _camera_note(camera) -> str:
     changed = [f"{f.name} {getattr(camera, f.name)}" for f in dataclasses.fields(camera)
                if f.name not in ("mode", "noise")
                and getattr(camera, f.name) != getattr(default, f.name)]
+    if not camera.noise.enabled:
+        changed.append("no noise")
+    else:
+        changed += [f"{f.name} {getattr(camera.noise, f.name)}"
+                    for f in dataclasses.fields(camera.noise)
+                    if getattr(camera.noise, f.name) != getattr(default.noise, f.name)]
     return f" ({', '.join(changed)})" if changed else ""
 
 
@@ -385,8 +394,7 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--defender-every", type=_positive_int, default=4)
     evaluate.add_argument("--camera", choices=("analytic", "image"),
                           help=CAMERA_HELP)
-    evaluate.add_argument("--no-noise", action="store_true",
-                          help="turn the camera noise off (it is on in training)")
+    _noise_options(evaluate)
     evaluate.add_argument("--workers", type=_non_negative_int, default=1)
     evaluate.add_argument("--json", action="store_true", help="print JSON")
     evaluate.set_defaults(run=_cmd_evaluate)
@@ -419,7 +427,7 @@ def build_parser() -> argparse.ArgumentParser:
     replay.add_argument("--defender-every", type=_positive_int, default=4)
     replay.add_argument("--camera", choices=("analytic", "image"),
                         help=CAMERA_HELP)
-    replay.add_argument("--no-noise", action="store_true")
+    _noise_options(replay)
     replay.add_argument("--seed", type=_non_negative_int, default=0,
                         help="scenario seed of the first trial (trial t uses seed + t)")
     replay.add_argument("--trials", type=_positive_int, default=1)
@@ -478,8 +486,16 @@ def _controller_options(parser: argparse.ArgumentParser) -> None:
                         help="the defender acts every k-th tick (the study: 4)")
     parser.add_argument("--camera", choices=("analytic", "image"),
                         help=CAMERA_HELP)
-    parser.add_argument("--no-noise", action="store_true",
-                        help="turn the camera noise off (it is on in training)")
+    _noise_options(parser)
+
+
+def _noise_options(parser: argparse.ArgumentParser) -> None:
+    noise = parser.add_mutually_exclusive_group()
+    noise.add_argument("--no-noise", action="store_true",
+                       help="turn the camera noise off (it is on in training)")
+    noise.add_argument("--default-noise", action="store_true",
+                       help="the default camera noise, whatever noise the genome file records "
+                            "(its other camera settings stay)")
 
 
 def _run_options(parser: argparse.ArgumentParser) -> None:

@@ -122,3 +122,25 @@ def test_a_file_named_like_a_built_in_controller_is_still_the_built_in(tmp_path,
     monkeypatch.chdir(tmp_path)
     (tmp_path / "chase").write_text("not a genome")
     assert main(["trial", "phase1_track_wall_v1", "--ticks", "5"]) == 0
+
+
+def test_default_noise_judges_a_player_trained_with_more_noise_with_the_sensors(tmp_path,
+                                                                               capsys):
+    noisy = dataclasses.replace(DECAY, noise=dataclasses.replace(CameraSpec().noise,
+                                                                 blob_jitter_px=2.0))
+    path = with_camera(tmp_path, noisy)
+    args = ["evaluate", path, "--trials", "1", "--world", "phase1_static_v1"]
+    assert main([*args, "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["camera_spec"]["noise"]["blob_jitter_px"] == 2.0
+    assert main([*args, "--json", "--default-noise"]) == 0
+    spec = json.loads(capsys.readouterr().out)["camera_spec"]
+    assert spec["noise"] == dataclasses.asdict(CameraSpec().noise)
+    assert spec["decay_ticks"] == 3  # the rest of the recorded camera stays
+    # The header names what differs from the default camera, noise included.
+    assert main(args) == 0
+    assert "blob_jitter_px 2.0" in capsys.readouterr().out.splitlines()[0]
+    assert main([*args, "--no-noise"]) == 0
+    assert "no noise" in capsys.readouterr().out.splitlines()[0]
+    with pytest.raises(SystemExit) as exit_info:
+        main([*args, "--no-noise", "--default-noise"])
+    assert exit_info.value.code == 2
