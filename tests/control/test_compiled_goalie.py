@@ -63,3 +63,32 @@ def test_compiled_goalie_drives_as_goalie_act(world_id):
                 key = "hunting" if hunting else "still" if (left, right) == (0.0, 0.0) else "line"
                 counts[key] += 1
     assert counts["hunting"] > 30 and counts["line"] > 30, counts
+
+
+@pytest.mark.parametrize("value", [float("nan"), float("inf"), -float("inf"), 1e300])
+def test_compiled_goalie_acts_as_goalie_act_on_non_finite_poses(value):
+    """A ball or goalie pose that is NaN, infinite or huge (no trial has made one): the same
+    wheel commands, NaN for NaN, bit for bit."""
+    import struct
+
+    spec = load_world("phase2_v1")
+    rng = np.random.default_rng(3)
+    view = World.from_rng(spec, rng).view()
+    me = view.robots["goalie"]
+    changes = [("ball", {"x": value}), ("ball", {"y": value}),
+               ("goalie", {"x": value}), ("goalie", {"y": value})]
+    if not np.isinf(value):  # World.view wraps an infinite angle to NaN: never an inf heading
+        changes.append(("goalie", {"heading": value}))
+    for what, fields in changes:
+        if what == "ball":
+            odd = view._replace(ball=view.ball._replace(**fields))
+        else:
+            odd = view._replace(robots={**view.robots, "goalie": me._replace(**fields)})
+        for mode in ("static", "track", "active"):
+            goalie = Goalie(mode)
+            goalie.reset(rng)
+            action = goalie.act(observation(odd, "goalie"))
+            left, right, hunting = compiled_act(goalie, odd)
+            bits = [struct.pack("<d", v) for v in (left, right, action.left, action.right)]
+            assert bits[:2] == bits[2:], (mode, what, fields, (left, right), action)
+            assert hunting == goalie.hunting
