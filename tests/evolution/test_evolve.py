@@ -69,13 +69,14 @@ def test_resume_continues_exactly(tiny_experiment, tmp_path):
     assert champions_of(tmp_path / "split") == champions_of(tmp_path / "straight")
 
 
-def test_process_backend_equals_serial_for_any_worker_count(tiny_experiment, tmp_path):
+@pytest.mark.parametrize("camera", ["analytic", "image"])
+def test_process_backend_equals_serial_for_any_worker_count(tiny_experiment, tmp_path, camera):
     exp = tiny_experiment()
-    assert evolve(exp, "--run-dir", tmp_path / "serial") == 0
+    assert evolve(exp, "--run-dir", tmp_path / "serial", "--camera", camera) == 0
     assert evolve(exp, "--run-dir", tmp_path / "p2", "--backend", "process",
-                  "--workers", "2") == 0
+                  "--workers", "2", "--camera", camera) == 0
     assert evolve(exp, "--run-dir", tmp_path / "p1", "--backend", "process",
-                  "--workers", "1") == 0
+                  "--workers", "1", "--camera", camera) == 0
     reference = stats_of(tmp_path / "serial")
     assert stats_of(tmp_path / "p2") == reference
     assert stats_of(tmp_path / "p1") == reference
