@@ -270,22 +270,30 @@ def project_rows(dgemm, dgemv, state, cameras, half_lengths, robot_slots, u, con
                  ball_looks_down, robots_look_down, tail_u, norm_sq, inv_norm_sq, top_scales,
                  bottom_scale, centre, height, near_m, class_layer, class_colour, edges, chance,
                  jitter, drop, min_blob_px):
-    """A whole frame in one call: :func:`prepare`, the two matrix products of
-    :meth:`ColumnCaster.project <neatsoccer.vision.raycast.ColumnCaster.project>` by numpy's
-    own BLAS (the call numpy makes, so its bits), then :func:`frame_rows`. ``local`` (2B, N)
-    receives the first product; ``directions`` is the workspace's ``inverse_3d``, which the
-    second fills."""
+    """A whole frame in one call: :func:`project_products` (the projection and its two matrix
+    products by numpy's own BLAS), then :func:`frame_rows`."""
+    project_products(dgemm, dgemv, state, cameras, half_lengths, robot_slots, u, constants,
+                     trig, rays, positions, local, offset, directions)
+    return frame_rows(local, offset, directions, half_bounds, limit, wall_colours, n_walls,
+                      head_trig, head_positions, ball_x, ball_y, ball_radius, ball_looks_down,
+                      robots_look_down, tail_u, norm_sq, inv_norm_sq, top_scales, bottom_scale,
+                      centre, height, near_m, class_layer, class_colour, edges, chance, jitter,
+                      drop, min_blob_px)
+
+
+@numba.njit(cache=True)
+def project_products(dgemm, dgemv, state, cameras, half_lengths, robot_slots, u, constants,
+                     trig, rays, positions, local, offset, directions) -> None:
+    """:func:`prepare`, then the two matrix products of :meth:`ColumnCaster.project
+    <neatsoccer.vision.raycast.ColumnCaster.project>` by numpy's own BLAS (the call numpy
+    makes, so its bits): ``local`` (2B, N) receives the first; ``directions`` (the
+    workspace's ``inverse_3d``) the second."""
     prepare(state, cameras, half_lengths, robot_slots, u, constants, trig, rays, positions)
     axes = offset.shape[0]  # two per box: the workspace's frame is (2B, 2)
     frame = constants[:2 * axes].reshape(axes, 2)
     matmul(dgemm, dgemv, frame, positions, local)
     matmul(dgemm, dgemv, frame, rays.reshape(2, rays.shape[1] * rays.shape[2]),
            directions.reshape(axes, directions.shape[1] * directions.shape[2]))
-    return frame_rows(local, offset, directions, half_bounds, limit, wall_colours, n_walls,
-                      head_trig, head_positions, ball_x, ball_y, ball_radius, ball_looks_down,
-                      robots_look_down, tail_u, norm_sq, inv_norm_sq, top_scales, bottom_scale,
-                      centre, height, near_m, class_layer, class_colour, edges, chance, jitter,
-                      drop, min_blob_px)
 
 
 @numba.njit(cache=True)

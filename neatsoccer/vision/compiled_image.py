@@ -33,7 +33,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from neatsoccer.ccall import matmul, numpy_blas
+from neatsoccer.ccall import numpy_blas
 from neatsoccer.kernels import fresh_caches
 from neatsoccer.vision.analytic import AnalyticBlobs
 from neatsoccer.vision.blobs import BlobExtractor
@@ -42,7 +42,7 @@ from neatsoccer.vision.compiled import (
     _Prepared,
     cast_layers,
     occlude,
-    prepare,
+    project_products,
 )
 from neatsoccer.vision.noise import grain_draws, grain_table
 from neatsoccer.vision.raycast import WALL_LAYER, ColumnCaster, _Workspace
@@ -181,16 +181,11 @@ def project_image_rows(dgemm, dgemv, state, cameras, half_lengths, robot_slots, 
                        layer_colours, above, below, horizon, bits, bounds, jitters, low, span,
                        grainy, sigma, drop, shifts, grains, table, chance, min_blob_px, work,
                        full, images):
-    """A whole image frame in one call: :func:`~neatsoccer.vision.compiled.prepare`, the two
-    matrix products by numpy's own BLAS (as
-    :func:`~neatsoccer.vision.compiled.project_rows` makes them), then :func:`image_frame`.
+    """A whole image frame in one call: the projection and its matrix products by numpy's own
+    BLAS (:func:`~neatsoccer.vision.compiled.project_products`), then :func:`image_frame`.
     Returns the rows and the painting flag (:func:`check_painted`)."""
-    prepare(state, cameras, half_lengths, robot_slots, u, constants, trig, rays, positions)
-    axes = offset.shape[0]
-    frame = constants[:2 * axes].reshape(axes, 2)
-    matmul(dgemm, dgemv, frame, positions, local)
-    matmul(dgemm, dgemv, frame, rays.reshape(2, rays.shape[1] * rays.shape[2]),
-           directions.reshape(axes, directions.shape[1] * directions.shape[2]))
+    project_products(dgemm, dgemv, state, cameras, half_lengths, robot_slots, u, constants,
+                     trig, rays, positions, local, offset, directions)
     return image_frame(local, offset, directions, half_bounds, limit, wall_colours, n_walls,
                        head_trig, head_positions, ball_x, ball_y, ball_radius, ball_looks_down,
                        robots_look_down, tail_u, norm_sq, inv_norm_sq, top_scales, bottom_scale,
