@@ -1,17 +1,20 @@
 """Does a change alter what evolution sees? One hash of many held-out trials' full traces.
 
     .venv/bin/python benchmarks/trace_digest.py [--trials 10] [--player P] [--defender D]
+        [--camera analytic|image]
 
 Plays ``--trials`` held-out scenarios (evaluation seed 0) of every condition of ``evaluate``,
 in the v1 worlds and in the wall worlds (twelve conditions), with the shipped player and
 defender by default, and prints one SHA-256 of every trace's poses, ball, actions, blobs,
-network outputs and events. A speed-up that claims the same bits must leave it unchanged, on
-both camera kernels (``NEATSOCCER_NUMBA=0`` and ``1``): run it before and after.
+network outputs and events, through the camera the player's file records (``--camera``: in
+that mode). A speed-up that claims the same bits must leave it unchanged, on both kernels
+(``NEATSOCCER_NUMBA=0`` and ``1``): run it before and after.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import hashlib
 import json
 import sys
@@ -39,6 +42,7 @@ def main() -> int:
     parser.add_argument("--trials", type=int, default=10, help="trials per condition")
     parser.add_argument("--player", default="genomes/phase2-seed1-player.json")
     parser.add_argument("--defender", default="genomes/phase2-seed1-defender.json")
+    parser.add_argument("--camera", choices=("analytic", "image"))
     args = parser.parse_args()
     if args.trials < 1:
         parser.error(f"--trials {args.trials}: must be >= 1")
@@ -51,6 +55,8 @@ def main() -> int:
         print(f"trace_digest: {error}", file=sys.stderr)
         return 2
     job = EvaluationJob.of(args.player, args.defender, None, 250, 4, 0)
+    if args.camera:
+        job = dataclasses.replace(job, camera=dataclasses.replace(job.camera, mode=args.camera))
     digest = hashlib.sha256()
     played = 0
     for conditions in (DEFAULT_CONDITIONS, WALL_CONDITIONS):
@@ -64,6 +70,7 @@ def main() -> int:
                 played += 1
     kernels = Camera(CameraSpec(), "player").kernels
     print(json.dumps({"benchmark": "trace_digest", "trials": played, "kernels": kernels,
+                      "camera": job.camera.mode,
                       "player": args.player, "defender": args.defender,
                       "sha256": digest.hexdigest(),
                       "seconds": round(time.perf_counter() - started, 1)}))
