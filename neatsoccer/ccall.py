@@ -40,11 +40,11 @@ _INT32, _INT64 = ir.IntType(32), ir.IntType(64)
 def _codegen(returns: str, takes: str):
     """The code of a call to the C function whose address is the first argument. ``takes``:
     one letter per further argument, ``p`` a pointer (an address as an integer), ``l`` a
-    64-bit integer or ``d`` a double; ``returns``: ``v`` nothing, ``d`` a double, ``p`` a
-    pointer (as an integer), ``2`` a two-double struct (a tuple)."""
+    64-bit integer or ``d`` a double; ``returns``: ``v`` nothing, ``d`` a double, ``l`` a
+    64-bit integer, ``p`` a pointer (as an integer), ``2`` a two-double struct (a tuple)."""
     kinds = {"p": _POINTER, "d": _DOUBLE, "l": _INT64}
     llvm_type = ir.FunctionType(
-        {"v": ir.VoidType(), "d": _DOUBLE, "2": _VECT, "p": _POINTER}[returns],
+        {"v": ir.VoidType(), "d": _DOUBLE, "2": _VECT, "p": _POINTER, "l": _INT64}[returns],
         [kinds[kind] for kind in takes])
 
     def codegen(context, builder, signature, values):
@@ -54,7 +54,7 @@ def _codegen(returns: str, takes: str):
         result = builder.call(target, arguments)
         if returns == "v":
             return context.get_dummy_value()
-        if returns == "d":
+        if returns in "dl":
             return result
         if returns == "p":
             return builder.ptrtoint(result, _INT64)
@@ -78,6 +78,12 @@ def get_vect(typingctx, function, pointer):
 def get_double(typingctx, function, pointer):
     """``double f(void *)``."""
     return types.float64(types.intp, types.intp), _codegen("d", "p")
+
+
+@intrinsic
+def get_uint64(typingctx, function, pointer):
+    """``uint64_t f(void *)``."""
+    return types.uint64(types.intp, types.intp), _codegen("l", "p")
 
 
 @intrinsic

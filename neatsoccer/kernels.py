@@ -69,9 +69,10 @@ def check_kernels(kernels: str) -> Kernels:
     return kernels  # type: ignore[return-value]
 
 
-COMPILED_SOURCES = ("ccall.py", "world/compiled.py", "world/robot.py", "control/compiled.py",
-                    "control/encoders.py", "vision/blobs.py", "vision/compiled.py",
-                    "vision/compiled_image.py", "vision/raycast.py", "sim/compiled.py")
+COMPILED_SOURCES = ("ccall.py", "draws.py", "world/compiled.py", "world/robot.py",
+                    "control/compiled.py", "control/encoders.py", "vision/blobs.py",
+                    "vision/compiled.py", "vision/compiled_image.py", "vision/raycast.py",
+                    "sim/compiled.py")
 """The package's files whose code or constants numba compiles into another file's kernels."""
 _STAMP = "numba-sources.sha256"
 

@@ -41,6 +41,7 @@ from neatsoccer.control.compiled import COS, HYPOT, PAPER7, SIN, STATIC, goalie,
 from neatsoccer.control.goalie import Goalie
 from neatsoccer.control.neat_controller import NetworkController
 from neatsoccer.control.protocol import Controller
+from neatsoccer.draws import addresses, fill_standard_normal, fill_uniform01
 from neatsoccer.kernels import fresh_caches
 from neatsoccer.vision.camera import Camera
 from neatsoccer.vision.compiled import project_rows
@@ -231,19 +232,42 @@ BALL_AT = 20
 the nine of the projection, ``local`` and the eight of the cast)."""
 
 
+_NO_GENERATOR = np.zeros(0, dtype=np.int64)
+""":func:`sense`'s generator when it draws nothing."""
+
+
 @numba.njit(cache=True)
-def sense(trig, bodies, tick, blobs, *camera):
+def sense(trig, bodies, tick, blobs, generator, jitter, drop, edges, chance, *camera):
     """The analytic cameras' frame of this tick from the bodies' state (World.view's
-    numbers): the poses (:func:`_poses`), then :func:`project_rows`; the rows go into
-    ``blobs[tick]`` (N, C, 6)."""
+    numbers): the noise draws from ``generator`` (:func:`neatsoccer.draws.addresses`; none
+    if it is empty) into ``edges`` and ``chance``, camera by camera, as
+    :meth:`_Prepared.draw <neatsoccer.vision.compiled._Prepared.draw>` makes them in Python;
+    the poses (:func:`_poses`); then :func:`project_rows`, whose rows go into ``blobs[tick]``
+    (N, C, 6)."""
+    if generator.shape[0]:
+        for n in range(edges.shape[0]):
+            if jitter:
+                fill_standard_normal(generator, edges[n])
+            if drop:
+                fill_uniform01(generator, chance[n])
     _poses(trig, bodies, camera[2])
     blobs[tick] = project_rows(*camera[:BALL_AT], bodies[0], bodies[1], *camera[BALL_AT:])
 
 
 @numba.njit(cache=True)
-def sense_image(trig, bodies, tick, blobs, *camera):
-    """:func:`sense` for image cameras: :func:`project_image_rows
+def sense_image(trig, bodies, tick, blobs, generator, jitters, grainy, drops, shifts, grains,
+                chance, *camera):
+    """:func:`sense` for image cameras: the draws of :meth:`_ImagePrepared.draw
+    <neatsoccer.vision.compiled_image._ImagePrepared.draw>`, then :func:`project_image_rows
     <neatsoccer.vision.compiled_image.project_image_rows>`. Returns its painting flag."""
+    if generator.shape[0]:
+        for n in range(shifts.shape[0]):
+            if jitters:
+                fill_uniform01(generator, shifts[n])
+            if grainy:
+                fill_uniform01(generator, grains[n])
+            if drops:
+                fill_uniform01(generator, chance[n])
     _poses(trig, bodies, camera[2])
     rows, painted = project_image_rows(*camera[:BALL_AT], bodies[0], bodies[1],
                                        *camera[BALL_AT:])
@@ -365,7 +389,13 @@ def play(plan: Plan, ticks: int, stop_on_goal: bool, noise_rng: np.random.Genera
     record(0, bodies, tick.counters, poses, balls, stalled)
     net_functions, goalie_functions = policies._functions(), policies.goalie_functions()
     api, scratch = python_api(), np.zeros(2, dtype=np.int64)
-    draw = plan.frame.draw if noise_rng is not None else None
+    # The noise is drawn in the kernels, from the generator's own C functions (as its methods
+    # would draw it); where they cannot be called (no C library), in Python before each tick.
+    generator = _NO_GENERATOR if noise_rng is None else addresses(noise_rng)
+    draw = plan.frame.draw if generator is None else None
+    if generator is None:
+        generator = _NO_GENERATOR
+    draws = plan.frame.kernel_draws()
     decay, substeps, dt = world._ball_half_decay, tick.substeps, tick.dt
     goalie_floats, goalie_ints, hunting = plan.goalies
     events: list = []
@@ -375,9 +405,10 @@ def play(plan: Plan, ticks: int, stop_on_goal: bool, noise_rng: np.random.Genera
         if draw is not None:
             draw(noise_rng)  # as the compiled camera's rows() draws them
         if not plan.image:
-            sense(goalie_functions, bodies, t, blobs, *plan.camera)
+            sense(goalie_functions, bodies, t, blobs, generator, *draws, *plan.camera)
         else:
-            check_painted(sense_image(goalie_functions, bodies, t, blobs, *plan.camera))
+            check_painted(sense_image(goalie_functions, bodies, t, blobs, generator, *draws,
+                                      *plan.camera))
         looked = clock()
         tick_events = tick.begin()
         fired = decide(t, bodies, tick.counters, blobs[t], net_functions, goalie_functions, api,

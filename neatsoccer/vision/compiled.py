@@ -201,6 +201,12 @@ class _Prepared:
         self._draws = [*((self.edges[n], self.chance[n]) for n in cameras)] \
             if self.jitter > 0 or self.drop > 0 else []
 
+    def kernel_draws(self) -> tuple:
+        """What a kernel needs to make :meth:`draw`'s draws itself (see
+        :func:`neatsoccer.sim.compiled.sense`): whether to draw the edges' normals and the
+        drops' uniforms, and the arrays they go into."""
+        return self.jitter > 0, self.drop > 0, self.edges, self.chance
+
     def draw(self, rng: np.random.Generator) -> None:
         """A frame's noise draws into ``edges`` and ``chance``, camera by camera, as
         ``noisy_rows_from_boxes`` makes them (none when the spec has no blob noise)."""

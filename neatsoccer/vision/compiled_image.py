@@ -158,6 +158,12 @@ class _ImagePrepared(_Prepared):
         self.clean = (*self.tail, *head, False, 0.0, 0.0, False, 0.0, 0.0, *tail)
         """The same without noise."""
 
+    def kernel_draws(self) -> tuple:
+        """What a kernel needs to make :meth:`draw`'s draws itself (see
+        :func:`neatsoccer.sim.compiled.sense_image`): whether to draw the shifts, the grains
+        and the drops, and the arrays they go into."""
+        return self.jitters, self.grainy, self.drops, self.shifts, self.grains, self.chance
+
     def draw(self, rng: np.random.Generator) -> None:
         """A frame's noise draws, camera by camera, as the numpy path makes them: the shift's
         three uniforms, the pixel noise's doubles (those of

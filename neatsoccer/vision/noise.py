@@ -8,11 +8,12 @@ the same generator state always gives the same corrupted frame.
   Gaussian noise before extraction, so that blobs can fray, shrink or break up as a real
   camera's do. They do only where the shift and the noise can carry a pixel across a class's
   tolerance: at the default noise (sigma 6, shift up to 10) and tolerance (36) no pixel ever
-  changes class, so the image changes but its blobs do not. The pixel noise is the normal distribution made discrete: each pixel and channel draws one of
-  65,536 equally likely values, the normal quantiles at their midpoints (:func:`grain_table`),
-  which reach 4.3 standard deviations either way and whose standard deviation is the
-  distribution's to about 1e-5. Three 16-bit draws come from one uniform double, which costs
-  a tenth of the three normals they replace.
+  changes class, so the image changes but its blobs do not. The pixel noise is the normal
+  distribution made discrete: each pixel and channel draws one of 65,536 equally likely
+  values, the normal quantiles at their midpoints (:func:`grain_table`), which reach 4.3
+  standard deviations either way and whose standard deviation is the distribution's to
+  about 1e-5. Three 16-bit draws come from one uniform double, which costs a tenth of the
+  three normals they replace.
 - Both modes: :func:`corrupt_rows` drops sightings; in analytic mode it also jitters each edge of
   a blob's bounding box, the analytic stand-in for the ragged edges pixel noise gives an image.
 """

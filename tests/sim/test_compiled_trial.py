@@ -111,6 +111,30 @@ def test_compiled_loop_records_the_python_loops_trial(plans, case):
         assert any(len(t.actions) < 250 for t in fast)  # a goal ended a trial early
 
 
+@pytest.mark.parametrize("mode", ["analytic", "image"])
+def test_without_the_c_library_the_loop_draws_the_noise_in_python(plans, monkeypatch, mode):
+    """Where the generator's C functions cannot be called (no C library: Windows), the
+    compiled loop draws each tick's noise in Python: the same trial."""
+    from neatsoccer.sim import compiled
+
+    spec = load_world("phase2_v1")
+    options = TrialOptions(ticks=80, act_every={"defender": 4})
+    rig = ("player", "defender")
+    camera = CameraSpec(mode=mode)
+
+    def play() -> list:
+        return [run_trial(spec, (3, trial), players(spec, "phase2-seed1-player.json",
+                                                    "phase2-seed1-defender.json", "active"),
+                          CameraRig(camera, rig), options) for trial in range(3)]
+
+    in_kernels = play()
+    monkeypatch.setattr(compiled, "addresses", lambda rng: None)
+    in_python = play()
+    assert plans["compiled"] == 6 and plans["python"] == 0
+    for first, second in zip(in_kernels, in_python, strict=True):
+        assert_same_trace(first, second)
+
+
 def test_controllers_keep_their_state_as_the_python_loop_leaves_it(plans):
     spec = load_world("phase2_v1")
     options = TrialOptions(ticks=120, act_every={"defender": 4})
