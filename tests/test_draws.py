@@ -22,8 +22,8 @@ def drawing():
 def test_compiled_draws_are_the_generators_own(drawing, seed):
     ours, numpys = np.random.default_rng(seed), np.random.default_rng(seed)
     generator = drawing.addresses(ours)
-    # 300,000 normals reach the ziggurat's wedges and its tail (about one draw in 67 and one
-    # in 4,000 leave the fast path) many times over.
+    # 300,000 normals reach the ziggurat's slow paths many times over: about one draw in 67
+    # leaves the fast path, one in 4,000 for the tail.
     for size in (1, 7, 24, 1000, 300_000):
         normals = np.empty(size)
         drawing.fill_standard_normal(generator, normals)
