@@ -2,15 +2,15 @@
 <neatsoccer.sim.trial.run_trial>`'s loop.
 
 Where every part of a trial has a compiled twin (the world's tick, a rig's camera with
-numpy's BLAS, network controllers with compiled policies, the scripted goalie), a tick
-needs no world view, observation or blobs in Python. :func:`plan` says whether a trial
-qualifies and gathers what the calls take; :func:`play` runs it. Each tick, Python draws the
-camera noise (the same generator calls in the same order as the camera makes them) and then
-makes three calls: :func:`sense` (the bodies' poses into the camera's frame, its blob rows
-into the record), :func:`decide` (every controller that acts this tick, then the world's
-commands, :func:`neatsoccer.world.compiled.command`) and :func:`finish` (the physics,
-:func:`neatsoccer.world.compiled.advance`, and the tick's record). Kicks and events stay in
-Python between them, as in :meth:`CompiledTick.step
+numpy's BLAS, network controllers with compiled policies, the scripted goalie), a tick needs
+no world view, observation or blobs in Python. :func:`plan` says whether a trial qualifies
+and gathers what the calls take; :func:`play` runs it. Each tick makes three calls:
+:func:`sense` (the camera noise, drawn from the trial generator's own C functions as the
+camera's Python calls would draw it, see :mod:`neatsoccer.draws`; the bodies' poses into the
+camera's frame, its blob rows into the record), :func:`decide` (every controller that acts
+this tick, then the world's commands, :func:`neatsoccer.world.compiled.command`) and
+:func:`finish` (the physics, :func:`neatsoccer.world.compiled.advance`, and the tick's
+record). Kicks and events stay in Python between them, as in :meth:`CompiledTick.step
 <neatsoccer.world.compiled.CompiledTick.step>`.
 
 Each part computes what its twin computes from the same numbers: the poses and headings the
@@ -20,9 +20,9 @@ the camera's frame (:func:`neatsoccer.vision.compiled.project_rows`, or
 :func:`neatsoccer.vision.compiled_image.project_image_rows` for image cameras). A test plays
 trials both ways and compares the traces; ``benchmarks/trace_digest.py`` hashes them.
 
-What is timed as ``camera`` is the noise draws and :func:`sense`; ``controllers`` is
-:func:`decide`, which also sets up the world's commands (part of ``simulation`` in the
-Python loop); ``simulation`` the rest.
+What is timed as ``camera`` is :func:`sense` (and the noise draws, where Python makes them);
+``controllers`` is :func:`decide`, which also sets up the world's commands (part of
+``simulation`` in the Python loop); ``simulation`` the rest.
 """
 
 from __future__ import annotations
