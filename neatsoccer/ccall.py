@@ -5,7 +5,8 @@ machine code, which then cannot be cached. These intrinsics take the address as 
 integer argument instead, so the code that uses them caches (``cache=True``) and each process
 passes its own addresses. :mod:`neatsoccer.world.compiled` calls Chipmunk's functions with them,
 and compiled code calls the C library's ``cos``, ``sin``, ``exp`` and ``tanh`` (the very
-functions Python's ``math`` calls, so the bits are Python's) through :func:`libm`.
+functions Python's ``math`` calls, so the bits are Python's) through :func:`libm`, and
+``log1p`` with ``exp`` for :mod:`neatsoccer.draws`.
 
 The types are those of C on x86-64 and ARM64 (Linux, macOS): a pointer is an address, and a
 struct of two doubles travels as two doubles and comes back in two registers. numba's cache

@@ -6,10 +6,17 @@ takes one as an argument only slowly (it unboxes through ctypes), so compiled co
 a few dozen numbers a frame pays more for the calls than for the numbers. Every numpy bit
 generator offers its C interface (``bit_generator.ctypes``): the address of its state and of
 its ``next_uint64`` and ``next_double`` functions. :func:`addresses` gathers them with the C
-library's ``exp`` and ``log1p``; with those, :func:`standard_normal` is numpy's
-``random_standard_normal`` (its 256-layer ziggurat, numba's copy of numpy's tables) and
-:func:`uniform01` numpy's ``next_double``, so a compiled draw advances the very state the
-Generator's next Python call continues from.
+library's ``exp`` and ``log1p`` (the functions numpy's C code calls; on glibc numpy may bind
+an older version of ``exp``'s symbol, which the current one serves); with those,
+:func:`standard_normal` is numpy's ``random_standard_normal`` (its 256-layer ziggurat, numba's
+copy of numpy's tables) and :func:`uniform01` numpy's ``next_double``, so a compiled draw
+advances the very state the Generator's next Python call continues from. Any numpy bit
+generator works (each has the interface); the tests try them all.
+
+The addresses are plain integers: the Generator they came from must outlive every use of
+them (a freed generator's state is freed memory). :func:`neatsoccer.sim.compiled.play` takes
+them per trial from the trial's live generator. A numba without its copy of the tables (they
+live in a private module) makes :func:`addresses` give None, and callers draw in Python.
 """
 
 from __future__ import annotations
@@ -18,13 +25,21 @@ import ctypes
 
 import numba
 import numpy as np
-from numba.np.random._constants import (
-    fi_double,
-    ki_double,
-    wi_double,
-    ziggurat_nor_inv_r,
-    ziggurat_nor_r,
-)
+
+try:
+    from numba.np.random._constants import (
+        fi_double,
+        ki_double,
+        wi_double,
+        ziggurat_nor_inv_r,
+        ziggurat_nor_r,
+    )
+    TABLES = True
+except ImportError:  # tables of the right types, never drawn from: addresses() gives None
+    TABLES = False
+    fi_double = wi_double = np.zeros(256)
+    ki_double = np.zeros(256, dtype=np.uint64)
+    ziggurat_nor_inv_r = ziggurat_nor_r = 0.0
 
 from neatsoccer.ccall import get_double, get_uint64, libm, libm_found, of_double
 from neatsoccer.kernels import fresh_caches
@@ -38,9 +53,10 @@ STATE, NEXT_UINT64, NEXT_DOUBLE, EXP, LOG1P = range(5)
 def addresses(rng: np.random.Generator) -> np.ndarray | None:
     """(5,) int64: ``rng``'s bit generator's state, its ``next_uint64`` and ``next_double``,
     and the C library's ``exp`` and ``log1p`` (numpy's ``random_standard_normal`` calls
-    those); None where there is no C library to call (Windows: draw in Python). The state
-    is ``rng``'s own: draws through these advance it."""
-    if not libm_found():
+    those); None where there is no C library to call (Windows) or no ziggurat tables: draw in
+    Python. The state is ``rng``'s own: draws through these advance it, and ``rng`` must
+    outlive them."""
+    if not (TABLES and libm_found()):
         return None
     interface = rng.bit_generator.ctypes
     pointers = [ctypes.cast(f, ctypes.c_void_p).value

@@ -23,8 +23,9 @@ rows (:func:`cast_layers`), then occlusion, column chains and blob rows with the
   (fusing multiply-adds or not): the kernel calls the very BLAS functions numpy calls for them
   (:func:`neatsoccer.ccall.matmul`, numpy's own OpenBLAS), where a check on random matrices of
   the workspace's shapes gives numpy's bits; else numpy makes them between two calls. Every
-  noise draw is made in Python, with the same generator calls in the same order, before the
-  kernel runs (a frame's draws never depend on the scene).
+  noise draw is made before the kernel runs, with the same generator calls in the same order
+  (a frame's draws never depend on the scene): in Python (:meth:`_Prepared.draw`), or in the
+  compiled trial loop from the generator's own C functions (:mod:`neatsoccer.draws`).
 - The rest is integers: rows, runs and boxes.
 
 Two shortcuts of the numpy path are not taken, because they change no result: the kernel works

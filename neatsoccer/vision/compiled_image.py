@@ -13,9 +13,10 @@ labelling of them. What keeps the bits the same:
 - The painting is the Painter's difference image, summed down each column: integers.
 - The noise is :func:`~neatsoccer.vision.noise.corrupt_image`'s float32 arithmetic in its
   order (the pixel, plus the frame's shift, plus ``sigma`` times the grain; then ``rint`` and
-  the clip); every draw is made in Python before the kernel runs, with the same generator
-  calls in the same order (the shift's uniforms as ``Generator.random``'s doubles, which
-  ``Generator.uniform`` scales as ``low + (high - low) * u``; the kernel scales them so).
+  the clip); every draw is made before the kernel runs, with the same generator calls in the
+  same order, in Python or by the compiled trial loop (:mod:`neatsoccer.draws`); the shift's
+  uniforms are ``Generator.random``'s doubles, which ``Generator.uniform`` scales as ``low +
+  (high - low) * u``, and the kernel scales them so.
 - A pixel belongs to a class where each channel lies in the class's tolerance range, as
   ``cv2.inRange`` tests it; the classes' ranges never overlap (:func:`max_tolerance
   <neatsoccer.vision.colours.max_tolerance>`), so a pixel has at most one class, and one

@@ -135,6 +135,58 @@ def test_without_the_c_library_the_loop_draws_the_noise_in_python(plans, monkeyp
         assert_same_trace(first, second)
 
 
+NOISE_KINDS = {"analytic": {"blob_jitter_px": 1.5, "drop_probability": 0.3},
+               "image": {"colour_jitter": 60.0, "pixel_sigma": 40.0, "drop_probability": 0.3}}
+
+
+@pytest.mark.parametrize("mode", ["analytic", "image"])
+def test_every_mix_of_noise_kinds_draws_as_the_python_loop(plans, mode):
+    """Each kind of noise on or off (strong enough in the image to move blobs): the compiled
+    loop's draws, made in its kernels, are the Python loop's, in their order."""
+    import itertools
+
+    from neatsoccer.sim import trial as trial_module
+    from neatsoccer.vision.spec import NoiseSpec
+
+    streams = []
+    original = trial_module.trial_streams
+
+    def recording(seed, robots):
+        made = original(seed, robots)
+        streams.append(made["camera"])
+        return made
+
+    spec = load_world("phase2_v1")
+    options = TrialOptions(ticks=30, act_every={"defender": 4})
+    kinds = NOISE_KINDS[mode]
+
+    def play(camera) -> tuple[list, list]:
+        streams.clear()
+        traces = [run_trial(spec, (5, trial), players(spec, "phase2-seed1-player.json",
+                                                      "phase2-seed1-defender.json", "active"),
+                            CameraRig(camera, ("player", "defender")), options)
+                  for trial in range(2)]
+        return traces, [stream.bit_generator.state for stream in streams]
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(trial_module, "trial_streams", recording)
+        results = []
+        for mask in itertools.product((False, True), repeat=len(kinds)):
+            noise = NoiseSpec(**{k: v for (k, v), on in zip(kinds.items(), mask, strict=True)
+                                 if on})
+            results.append((mask, play(CameraSpec(mode=mode, noise=noise))))
+        compiled_count = plans["compiled"]
+        plans["off"]()
+        for mask, (traces, states) in results:
+            noise = NoiseSpec(**{k: v for (k, v), on in zip(kinds.items(), mask, strict=True)
+                                 if on})
+            expected, expected_states = play(CameraSpec(mode=mode, noise=noise))
+            for first, second in zip(traces, expected, strict=True):
+                assert_same_trace(first, second)
+            assert states == expected_states, mask
+    assert compiled_count == 2 * 2 ** len(kinds)
+
+
 def test_controllers_keep_their_state_as_the_python_loop_leaves_it(plans):
     spec = load_world("phase2_v1")
     options = TrialOptions(ticks=120, act_every={"defender": 4})
