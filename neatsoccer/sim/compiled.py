@@ -391,10 +391,11 @@ def play(plan: Plan, ticks: int, stop_on_goal: bool, noise_rng: np.random.Genera
     api, scratch = python_api(), np.zeros(2, dtype=np.int64)
     # The noise is drawn in the kernels, from the generator's own C functions (as its methods
     # would draw it); where they cannot be called (no C library), in Python before each tick.
-    generator = _NO_GENERATOR if noise_rng is None else addresses(noise_rng)
-    draw = plan.frame.draw if generator is None else None
-    if generator is None:
-        generator = _NO_GENERATOR
+    generator, draw = _NO_GENERATOR, None
+    if noise_rng is not None:
+        generator = addresses(noise_rng)
+        if generator is None:
+            generator, draw = _NO_GENERATOR, plan.frame.draw
     draws = plan.frame.kernel_draws()
     decay, substeps, dt = world._ball_half_decay, tick.substeps, tick.dt
     goalie_floats, goalie_ints, hunting = plan.goalies

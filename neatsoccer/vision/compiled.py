@@ -89,16 +89,7 @@ class CompiledAnalytic:
         """(N, C, 6) blob rows of the cameras on ``robots`` in ``view``, with blob noise when
         ``rng`` is given: what ``noisy_rows_from_boxes`` gives from the numpy path's boxes,
         with the same draws."""
-        spec = self.spec
-        prepared = self._poses(view, robots)
-        ball = view.ball
-        if rng is None:
-            tail = prepared.clean
-        else:
-            tail = prepared.noisy
-            prepared.draw(rng)
-        ball_args = (float(ball.x), float(ball.y), float(ball.radius),
-                     2 * ball.radius <= spec.mount_height_m)
+        prepared, ball_args, tail = self._frame_inputs(view, robots, rng)
         if prepared.blas_agrees:  # the whole frame in one compiled call
             return project_rows(*numpy_blas(), *prepared.projection, prepared.local,
                                 *prepared.head, *ball_args, *tail)
@@ -144,14 +135,31 @@ class CompiledAnalytic:
         np.matmul(work.frame, work.rays_flat, out=work.inverse)
         return prepared.positions, local
 
+    def _frame_inputs(self, view: WorldView, robots: tuple[str, ...],
+                      rng: np.random.Generator | None) -> tuple[_Prepared, tuple, tuple]:
+        """A frame's prepared workspace (with this frame's poses, and its noise drawn from
+        ``rng`` when given), the ball's arguments and the arguments after them (with or
+        without noise)."""
+        prepared = self._poses(view, robots)
+        tail = prepared.clean
+        if rng is not None:
+            tail = prepared.noisy
+            prepared.draw(rng)
+        return prepared, self._ball_arguments(view), tail
+
+    def _ball_arguments(self, view: WorldView) -> tuple:
+        """The kernels' ball arguments: its x, y and radius, and whether the camera looks down
+        on it."""
+        ball = view.ball
+        return (float(ball.x), float(ball.y), float(ball.radius),
+                2 * ball.radius <= self.spec.mount_height_m)
+
     def _cast_arguments(self, view: WorldView, robots: tuple[str, ...]) -> tuple:
         """:func:`cast_layers`' arguments for ``view``; prepares what a new workspace (a new
         world or set of cameras) needs."""
         local = self.project(view, robots)[2]
-        ball = view.ball
         prepared = self._prepared[robots]
-        return (local, *prepared.head, float(ball.x), float(ball.y), float(ball.radius),
-                2 * ball.radius <= self.spec.mount_height_m, *prepared.tail)
+        return (local, *prepared.head, *self._ball_arguments(view), *prepared.tail)
 
 
 class _Prepared:

@@ -85,16 +85,9 @@ class CompiledImage(CompiledAnalytic):
 
     def _frame(self, view: WorldView, robots: tuple[str, ...], rng: np.random.Generator | None,
                full: bool) -> tuple[np.ndarray, _ImagePrepared]:
-        prepared = self._poses(view, robots)
-        tail = prepared.clean
-        if rng is not None:
-            tail = prepared.noisy
-            prepared.draw(rng)
+        prepared, ball_args, tail = self._frame_inputs(view, robots, rng)
         if full:
             tail = (*tail[:-2], True, tail[-1])
-        ball = view.ball
-        ball_args = (float(ball.x), float(ball.y), float(ball.radius),
-                     2 * ball.radius <= self.spec.mount_height_m)
         if prepared.blas_agrees:
             rows, painted = project_image_rows(*numpy_blas(), *prepared.projection,
                                                prepared.local, *prepared.head, *ball_args,
