@@ -5,7 +5,7 @@
         [--wall-goals] [--defender chase|GENOME.json] [--defender-target 0.67]
         [--confirm-trials N] [--rule shortfall|paired_test] [--z 1.5] [--safe-weight 0.25]
         [--connect] [--hidden K] [--encoder NAME] [--steps all|added]
-        [--method mutants|es] [--es-step 1.0] [--workers 2] [--resume]
+        [--method mutants|es] [--es-step 1.0] [--ticks 250] [--workers 2] [--resume]
     .venv/bin/python benchmarks/refine.py GENOME.json --out FOLDER --pick [--trials 200]
         [--pick-seed 1] [--wall-goals] [--defender ...]
     .venv/bin/python benchmarks/refine.py GENOME.json --out FOLDER --summary
@@ -35,6 +35,8 @@ every weight and bias, each played as a step of ``+sigma`` and ``-sigma`` (``--s
 first batch, estimate the gradient of the weighted rate from the pairs' differences; the
 candidate is the incumbent moved ``--es-step`` sigmas along the mean of the estimates of every
 round since it was kept, and is confirmed as above.
+``--ticks T`` ends the searched trials after T control ticks instead of ``evaluate``'s 250, so
+that copies are judged on how often they score early (validation's ``--pick`` plays 250).
 The defender target is
 ``--defender-target`` (default 0.67: about where the lower end of a 200-trial Wilson interval
 reaches the issue's 0.6).
@@ -128,6 +130,9 @@ def main() -> None:
                         "pairs (see neatsoccer.evolution.refine)")
     parser.add_argument("--es-step", type=float, default=1.0,
                         help="--method es: the step's size, in sigmas")
+    parser.add_argument("--ticks", type=int, default=250,
+                        help="control ticks a searched trial may last (default: evaluate's "
+                        "250; --pick always plays 250)")
     parser.add_argument("--workers", type=int, default=2, help="worker processes")
     parser.add_argument("--resume", action="store_true", help="continue the search in --out")
     parser.add_argument("--pick", action="store_true",
@@ -161,7 +166,7 @@ def main() -> None:
                                   connect=args.connect, hidden=args.hidden,
                                   encoder=args.encoder, steps=args.steps,
                                   method=args.method,
-                                  es_step=args.es_step)
+                                  es_step=args.es_step, ticks=args.ticks)
     except ValueError as error:
         parser.error(str(error))
     try:
@@ -189,7 +194,8 @@ def search(args, settings, conditions, pool, started) -> None:
 
     def judge(paths, seed, trials):
         return scored_on_same_scenarios([str(p) for p in paths], conditions, trials, seed,
-                                        defender=args.defender, pool=pool)
+                                        defender=args.defender, ticks=settings.ticks,
+                                        pool=pool)
 
     def progress(row):
         print(json.dumps({**row, "elapsed_s": round(time.perf_counter() - started, 1)}),

@@ -502,6 +502,9 @@ class RefineSettings:
     """Which parameters a copy's steps can move: ``all``, or ``added``, only those the start
     copy added to the genome it was made from (``connect``'s links, ``hidden``'s nodes,
     ``encoder``'s inputs), so the search tries the new ones without disturbing the rest."""
+    ticks: int = 250
+    """Control ticks a searched trial may last (``evaluate``'s 250 by default). Fewer judge
+    the copies on how often they score early; validation and the report keep 250."""
 
     def __post_init__(self) -> None:
         if self.seed < 2:
@@ -524,6 +527,8 @@ class RefineSettings:
                              f"and 0 <= safe_weight <= 1")
         if self.hidden < 0:
             raise ValueError(f"hidden = {self.hidden}: must be >= 0")
+        if self.ticks < 1:
+            raise ValueError(f"ticks = {self.ticks}: must be >= 1")
         if self.method not in METHODS:
             raise ValueError(f"method = {self.method!r}: must be one of {', '.join(METHODS)}")
         if self.method == "es" and (self.rule != "paired_test" or self.fraction != 1.0
@@ -551,6 +556,8 @@ class RefineSettings:
             del settings["encoder"]
         if self.steps == "all":
             del settings["steps"]
+        if self.ticks == 250:
+            del settings["ticks"]
         return settings
 
 

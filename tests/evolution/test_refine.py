@@ -30,6 +30,7 @@ from neatsoccer.evolution.refine import (
     paired_gain,
     parameters,
     perturb,
+    read_log,
     reencoded,
     shortfall,
     soup,
@@ -427,14 +428,16 @@ def test_settings_refuse_the_report_and_validation_seeds():
     with pytest.raises(ValueError):
         RefineSettings(targets={})
     for bad in ({"rule": "best"}, {"z": -1.0}, {"safe_weight": 2.0}, {"trials": 0},
-                {"confirm_trials": -1}, {"method": "cma"},
+                {"confirm_trials": -1}, {"method": "cma"}, {"ticks": 0},
                 {"method": "es", "rule": "paired_test"},  # fraction 0.25
                 {"method": "es", "fraction": 1.0},  # rule shortfall
                 {"method": "es", "rule": "paired_test", "fraction": 1.0, "es_step": 0.0}):
         with pytest.raises(ValueError):
             RefineSettings(targets=TARGETS, **bad)
     # The default method is logged as the settings were before it was there.
-    assert {"method", "es_step", "connect"}.isdisjoint(RefineSettings(targets=TARGETS).to_json())
+    assert {"method", "es_step", "connect", "ticks"}.isdisjoint(
+        RefineSettings(targets=TARGETS).to_json())
+    assert RefineSettings(targets=TARGETS, ticks=150).to_json()["ticks"] == 150
     es = RefineSettings(targets=TARGETS, method="es", rule="paired_test", fraction=1.0)
     assert es.to_json()["method"] == "es" and es.to_json()["es_step"] == 1.0
 
@@ -635,6 +638,7 @@ def test_the_command_refuses_bad_arguments_with_exit_2(monkeypatch, capsys, tmp_
             ([str(SHIPPED), "--defender", "nobody"], "nobody"),
             ([str(SHIPPED), "--defender", decay_defender(tmp_path)], "decay-defender.json: camera"),
             ([str(SHIPPED), "--trials", "0"], "--trials"),
+            ([str(SHIPPED), "--ticks", "0"], "ticks"),
             ([str(SHIPPED), "--method", "es", "--rule", "shortfall"], "paired_test"),
             ([str(SHIPPED), "--method", "es", "--rule", "paired_test", "--es-step", "-1"],
              "es_step")):
@@ -646,6 +650,25 @@ def test_the_command_refuses_bad_arguments_with_exit_2(monkeypatch, capsys, tmp_
         error = capsys.readouterr().err.strip().splitlines()
         assert expected in error[-1]
     assert not (tmp_path / "o").exists()
+
+
+def test_the_command_searches_on_trials_of_ticks_ticks(monkeypatch, capsys, tmp_path):
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    import refine
+
+    def first_round(ticks, folder):
+        monkeypatch.setattr(sys, "argv", [
+            "refine.py", str(SHIPPED), "--out", str(tmp_path / folder), "--rounds", "1",
+            "--candidates", "1", "--trials", "3", "--seed", "40", "--wall-goals",
+            "--workers", "1", "--ticks", str(ticks)])
+        refine.main()
+        row = json.loads(capsys.readouterr().out.splitlines()[0])
+        return row["incumbent"], read_log(tmp_path / folder)[0]["settings"].get("ticks")
+
+    scored, logged = first_round(250, "full")
+    assert logged is None and max(scored.values()) > 0  # these scenarios hold goals...
+    scored, logged = first_round(5, "short")
+    assert logged == 5 and set(scored.values()) == {0.0}  # ...none of them within 0.5 s
 
 
 def test_best_of_takes_the_best_objective_and_the_later_on_ties():
