@@ -10,12 +10,13 @@ every 4th tick), the very trials ``evaluate`` plays. For every trial it reads th
 the trial's first goal came (the player's own kick, or the ball pushed or deflected in
 without one), how far from the goal line the ball was at the player's last kick before it,
 how many kicks hit the ball, whether the goalie (and the defender) touched the ball, and
-whether the player ever reached it (touched it or hit it with the kicker), and how near it
-came. ``--fitness EXPERIMENT`` also scores every trial with that experiment's player
-fitness, to show what the fitness pays for a goal and for a miss (the trials stop at their
-first goal, as ``evaluate``'s do; training trials may not). Prints a Markdown table and
-writes JSON. A yardstick for what separates a striker that scores from an evolved player
-that does not.
+whether the player ever reached it (touched it or hit it with the kicker), how near it came,
+and when it first reached it (with how often the trials it reached only after ``LATE_S``
+seconds, or never, were scored). ``--fitness EXPERIMENT`` also scores every trial with that
+experiment's player fitness, to show what the fitness pays for a goal and for a miss (the
+trials stop at their first goal, as ``evaluate``'s do; training trials may not). Prints a
+Markdown table and writes JSON. A yardstick for what separates a striker that scores from an
+evolved player that does not.
 """
 
 from __future__ import annotations
@@ -37,6 +38,9 @@ from neatsoccer.world.geometry import segment_distance
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import held_out  # noqa: E402
 
+LATE_S = 10.0
+"""Seconds after which a trial's first reach of the ball counts as late."""
+
 
 def trial_shots(trace: Trace, player: str) -> dict:
     """One trial's first goal and the player's kicks before it."""
@@ -53,6 +57,8 @@ def trial_shots(trace: Trace, player: str) -> dict:
         e.tick <= end for e in trace.events_of("touch", defender))
     # Touched or hit with the kicker (a kick needs no contact: the ball is in the kick zone).
     touched = bool(kicks) or any(e.tick <= end for e in trace.events_of("touch", player))
+    reaches = [e.tick for e in trace.events_of("touch", player)] + [
+        e.tick for e in trace.events_of("kick", player) if e.hit]
     goal = trace.geometry.goal(attacks)
     keeper = trace.index(goalie) if goalie is not None else None
     # A kick is judged as the fitness terms judge it (signals.shot_line): by the ball's state
@@ -82,6 +88,7 @@ def trial_shots(trace: Trace, player: str) -> dict:
             "defender_touched": defended,
             "player_touched": touched,
             "closest_m": float(trace.ball_distance(player).min()),
+            "reached_s": (min(reaches) + 1) * trace.control_dt if reaches else None,
             "last_kick_m": distances[-1] if distances else None,
             "last_on_target": on_target[-1] if on_target else None,
             "last_clearance_m": clearances[-1] if clearances else None,
@@ -95,6 +102,7 @@ def summary(rows: list[dict]) -> dict:
     missed = [r for r in rows if r["outcome"] != "scored"]
     untouched = [r for r in missed if not r["player_touched"]]
     every_kick = [d for r in rows for d in r["kick_m"]]
+    late = [r for r in rows if r["reached_s"] is None or r["reached_s"] > LATE_S]
 
     def median(values: list[float]) -> float | None:
         return statistics.median(values) if values else None
@@ -111,6 +119,9 @@ def summary(rows: list[dict]) -> dict:
         "missed_without_a_kick": sum(r["kicks"] == 0 for r in missed),
         "missed_without_a_touch": len(untouched),
         "untouched_closest_m_median": median([r["closest_m"] for r in untouched]),
+        "reached_s_median": median([r["reached_s"] for r in rows if r["reached_s"] is not None]),
+        "reached_late": len(late),
+        "reached_late_scored": sum(r["outcome"] == "scored" for r in late),
         "missed_last_kick_on_target": sum(bool(r["last_on_target"]) for r in missed),
         "scoring_clearance_m_median": median([r["last_clearance_m"] for r in kicked
                                               if r["last_clearance_m"] is not None]),
@@ -134,6 +145,9 @@ COLUMNS = (
     ("misses, ball never touched", "missed_without_a_touch"),
     ("closest approach in those misses, centre to centre, m (median)",
      "untouched_closest_m_median"),
+    ("first reached the ball, s (median)", "reached_s_median"),
+    (f"trials reaching it after {LATE_S:.0f} s or never", "reached_late"),
+    ("of those, scored", "reached_late_scored"),
     ("misses whose last kick was on target", "missed_last_kick_on_target"),
     ("goalie from a scoring shot's path, m (median)", "scoring_clearance_m_median"),
     ("goalie from a missing shot's path, m (median)", "missed_clearance_m_median"),

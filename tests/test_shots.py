@@ -30,6 +30,8 @@ def test_condition_and_defender_touches(monkeypatch, capsys, tmp_path, defender,
     assert found["trials"] == 3
     missed = found["trials"] - found["scored"]
     assert 0 <= found["missed_with_defender_touch"] <= missed
+    assert 0 <= found["reached_late_scored"] <= found["reached_late"] <= found["trials"]
+    assert 0 < found["reached_s_median"] < shots.LATE_S  # chase makes straight for the ball
     if defender is None:  # no defender in the phase-1 world
         assert found["missed_with_defender_touch"] == 0
 
