@@ -5,7 +5,8 @@
         [--wall-goals] [--defender chase|GENOME.json] [--defender-target 0.67]
         [--confirm-trials N] [--rule shortfall|paired_test] [--z 1.5] [--safe-weight 0.25]
         [--connect] [--hidden K] [--encoder NAME] [--steps all|added]
-        [--method mutants|es] [--es-step 1.0] [--ticks 250] [--workers 2] [--resume]
+        [--method mutants|es] [--es-step 1.0] [--nodes K ...] [--ticks 250] [--workers 2]
+        [--resume]
     .venv/bin/python benchmarks/refine.py GENOME.json --out FOLDER --pick [--trials 200]
         [--pick-seed 1] [--wall-goals] [--defender ...]
     .venv/bin/python benchmarks/refine.py GENOME.json --out FOLDER --summary
@@ -35,11 +36,11 @@ every weight and bias, each played as a step of ``+sigma`` and ``-sigma`` (``--s
 first batch, estimate the gradient of the weighted rate from the pairs' differences; the
 candidate is the incumbent moved ``--es-step`` sigmas along the mean of the estimates of every
 round since it was kept, and is confirmed as above.
-``--ticks T`` ends the searched trials after T control ticks instead of ``evaluate``'s 250, so
-that copies are judged on how often they score early (validation's ``--pick`` plays 250).
-The defender target is
-``--defender-target`` (default 0.67: about where the lower end of a 200-trial Wilson interval
-reaches the issue's 0.6).
+``--nodes K ...`` moves only those nodes' biases and incoming weights (an output alone, such
+as the kick: node 2 of a player). ``--ticks T`` ends the searched trials after T control
+ticks instead of ``evaluate``'s 250, so that copies are judged on how often they score early
+(validation's ``--pick`` plays 250). The defender target is ``--defender-target`` (default
+0.67: about where the lower end of a 200-trial Wilson interval reaches the issue's 0.6).
 
 The scenarios are ``evaluate``'s held-out ones with evaluation seeds ``--seed + 2r`` and
 ``--seed + 2r + 1`` in round ``r`` (``--seed`` >= 2), never those of seed 1 (validation, as
@@ -130,6 +131,9 @@ def main() -> None:
                         "pairs (see neatsoccer.evolution.refine)")
     parser.add_argument("--es-step", type=float, default=1.0,
                         help="--method es: the step's size, in sigmas")
+    parser.add_argument("--nodes", type=int, nargs="+", default=[],
+                        help="move only these nodes' biases and incoming weights (an output "
+                        "alone, such as the kick)")
     parser.add_argument("--ticks", type=int, default=250,
                         help="control ticks a searched trial may last (default: evaluate's "
                         "250; --pick always plays 250)")
@@ -166,7 +170,8 @@ def main() -> None:
                                   connect=args.connect, hidden=args.hidden,
                                   encoder=args.encoder, steps=args.steps,
                                   method=args.method,
-                                  es_step=args.es_step, ticks=args.ticks)
+                                  es_step=args.es_step, nodes=tuple(args.nodes),
+                                  ticks=args.ticks)
     except ValueError as error:
         parser.error(str(error))
     try:

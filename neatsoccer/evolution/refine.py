@@ -502,6 +502,9 @@ class RefineSettings:
     """Which parameters a copy's steps can move: ``all``, or ``added``, only those the start
     copy added to the genome it was made from (``connect``'s links, ``hidden``'s nodes,
     ``encoder``'s inputs), so the search tries the new ones without disturbing the rest."""
+    nodes: tuple[int, ...] = ()
+    """Only the bias and the incoming links' weights of these nodes move (after ``steps``);
+    empty: every node's. A search of one output, such as the kick, alone."""
     ticks: int = 250
     """Control ticks a searched trial may last (``evaluate``'s 250 by default). Fewer judge
     the copies on how often they score early; validation and the report keep 250."""
@@ -529,6 +532,10 @@ class RefineSettings:
             raise ValueError(f"hidden = {self.hidden}: must be >= 0")
         if self.ticks < 1:
             raise ValueError(f"ticks = {self.ticks}: must be >= 1")
+        object.__setattr__(self, "nodes", tuple(self.nodes))  # a list read from a log
+        if self.nodes and self.method != "mutants":
+            raise ValueError(f"nodes = {list(self.nodes)} with method = {self.method!r}: "
+                             f"searching some nodes alone needs method = 'mutants'")
         if self.method not in METHODS:
             raise ValueError(f"method = {self.method!r}: must be one of {', '.join(METHODS)}")
         if self.method == "es" and (self.rule != "paired_test" or self.fraction != 1.0
@@ -558,6 +565,10 @@ class RefineSettings:
             del settings["steps"]
         if self.ticks == 250:
             del settings["ticks"]
+        if self.nodes:
+            settings["nodes"] = list(self.nodes)
+        else:
+            del settings["nodes"]
         return settings
 
 
@@ -595,9 +606,10 @@ class Refiner:
             except ValueError as error:
                 raise NeatsoccerError(f"{self.start}: {error}") from None
             self._find_added(origin, record)
+            self._keep_to_nodes(record)
             self.folder.mkdir(parents=True, exist_ok=True)
             (self.folder / "candidates").mkdir(exist_ok=True)
-            if self._among is not None:
+            if self.settings.steps == "added":
                 save_genome_file(origin, self.folder / ORIGIN)
             record = dataclasses.replace(record, provenance={
                 **_provenance(record), "refined_from": str(self.start)})
@@ -618,6 +630,25 @@ class Refiner:
             # The genome the search started from as it was then, not as its file may be now.
             self._find_added(load_genome_file(self.folder / ORIGIN),
                              load_genome_file(self.folder / START))
+        self._keep_to_nodes(load_genome_file(self.folder / START))
+
+    def _keep_to_nodes(self, start: GenomeRecord) -> None:
+        """With ``nodes``: only those nodes' parameters of the start copy move (of those
+        :meth:`_find_added` left, if it left any); a node the network does not evaluate, or
+        nothing left to move, is an error."""
+        nodes = self.settings.nodes
+        if not nodes:
+            return
+        evaluated = {node.node for node in start.network.nodes}
+        absent = [n for n in nodes if n not in evaluated]
+        if absent:
+            raise NeatsoccerError(f"{self.start}: nodes = {absent}: not nodes its network "
+                                  f"evaluates ({sorted(evaluated)})")
+        keys = {key for key in parameters(start.network) if key[0] in nodes}
+        self._among = keys if self._among is None else self._among & keys
+        if not self._among:
+            raise NeatsoccerError(f"{self.start}: nodes = {list(nodes)}: none of their "
+                                  f"parameters is one the search may move")
 
     def _find_added(self, origin: GenomeRecord, start: GenomeRecord) -> None:
         """With ``steps = 'added'``: the parameters the start copy added to the genome it was

@@ -381,6 +381,32 @@ def test_added_steps_move_only_what_the_start_copy_added(tmp_path):
     assert not (tmp_path / "none").exists()
 
 
+def test_a_search_of_some_nodes_moves_only_their_parameters(tmp_path):
+    settings = RefineSettings(targets=TARGETS, candidates=3, seed=10, fraction=1.0, nodes=(2,))
+    folder = tmp_path / "r"
+    moved: list[set] = []
+    refiner = Refiner(SHIPPED, folder, settings, recording_judge(moved, folder / "start.json"))
+    refiner.prepare(resume=False)
+    refiner.run(1)
+    again = Refiner(SHIPPED, folder, settings, recording_judge(moved, folder / "start.json"))
+    again.prepare(resume=True)  # the log's nodes (a JSON list) are these settings' nodes
+    again.run(2)
+    touched = {k for step in moved for k in step}
+    # Every one of node 2's parameters moves at fraction 1, and nothing else.
+    node = next(n for n in load_genome_file(SHIPPED).network.nodes if n.node == 2)
+    assert len(moved) == 6 and touched == {("b", 2), *(("w", s, 2) for s, _ in node.links)}
+    assert settings.to_json()["nodes"] == [2] and "nodes" not in dataclasses.replace(
+        settings, nodes=()).to_json()
+    with pytest.raises(ValueError, match="nodes"):
+        RefineSettings(targets=TARGETS, nodes=(2,), method="es", rule="paired_test",
+                       fraction=1.0)
+    for nodes in ((7,), (-1,)):  # no such node; an input has no parameters
+        bad = dataclasses.replace(settings, nodes=nodes)
+        with pytest.raises(NeatsoccerError, match="nodes"):
+            Refiner(SHIPPED, tmp_path / "bad", bad, fake_judge([])).prepare(resume=False)
+    assert not (tmp_path / "bad").exists()
+
+
 def test_a_widened_search_starts_from_the_widened_copy(tmp_path):
     settings = RefineSettings(targets=TARGETS, candidates=2, seed=10, hidden=2)
     refiner = Refiner(SHIPPED, tmp_path / "r", settings, fake_judge([]))
