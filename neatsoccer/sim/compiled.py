@@ -11,7 +11,9 @@ camera's frame, its blob rows into the record), :func:`decide` (every controller
 this tick, then the world's commands, :func:`neatsoccer.world.compiled.command`) and
 :func:`finish` (the physics, :func:`neatsoccer.world.compiled.advance`, and the tick's
 record). Kicks and events stay in Python between them, as in :meth:`CompiledTick.step
-<neatsoccer.world.compiled.CompiledTick.step>`.
+<neatsoccer.world.compiled.CompiledTick.step>`. What the calls take but the tick is held
+in one compiled object a trial (:class:`_Trial`), which each call unboxes at once: passed
+one by one, its hundred-odd arguments, most of them arrays, cost some microseconds a tick.
 
 Each part computes what its twin computes from the same numbers: the poses and headings the
 world's view would give (the heading wrapped as ``World.view`` wraps it, the same float
@@ -34,6 +36,8 @@ from typing import Any
 
 import numba
 import numpy as np
+from numba.core import types
+from numba.experimental import structref
 
 from neatsoccer.ccall import call_python, numpy_blas, of_double, python_api
 from neatsoccer.control import compiled as policies
@@ -369,6 +373,55 @@ def record(t, bodies, counters, poses, balls, stalled):
         stalled[t, i] = counters[i, STALLED] != 0
 
 
+@structref.register
+class _TrialType(types.StructRef):
+    def preprocess_fields(self, fields):
+        return tuple((name, types.unliteral(kind)) for name, kind in fields)
+
+
+class _Trial(structref.StructRefProxy):
+    """Everything a trial's compiled calls take but the tick, in one object: a call unboxes
+    each array argument anew (about 0.07 us each, some 80 arrays a tick over the three
+    calls), and this object at once. ``draws`` and ``camera`` are :func:`sense`'s (or
+    :func:`sense_image`'s) arguments after the generator; ``decide`` and ``finish`` those of
+    :func:`decide` after the tick's rows and of :func:`finish` after the tick."""
+
+
+structref.define_proxy(_Trial, _TrialType, ["trig", "bodies", "counters", "blobs", "generator",
+                                            "draws", "camera", "decide", "finish"])
+
+
+@numba.njit(cache=True)
+def _new_trial(trig, bodies, counters, blobs, generator, draws, camera, decide, finish):
+    return _Trial(trig, bodies, counters, blobs, generator, draws, camera, decide, finish)
+
+
+@numba.njit(cache=True)
+def sense_tick(trial, tick):
+    """:func:`sense` of ``tick`` with the trial's arguments."""
+    sense(trial.trig, trial.bodies, tick, trial.blobs, trial.generator, *trial.draws,
+          *trial.camera)
+
+
+@numba.njit(cache=True)
+def sense_image_tick(trial, tick):
+    """:func:`sense_image` of ``tick`` with the trial's arguments; its painting flag."""
+    return sense_image(trial.trig, trial.bodies, tick, trial.blobs, trial.generator,
+                       *trial.draws, *trial.camera)
+
+
+@numba.njit(cache=True)
+def decide_tick(trial, tick):
+    """:func:`decide` of ``tick`` with the trial's arguments; how many kicks fire."""
+    return decide(tick, trial.bodies, trial.counters, trial.blobs[tick], *trial.decide)
+
+
+@numba.njit(cache=True)
+def finish_tick(trial, tick):
+    """:func:`finish` of ``tick`` with the trial's arguments; how many robots stalled."""
+    return finish(tick, *trial.finish)
+
+
 def play(plan: Plan, ticks: int, stop_on_goal: bool, noise_rng: np.random.Generator | None,
          clock: Callable[[], float], spent: dict[str, float]) -> dict:
     """Play the planned trial; returns its record as run_trial's Trace takes it: ``poses``,
@@ -397,8 +450,15 @@ def play(plan: Plan, ticks: int, stop_on_goal: bool, noise_rng: np.random.Genera
         if generator is None:
             generator, draw = _NO_GENERATOR, plan.frame.draw
     draws = plan.frame.kernel_draws()
-    decay, substeps, dt = world._ball_half_decay, tick.substeps, tick.dt
     goalie_floats, goalie_ints, hunting = plan.goalies
+    trial = _new_trial(
+        goalie_functions, bodies, tick.counters, blobs, generator, tuple(draws),
+        tuple(plan.camera),
+        (net_functions, goalie_functions, api, scratch, *plan.policies, goalie_floats,
+         goalie_ints, hunting, tick.actions, outputs_log, actions_log, functions, handles,
+         tick.parameters, tick.settings, tick.wheels, tick.kicks),
+        (functions, tick.space, tick.ball, world._ball_half_decay, tick.substeps, tick.dt,
+         handles, tick.parameters, tick.counters, tick.wheels, bodies, poses, balls, stalled))
     events: list = []
     played = 0
     for t in range(ticks):
@@ -406,22 +466,16 @@ def play(plan: Plan, ticks: int, stop_on_goal: bool, noise_rng: np.random.Genera
         if draw is not None:
             draw(noise_rng)  # as the compiled camera's rows() draws them
         if not plan.image:
-            sense(goalie_functions, bodies, t, blobs, generator, *draws, *plan.camera)
+            sense_tick(trial, t)
         else:
-            check_painted(sense_image(goalie_functions, bodies, t, blobs, generator, *draws,
-                                      *plan.camera))
+            check_painted(sense_image_tick(trial, t))
         looked = clock()
         tick_events = tick.begin()
-        fired = decide(t, bodies, tick.counters, blobs[t], net_functions, goalie_functions, api,
-                       scratch, *plan.policies, goalie_floats, goalie_ints, hunting,
-                       tick.actions, outputs_log, actions_log, functions, handles,
-                       tick.parameters, tick.settings, tick.wheels, tick.kicks)
+        fired = decide_tick(trial, t)
         decided = clock()
         if fired:
             tick.kick(tick_events)
-        tick.end(tick_events, finish(t, functions, tick.space, tick.ball, decay, substeps, dt,
-                                     handles, tick.parameters, tick.counters, tick.wheels,
-                                     bodies, poses, balls, stalled))
+        tick.end(tick_events, finish_tick(trial, t))
         events.extend(tick_events)
         stepped = clock()
         spent["camera"] += looked - started
