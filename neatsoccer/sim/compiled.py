@@ -384,7 +384,9 @@ class _Trial(structref.StructRefProxy):
     each array argument anew (about 0.07 us each, some 80 arrays a tick over the three
     calls), and this object at once. ``draws`` and ``camera`` are :func:`sense`'s (or
     :func:`sense_image`'s) arguments after the generator; ``decide`` and ``finish`` those of
-    :func:`decide` after the tick's rows and of :func:`finish` after the tick."""
+    :func:`decide` after the tick's rows and of :func:`finish` after the tick. It holds the
+    addresses of the trial's Chipmunk bodies and of its generator's state, so it lives only
+    as long as :func:`play`'s trial."""
 
 
 structref.define_proxy(_Trial, _TrialType, ["trig", "bodies", "counters", "blobs", "generator",
