@@ -267,6 +267,37 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_compare(args: argparse.Namespace) -> int:
+    from neatsoccer.evaluation.benchmark import conditions_for
+    from neatsoccer.evaluation.compare import compare, comparison_table
+
+    if len(args.players) < 2:
+        raise NeatsoccerError(f"player {args.players[0]}: give two players or more, each "
+                              f"compared with the first")
+    defender = args.defender or "chase"
+    cameras = [_camera_spec(args, player, args.defender) for player in args.players]
+    conditions = conditions_for(args.world, args.wall_goals)
+    comparison = compare(args.players, conditions, args.trials, args.seed, defender=defender,
+                         cameras=cameras, ticks=args.ticks, defender_every=args.defender_every,
+                         workers=args.workers or 1)
+    if args.json:
+        import json
+
+        print(json.dumps({"defender": defender, "seed": args.seed, "trials": args.trials,
+                          "wall_goals": args.wall_goals, "noise": not args.no_noise,
+                          "cameras": [c.mode for c in cameras], **comparison.to_json()},
+                         indent=1))
+        return 0
+    where = ", goals across the end walls" if args.wall_goals else ""
+    modes = sorted({c.mode for c in cameras})
+    print(f"{len(args.players)} players on the same {args.trials} held-out scenarios per "
+          f"condition (seed {args.seed}, defender {defender}, {' and '.join(modes)} camera"
+          f"{where}):")
+    for line in comparison_table(comparison):
+        print(line)
+    return 0
+
+
 def _cmd_plot(args: argparse.Namespace) -> int:
     from neatsoccer.report.plots import plot_run, plot_tournament
 
@@ -380,24 +411,16 @@ def build_parser() -> argparse.ArgumentParser:
                                                     "scenarios (the benchmark)")
     evaluate.add_argument("genome", help="the player: a genome file, chase, striker, "
                                          "or module:Class")
-    evaluate.add_argument("--defender", help="the defender (default: chase, the scripted "
-                                             "reference)")
-    worlds = evaluate.add_mutually_exclusive_group()
-    worlds.add_argument("--world", action="append", help="a world to evaluate in (repeat); "
-                        "default: the three goalie modes, without and with a defender")
-    worlds.add_argument("--wall-goals", action="store_true",
-                        help="the default conditions in the study's geometry: the *_wall_v1 "
-                             "worlds, each goal across its end wall")
-    evaluate.add_argument("--trials", type=_positive_int, default=200)
-    evaluate.add_argument("--seed", type=_non_negative_int, default=0)
-    evaluate.add_argument("--ticks", type=_positive_int, default=250)
-    evaluate.add_argument("--defender-every", type=_positive_int, default=4)
-    evaluate.add_argument("--camera", choices=("analytic", "image"),
-                          help=CAMERA_HELP)
-    _noise_options(evaluate)
-    evaluate.add_argument("--workers", type=_non_negative_int, default=1)
-    evaluate.add_argument("--json", action="store_true", help="print JSON")
+    _held_out_options(evaluate)
     evaluate.set_defaults(run=_cmd_evaluate)
+
+    compared = commands.add_parser("compare", help="several players on the same held-out "
+                                   "scenarios: rates and paired differences")
+    compared.add_argument("players", nargs="+", metavar="player",
+                          help="two players or more: genome files, chase, striker, or "
+                          "module:Class; each is compared with the first")
+    _held_out_options(compared)
+    compared.set_defaults(run=_cmd_compare)
 
     plot = commands.add_parser("plot", help="PNG plots of a run (fitness, species, terms)")
     plot.add_argument("run_dir")
@@ -487,6 +510,27 @@ def _controller_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--camera", choices=("analytic", "image"),
                         help=CAMERA_HELP)
     _noise_options(parser)
+
+
+def _held_out_options(parser: argparse.ArgumentParser) -> None:
+    """What ``evaluate`` and ``compare`` share: the defender, the conditions, the scenarios,
+    the camera and the workers."""
+    parser.add_argument("--defender", help="the defender (default: chase, the scripted "
+                                           "reference)")
+    worlds = parser.add_mutually_exclusive_group()
+    worlds.add_argument("--world", action="append", help="a world to evaluate in (repeat); "
+                        "default: the three goalie modes, without and with a defender")
+    worlds.add_argument("--wall-goals", action="store_true",
+                        help="the default conditions in the study's geometry: the *_wall_v1 "
+                             "worlds, each goal across its end wall")
+    parser.add_argument("--trials", type=_positive_int, default=200)
+    parser.add_argument("--seed", type=_non_negative_int, default=0)
+    parser.add_argument("--ticks", type=_positive_int, default=250)
+    parser.add_argument("--defender-every", type=_positive_int, default=4)
+    parser.add_argument("--camera", choices=("analytic", "image"), help=CAMERA_HELP)
+    _noise_options(parser)
+    parser.add_argument("--workers", type=_non_negative_int, default=1)
+    parser.add_argument("--json", action="store_true", help="print JSON")
 
 
 def _noise_options(parser: argparse.ArgumentParser) -> None:

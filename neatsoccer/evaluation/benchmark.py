@@ -243,6 +243,19 @@ def scored_on_same_scenarios(players: Sequence[str], conditions: Sequence[Condit
     the trials of all the players in one map; without it they are played here."""
     jobs = [EvaluationJob.of(str(p), defender, camera, ticks, defender_every, seed)
             for p in players]
+    scored: list[dict[str, list[bool]]] = [{c.label: [] for c in conditions} for _ in jobs]
+    for k, played in enumerate(scored_jobs(jobs, conditions, trials, pool)):
+        for condition, outcomes in zip(conditions, played, strict=True):
+            scored[k][condition.label] += outcomes
+    return scored
+
+
+def scored_jobs(jobs: Sequence[EvaluationJob], conditions: Sequence[Condition], trials: int,
+                pool: Any = None) -> list[list[list[bool]]]:
+    """Whether each job's player scored in each held-out trial of each condition
+    (``[job][condition][trial]``), as :func:`scored_on_same_scenarios` plays them; each job
+    has its own player and camera, and jobs of the same seed, ticks, defender and
+    ``defender_every`` play the same scenarios."""
     tasks = [(k, job, i, condition, t) for k, job in enumerate(jobs)
              for i, condition in enumerate(conditions) for t in range(trials)]
     for job in jobs:  # fail early, in this process, on a bad name or file
@@ -250,9 +263,9 @@ def scored_on_same_scenarios(players: Sequence[str], conditions: Sequence[Condit
             _setup(job, condition)
     outcomes = pool.map(_play_numbered, tasks, chunksize=max(1, len(tasks) // 32)) \
         if pool is not None else [_play_numbered(task) for task in tasks]
-    scored: list[dict[str, list[bool]]] = [{c.label: [] for c in conditions} for _ in jobs]
+    scored: list[list[list[bool]]] = [[[] for _ in conditions] for _ in jobs]
     for k, index, goals_for in outcomes:  # in task order: trial by trial
-        scored[k][conditions[index].label].append(goals_for > 0)
+        scored[k][index].append(goals_for > 0)
     return scored
 
 
