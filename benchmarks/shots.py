@@ -57,8 +57,8 @@ def trial_shots(trace: Trace, player: str) -> dict:
         e.tick <= end for e in trace.events_of("touch", defender))
     # Touched or hit with the kicker (a kick needs no contact: the ball is in the kick zone).
     touched = bool(kicks) or any(e.tick <= end for e in trace.events_of("touch", player))
-    reaches = [e.tick for e in trace.events_of("touch", player)] + [
-        e.tick for e in trace.events_of("kick", player) if e.hit]
+    reaches = [e.tick for e in trace.events_of("touch", player) if e.tick <= end] + [
+        e.tick for e in kicks]
     goal = trace.geometry.goal(attacks)
     keeper = trace.index(goalie) if goalie is not None else None
     # A kick is judged as the fitness terms judge it (signals.shot_line): by the ball's state

@@ -269,7 +269,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
 
 def _cmd_compare(args: argparse.Namespace) -> int:
     from neatsoccer.evaluation.benchmark import conditions_for
-    from neatsoccer.evaluation.compare import compare, comparison_table
+    from neatsoccer.evaluation.compare import compare, comparison_table, letter
 
     if len(args.players) < 2:
         raise NeatsoccerError(f"player {args.players[0]}: give two players or more, each "
@@ -283,16 +283,22 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     if args.json:
         import json
 
+        from neatsoccer.strict_toml import to_plain
+
         print(json.dumps({"defender": defender, "seed": args.seed, "trials": args.trials,
+                          "ticks": args.ticks, "defender_every": args.defender_every,
                           "wall_goals": args.wall_goals, "noise": not args.no_noise,
-                          "cameras": [c.mode for c in cameras], **comparison.to_json()},
-                         indent=1))
+                          "camera_specs": [to_plain(c) for c in cameras],
+                          **comparison.to_json()}, indent=1))
         return 0
     where = ", goals across the end walls" if args.wall_goals else ""
-    modes = sorted({c.mode for c in cameras})
+    if all(c == cameras[0] for c in cameras):
+        seen = f"{cameras[0].mode} camera{_camera_note(cameras[0])}"
+    else:
+        seen = "cameras " + ", ".join(f"{letter(k)} {c.mode}{_camera_note(c)}"
+                                      for k, c in enumerate(cameras))
     print(f"{len(args.players)} players on the same {args.trials} held-out scenarios per "
-          f"condition (seed {args.seed}, defender {defender}, {' and '.join(modes)} camera"
-          f"{where}):")
+          f"condition (seed {args.seed}, defender {defender}, {seen}{where}):")
     for line in comparison_table(comparison):
         print(line)
     return 0

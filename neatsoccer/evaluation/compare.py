@@ -39,9 +39,17 @@ class Comparison:
         other = [x for c in chosen for x in self.scored[player][c]]
         return PairedResult.of(other, first)
 
+    def against_first(self, player: int, condition: int | None = None) -> dict[str, Any]:
+        """:meth:`paired` as JSON, each count named for whose it is."""
+        result = self.paired(player, condition)
+        return {"trials": result.trials, "scored": result.scored_a,
+                "scored_first": result.scored_b, "only": result.only_a,
+                "only_first": result.only_b, "difference": result.difference,
+                "mcnemar_p": result.p_value}
+
     def to_json(self) -> dict[str, Any]:
-        """Per condition each player's rate, and each later player against the first (its
-        ``scored_a`` and ``only_a`` are that player's, ``scored_b`` and ``only_b`` the
+        """Per condition each player's rate, and each later player against the first
+        (:meth:`against_first`: its ``difference`` is that player's rate minus the
         first's); then the same pooled over the conditions."""
         rows = []
         for c, condition in enumerate(self.conditions):
@@ -52,10 +60,10 @@ class Comparison:
                               "wilson95": list(wilson_interval(goals, trials))})
             rows.append({"condition": condition.label, "world": condition.world,
                          "rates": rates,
-                         "against_first": [self.paired(p, c).to_json()
+                         "against_first": [self.against_first(p, c)
                                            for p in range(1, len(self.players))]})
         return {"players": list(self.players), "conditions": rows,
-                "pooled_against_first": [self.paired(p).to_json()
+                "pooled_against_first": [self.against_first(p)
                                          for p in range(1, len(self.players))]}
 
 
@@ -103,10 +111,10 @@ def comparison_table(comparison: Comparison) -> list[str]:
     labels = [c.label for c in comparison.conditions] + ["pooled"]
     for p in range(1, len(names)):
         lines.append("")
-        lines.append(f"{names[p]} against A{'':<14}{names[p] + ' - A':>9}{'only A':>8}"
-                     f"{'only ' + names[p]:>8}{'McNemar p':>11}")
+        lines.append(f"{names[p] + ' against A':<26}{names[p] + ' - A':>9}{'only A':>9}"
+                     f"{'only ' + names[p]:>9}{'McNemar p':>11}")
         for c, label in enumerate(labels):
             result = comparison.paired(p, None if label == "pooled" else c)
-            lines.append(f"{label:<26}{100 * result.difference:>+8.1f}{result.only_b:>8}"
-                         f"{result.only_a:>8}{result.p_value:>11.3f}")
+            lines.append(f"{label:<26}{100 * result.difference:>+9.1f}{result.only_b:>9}"
+                         f"{result.only_a:>9}{result.p_value:>11.3f}")
     return lines

@@ -532,12 +532,13 @@ class RefineSettings:
             raise ValueError(f"hidden = {self.hidden}: must be >= 0")
         if self.ticks < 1:
             raise ValueError(f"ticks = {self.ticks}: must be >= 1")
-        object.__setattr__(self, "nodes", tuple(self.nodes))  # a list read from a log
+        if self.method not in METHODS:
+            raise ValueError(f"method = {self.method!r}: must be one of {', '.join(METHODS)}")
+        # In one order, once each, so that the same nodes named otherwise resume a search.
+        object.__setattr__(self, "nodes", tuple(sorted(set(self.nodes))))
         if self.nodes and self.method != "mutants":
             raise ValueError(f"nodes = {list(self.nodes)} with method = {self.method!r}: "
                              f"searching some nodes alone needs method = 'mutants'")
-        if self.method not in METHODS:
-            raise ValueError(f"method = {self.method!r}: must be one of {', '.join(METHODS)}")
         if self.method == "es" and (self.rule != "paired_test" or self.fraction != 1.0
                                     or not self.es_step > 0):
             raise ValueError(f"method = 'es' with rule = {self.rule!r}, fraction = "

@@ -394,8 +394,10 @@ structref.define_proxy(_Trial, _TrialType, ["trig", "bodies", "counters", "blobs
 
 
 @numba.njit(cache=True)
-def _new_trial(trig, bodies, counters, blobs, generator, draws, camera, decide, finish):
-    return _Trial(trig, bodies, counters, blobs, generator, draws, camera, decide, finish)
+def _new_trial(trig, bodies, counters, blobs, generator, draws, camera, decide_args,
+               finish_args):
+    return _Trial(trig, bodies, counters, blobs, generator, draws, camera, decide_args,
+                  finish_args)
 
 
 @numba.njit(cache=True)

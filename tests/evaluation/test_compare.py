@@ -58,10 +58,14 @@ def test_the_command_prints_text_and_json_and_refuses_bad_input(capsys, tmp_path
     assert "A = chase" in out and "B against A" in out
     assert main(["compare", "chase", "striker", *common, "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
-    assert report["players"] == ["chase", "striker"]
+    assert report["players"] == ["chase", "striker"] and len(report["camera_specs"]) == 2
+    assert report["ticks"] == TICKS
     row = report["conditions"][0]
     assert row["condition"] == "track goalie" and len(row["rates"]) == 2
     assert len(row["against_first"]) == 1 and len(report["pooled_against_first"]) == 1
+    pair, first, other = row["against_first"][0], *row["rates"]
+    assert pair["scored"] == other["goals"] and pair["scored_first"] == first["goals"]
+    assert pair["difference"] == (other["goals"] - first["goals"]) / 3
     for argv in (["compare", "chase", *common],
                  ["compare", "chase", str(tmp_path / "missing.json"), *common]):
         assert main(argv) == 2

@@ -395,6 +395,7 @@ def test_a_search_of_some_nodes_moves_only_their_parameters(tmp_path):
     # Every one of node 2's parameters moves at fraction 1, and nothing else.
     node = next(n for n in load_genome_file(SHIPPED).network.nodes if n.node == 2)
     assert len(moved) == 6 and touched == {("b", 2), *(("w", s, 2) for s, _ in node.links)}
+    assert RefineSettings(targets=TARGETS, nodes=(3, 2, 3)).nodes == (2, 3)
     assert settings.to_json()["nodes"] == [2] and "nodes" not in dataclasses.replace(
         settings, nodes=()).to_json()
     with pytest.raises(ValueError, match="nodes"):
