@@ -103,3 +103,12 @@ def test_sigterm_is_reported_as_such_even_when_a_library_turns_it_into_ctrl_c(
     monkeypatch.setattr(Coevolution, "run", ctrl_c)
     assert main([*args, str(tmp_path / "b")]) == 130
     assert "interrupted" in capsys.readouterr().err
+
+
+def test_a_reader_that_goes_away_ends_the_command_quietly():
+    # The pipe is closed before the command writes its first line, as `| head -0` would.
+    child = subprocess.Popen([sys.executable, "-m", "neatsoccer.cli", "worlds"],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    child.stdout.close()
+    err = child.stderr.read().decode()
+    assert child.wait(timeout=120) == 141 and "Traceback" not in err, err
