@@ -456,8 +456,7 @@ def play(plan: Plan, ticks: int, stop_on_goal: bool, noise_rng: np.random.Genera
     draws = plan.frame.kernel_draws()
     goalie_floats, goalie_ints, hunting = plan.goalies
     trial = _new_trial(
-        goalie_functions, bodies, tick.counters, blobs, generator, tuple(draws),
-        tuple(plan.camera),
+        goalie_functions, bodies, tick.counters, blobs, generator, draws, plan.camera,
         (net_functions, goalie_functions, api, scratch, *plan.policies, goalie_floats,
          goalie_ints, hunting, tick.actions, outputs_log, actions_log, functions, handles,
          tick.parameters, tick.settings, tick.wheels, tick.kicks),
