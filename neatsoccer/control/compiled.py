@@ -3,8 +3,9 @@
 Selected by :mod:`neatsoccer.kernels`; this module imports numba. :func:`policy_for` turns a
 :class:`~neatsoccer.control.network.CompiledNetwork` and its encoder into a :class:`Policy`
 when both are of the kinds compiled here (a feed-forward network of ``sum`` nodes with ``tanh``
-or ``sigmoid`` activations, the ones every shipped INI uses; the ``paper7``, ``blobs`` and
-``blobs_edges`` encoders), else None, and the controller keeps its Python path. A policy reads
+or ``sigmoid`` activations, the ones every shipped INI uses; the ``paper7``, ``blobs``,
+``blobs_edges`` and ``blobs_edges_met`` encoders), else None, and the controller keeps its
+Python path. A policy reads
 the camera's blob rows as they are, without making a :class:`~neatsoccer.vision.blobs.Blob`
 per colour.
 
@@ -26,7 +27,7 @@ import numba
 import numpy as np
 
 from neatsoccer.ccall import call_python, libm, libm_found, of_double
-from neatsoccer.control.encoders import CAMERA_THIRD, BlobsEncoder, Paper7Encoder
+from neatsoccer.control.encoders import CAMERA_THIRD, BlobsEncoder, MetEncoder, Paper7Encoder
 from neatsoccer.control.network import CompiledNetwork
 from neatsoccer.control.protocol import Observation
 from neatsoccer.kernels import fresh_caches
@@ -35,7 +36,7 @@ from neatsoccer.vision.blobs import AREA, SEEN, WIDTH, Blobs, X
 fresh_caches()  # before any kernel here loads its cache (see neatsoccer.kernels)
 
 TANH, SIGMOID = 0, 1
-PAPER7, BLOBS = 0, 1
+PAPER7, BLOBS, MET = 0, 1, 2
 _ACTIVATIONS = {"tanh": TANH, "sigmoid": SIGMOID}
 _THIRD = CAMERA_THIRD  # numba's cache sees this file alone: a test checks they agree
 
@@ -91,18 +92,28 @@ def _arrays(network: CompiledNetwork) -> NetworkArrays:
 class Policy:
     """One controller's encoder and network on the compiled kernel."""
 
-    def __init__(self, network: CompiledNetwork, encoder: Paper7Encoder | BlobsEncoder) -> None:
+    def __init__(self, network: CompiledNetwork,
+                 encoder: Paper7Encoder | BlobsEncoder | MetEncoder) -> None:
         self.net = _arrays(network)
+        self.encoder = encoder
         if isinstance(encoder, Paper7Encoder):
             self.kind = PAPER7
             self.colours = (encoder.goal_colour, encoder.ball_colour)
             self.constants = np.array([encoder.field_width, encoder.field_diagonal])
             edges = [False] * len(self.colours)
         else:
-            self.kind = BLOBS
-            self.colours = tuple(colour for _, colour in encoder.targets)
-            self.constants = np.zeros(2)
-            edges = [prefix in encoder.edges for prefix, _ in encoder.targets]
+            blobs = encoder.base if isinstance(encoder, MetEncoder) else encoder
+            self.colours = tuple(colour for _, colour in blobs.targets)
+            edges = [prefix in blobs.edges for prefix, _ in blobs.targets]
+            if isinstance(encoder, MetEncoder):
+                # MET's constants: where the rival's _seen input lies, and where the latch
+                # (after the base inputs), as floats.
+                self.kind = MET
+                self.constants = np.array([encoder.seen_input, len(blobs.input_names)],
+                                          dtype=float)
+            else:
+                self.kind = BLOBS
+                self.constants = np.zeros(2)
         self.edges = np.array(edges, dtype=np.bool_)
         self.rows = np.zeros(len(self.colours), dtype=np.int64)
         self._rows_for: tuple[str, ...] | None = None
@@ -135,18 +146,25 @@ class Policy:
             me, ball = observation.view.robots[observation.robot], observation.view.ball
             distance = math.hypot(ball.x - me.x, ball.y - me.y)
         net = self.net
+        latch = self.kind == MET
+        if latch:  # the encoder holds the latch, whichever path encodes the tick
+            encoder = self.encoder
+            encoder.start_tick(observation.tick)
+            self.values[int(self.constants[1])] = 1.0 if encoder.met else 0.0
         policy(self.kind, blobs._rows, self.rows, self.edges, self.constants, distance,
                observation.breakbeam, observation.stalled, _functions(), net.inputs, net.bias,
                net.response, net.activation, net.start, net.source, net.weight, net.outputs,
                self.values, self.out)
+        if latch:
+            encoder.met = self.values[int(self.constants[1])] != 0.0
         return self.out.tolist()
 
 
 def policy_for(network: CompiledNetwork, encoder) -> Policy | None:
     """A :class:`Policy` for this network and encoder, or None where either is of a kind not
     compiled here."""
-    if type(encoder) not in (Paper7Encoder, BlobsEncoder) or not NetworkArrays.supports(network) \
-            or not libm_found():
+    if type(encoder) not in (Paper7Encoder, BlobsEncoder, MetEncoder) \
+            or not NetworkArrays.supports(network) or not libm_found():
         return None
     return Policy(network, encoder)
 
@@ -211,16 +229,31 @@ def _blobs(rows, colour_rows, edges, breakbeam, stalled, values):
 
 
 @numba.njit(cache=True)
+def _met(constants, values):
+    """MetEncoder.encode's inputs after the base's: the latch, set once the rival's blob is
+    seen and kept, then each base input times it."""
+    base = int(constants[1])
+    if values[int(constants[0])] != 0.0:
+        values[base] = 1.0
+    met = values[base]
+    for k in range(base):
+        values[base + 1 + k] = values[k] * met
+
+
+@numba.njit(cache=True)
 def policy(kind, rows, colour_rows, edges, constants, distance, breakbeam, stalled, functions,
            inputs, bias, response, activation, start, source, weight, output_slots, values,
            out):
-    """Encode (``kind``: PAPER7 or BLOBS) into the first ``inputs`` slots of ``values``, then
-    evaluate the network's nodes in order into the next ones, and copy its outputs into
-    ``out``; the generated code's operations in its order (see the module docstring)."""
+    """Encode (``kind``: PAPER7, BLOBS or MET) into the first ``inputs`` slots of ``values``,
+    then evaluate the network's nodes in order into the next ones, and copy its outputs into
+    ``out``; the generated code's operations in its order (see the module docstring). MET's
+    latch is its slot in ``values``, kept from the call before (0 in a new trial's)."""
     if kind == PAPER7:
         _paper7(rows, colour_rows, constants, distance, breakbeam, values)
     else:
         _blobs(rows, colour_rows, edges, breakbeam, stalled, values)
+        if kind == MET:
+            _met(constants, values)
     for k in range(inputs, values.shape[0]):
         values[k] = 0.0
     for n in range(bias.shape[0]):

@@ -6,7 +6,13 @@ Encoders are chosen by name in the experiment config and recorded in every saved
 - ``blobs``: a richer encoding of the robot's own camera (see :class:`BlobsEncoder`).
 - ``blobs_edges``: ``blobs`` plus the left and right edges of the attacked goal's blob.
 - ``blobs_edges_motion``: ``blobs_edges`` plus how the ball's and the other robots' blobs moved
-  since the robot last looked (see :class:`MotionEncoder`); the one encoder with state.
+  since the robot last looked (see :class:`MotionEncoder`).
+- ``blobs_edges_met``: ``blobs_edges``, then whether the robot has seen its rival (the
+  defender, for the player) yet this trial, and each ``blobs_edges`` input again times that
+  (see :class:`MetEncoder`), so a network without hidden nodes can play one way before it
+  meets the rival and another after.
+
+``blobs_edges_motion`` and ``blobs_edges_met`` keep state within a trial.
 
 An encoder is bound to a world and a robot (it needs the colours of the ball, the goals and the
 other robots); ``make_encoder(name, spec, robot)`` does that.
@@ -223,6 +229,63 @@ class MotionEncoder:
         return f"MotionEncoder({self.name!r}, moving={self.moving!r})"
 
 
+MET_SUFFIX = "_met"
+
+
+class MetEncoder:
+    """A base encoder's inputs, then ``<rival>_met``: 0 until the first encoded tick at which
+    the rival's blob is seen this trial, 1 from then on; then each base input times it
+    (``<name>_met``, in the base's order). The rival is the defender for the player, the
+    player for every other role (a world without that robot never shows it: the inputs after
+    the base stay 0).
+
+    It makes context a network without hidden nodes can use: a link from ``<rival>_met``
+    moves a node's bias once the rival has been seen, and the links from the ``_met`` copies
+    add a second set of weights that count only from then on. So one network can play one way
+    in trials without a defender and another with one (:func:`neatsoccer.evolution.refine.
+    switched` builds one from two networks). The latch is state: ``reset`` (called by the
+    controller at the start of each trial) clears it, and so does a tick no later than the
+    last one encoded (a new trial). The base inputs come first, so a network evolved with the
+    base encoder plays the same with this one when the new inputs weigh 0.
+    """
+
+    def __init__(self, base: BlobsEncoder, rival: str, name: str = "blobs_edges_met") -> None:
+        prefixes = [prefix for prefix, _ in base.targets]
+        if rival not in prefixes:
+            raise ValueError(f"rival {rival!r} is not a target; targets: {', '.join(prefixes)}")
+        self.base = base
+        self.name = name
+        self.rival = rival
+        self.seen_input = base.input_names.index(f"{rival}_seen")
+        """Where the rival's ``_seen`` input lies among the base inputs."""
+        self.input_names = (*base.input_names, f"{rival}{MET_SUFFIX}",
+                            *(f"{input_name}{MET_SUFFIX}" for input_name in base.input_names))
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the rival (a new trial)."""
+        self.met = False
+        self.last_tick = -1
+
+    def encode(self, observation: Observation) -> list[float]:
+        """The base encoder's inputs, the latch, then the base inputs times the latch."""
+        inputs = self.base.encode(observation)
+        self.start_tick(observation.tick)
+        if inputs[self.seen_input] != 0.0:
+            self.met = True
+        met = 1.0 if self.met else 0.0
+        return [*inputs, met, *(value * met for value in inputs)]
+
+    def start_tick(self, tick: int) -> None:
+        """Note the tick being encoded: one no later than the last starts a new trial."""
+        if tick <= self.last_tick:
+            self.reset()
+        self.last_tick = tick
+
+    def __repr__(self) -> str:
+        return f"MetEncoder({self.name!r}, rival={self.rival!r})"
+
+
 def _motion(now: float | None, before: float | None) -> float:
     """:data:`MOTION_GAIN` times ``now - before``, clipped to [-1, 1]; 0 if either is None
     (the blob unseen)."""
@@ -269,9 +332,14 @@ def _blobs_edges_motion(spec: WorldSpec, robot: str) -> MotionEncoder:
     return MotionEncoder(base, ("ball", *(role for role in ROLES if role != me)))
 
 
+def _blobs_edges_met(spec: WorldSpec, robot: str) -> MetEncoder:
+    me = spec.robot(robot).role
+    return MetEncoder(_blobs_edges(spec, robot), "defender" if me == "player" else "player")
+
+
 ENCODERS: dict[str, Callable[[WorldSpec, str], Encoder]] = {
     "paper7": _paper7, "blobs": _blobs, "blobs_edges": _blobs_edges,
-    "blobs_edges_motion": _blobs_edges_motion}
+    "blobs_edges_motion": _blobs_edges_motion, "blobs_edges_met": _blobs_edges_met}
 
 
 def encoder_names() -> Sequence[str]:

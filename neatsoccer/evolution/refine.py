@@ -364,6 +364,66 @@ def soup(records: Sequence[GenomeRecord]) -> GenomeRecord:
                                   if not k.startswith("refine")}, "soup_of": name}, source="")
 
 
+SWITCH_ENCODER = "blobs_edges_met"
+
+
+def switched(before: GenomeRecord, after: GenomeRecord) -> GenomeRecord:
+    """One player that plays ``before`` until it first sees its rival (the defender) in a
+    trial and ``after`` from then on: ``before`` :func:`reencoded` to read ``blobs_edges_met``,
+    whose new inputs count only once the rival has been seen, with the differences as their
+    weights. Each output's link from the latch ``defender_met`` weighs the difference of the
+    two biases, and its link from an input's ``_met`` copy the difference of the two weights
+    on that input (a missing link weighs 0), both divided by the node's response. So until
+    the latch is set it plays exactly as ``before`` does (the new inputs are 0), and after,
+    as ``after`` does up to rounding (the sums add in another order).
+
+    Both must read ``blobs_edges`` and be feed-forward networks without hidden nodes and with
+    the same outputs, activations and responses. It keeps ``before``'s role, robot, world,
+    INI and provenance, no fitness, and names the two in ``switch_of``."""
+    name = [record.source or label for record, label in ((before, "before"), (after, "after"))]
+    for record, label in zip((before, after), name, strict=True):
+        network = record.network
+        if record.encoder != "blobs_edges":
+            raise ValueError(f"{label}: reads {record.encoder!r}; a switch needs 'blobs_edges'")
+        if network.recurrent or {n.node for n in network.nodes} - set(network.outputs):
+            raise ValueError(f"{label}: a switch needs a feed-forward network without hidden "
+                             f"nodes")
+
+    def shape(record: GenomeRecord) -> tuple:
+        network = record.network
+        return (record.outputs, record.camera, network.inputs, network.outputs,
+                [(n.node, n.activation, n.aggregation, n.response) for n in network.nodes])
+
+    if shape(before) != shape(after):
+        raise ValueError(f"{name[1]}: not the same kind of network as {name[0]} (outputs, "
+                         f"camera, inputs, nodes, activations or responses differ)")
+    wide = reencoded(before, SWITCH_ENCODER)
+    count = len(before.network.inputs)
+    latch = -count - 1
+    copy = {-k - count - 1: -k for k in range(1, count + 1)}  # a _met input -> its base input
+    targets = {n.node: n for n in after.network.nodes}
+    nodes, weights = [], {}
+    for node in wide.network.nodes:
+        old = dict(before.network.nodes[[n.node for n in before.network.nodes].index(
+            node.node)].links)
+        new = dict(targets[node.node].links)
+        links = []
+        for source, weight in node.links:
+            if source == latch:
+                weight = (targets[node.node].bias - node.bias) / node.response
+            elif source in copy:
+                base = copy[source]
+                weight = (new.get(base, 0.0) - old.get(base, 0.0)) / node.response
+            links.append((source, weight))
+            weights[(source, node.node)] = weight
+        nodes.append(dataclasses.replace(node, links=tuple(links)))
+    return dataclasses.replace(
+        wide, network=dataclasses.replace(wide.network, nodes=tuple(nodes)),
+        genes=_moved_genes(wide.genes, {}, weights), fitness={}, generation=None, seed=None,
+        provenance={**{k: v for k, v in _provenance(before).items()
+                       if not k.startswith("refine")}, "switch_of": name}, source="")
+
+
 def _moved_genes(genes: Mapping[str, Any], biases: Mapping[int, float],
                  weights: Mapping[tuple[int, int], float]) -> dict[str, Any]:
     """The genes with these node biases and connection weights (a connection by its

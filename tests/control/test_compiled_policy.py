@@ -1,6 +1,7 @@
 """A network controller on the compiled kernel (neatsoccer.control.compiled) acts exactly as on
 Python: same outputs, bit for bit, on random networks, blobs and poses."""
 
+import dataclasses
 import math
 import zlib
 
@@ -63,7 +64,7 @@ def both(network: NetworkSpec, encoder, outputs: OutputMap):
     return python, compiled
 
 
-@pytest.mark.parametrize("encoder_name", ["paper7", "blobs", "blobs_edges"])
+@pytest.mark.parametrize("encoder_name", ["paper7", "blobs", "blobs_edges", "blobs_edges_met"])
 @pytest.mark.parametrize("role", ["player", "defender"])
 def test_compiled_policy_acts_as_python(phase2, encoder_name, role):
     rng = np.random.default_rng(zlib.crc32(f"{encoder_name}-{role}".encode()))
@@ -81,6 +82,36 @@ def test_compiled_policy_acts_as_python(phase2, encoder_name, role):
             assert compiled.act(obs) == python.act(obs)
             assert compiled.last_outputs == python.last_outputs
             assert all(type(v) is float for v in compiled.last_outputs)
+
+
+def test_compiled_met_latch_is_the_encoders_across_ticks_and_trials(phase2):
+    """The latch is kept from tick to tick, in the encoder, whichever path encodes: ticks
+    with the rival in sight now and then, a tick played in Python (plain blobs) between
+    compiled ones, and a new trial (an earlier tick)."""
+    rng = np.random.default_rng(11)
+    encoder = make_encoder("blobs_edges_met", phase2, "player")
+    network = random_network(rng, len(encoder.input_names), 3)
+    network = NetworkSpec(network.inputs, network.outputs, tuple(
+        dataclasses.replace(node, links=node.links + tuple(
+            (k, float(rng.normal())) for k in network.inputs[19:]))
+        for node in network.nodes))  # weigh the latch and its copies
+    python = NetworkController(network, make_encoder("blobs_edges_met", phase2, "player"),
+                               OutputMap(), kernels="numpy")
+    compiled = NetworkController(network, encoder, OutputMap(), kernels="numba")
+    assert compiled.policy is not None
+    view = World(phase2, draw_scenario(phase2, rng)).view()
+    grey = DEFAULT_COLOURS.index("grey")
+    latched = []
+    for tick in (*range(12), *range(5, 12)):
+        rows = random_blobs(rng).as_array().copy()
+        rows[grey, 0] = float(rng.random() < 0.15)  # the rival in sight now and then
+        blobs = Blobs(DEFAULT_COLOURS, rows)
+        seen = dict(blobs.items()) if tick == 7 else blobs
+        assert compiled.act(dataclasses.replace(observation(view, "player", seen), tick=tick)) \
+            == python.act(dataclasses.replace(observation(view, "player", blobs), tick=tick))
+        assert compiled.encoder.met == python.encoder.met
+        latched.append(python.encoder.met)
+    assert False in latched and True in latched
 
 
 def test_paper7_distance_at_the_ball_and_far(phase2):

@@ -196,6 +196,39 @@ def test_blobs_edges_motion_forgets_between_trials(phase2):
     assert encoder.encode(_at(there, 7))[-4] == 0.0
 
 
+def test_blobs_edges_met_latches_once_the_rival_is_seen(phase2):
+    base = make_encoder("blobs_edges", phase2, "player")
+    encoder = make_encoder("blobs_edges_met", phase2, "player")
+    names = base.input_names
+    assert encoder.input_names == (*names, "defender_met", *(f"{n}_met" for n in names))
+    assert make_encoder("blobs_edges_met", phase2, "defender").input_names[len(names)] == \
+        "player_met"
+    view = player_view(phase2)
+    ball = observation(view, "player", blobs(red=FakeBlob(True, 0.1, 0, .1, .1, 0.04)))
+    rival = observation(view, "player", blobs(red=FakeBlob(True, -0.3, 0, .1, .1, 0.09),
+                                              grey=FakeBlob(True, 0.5, 0, .1, .1, 0.01)))
+    count = len(names)
+
+    def met_at(obs, tick):
+        inputs = encoder.encode(_at(obs, tick))
+        assert inputs[:count] == base.encode(obs)
+        return inputs[count], inputs[count + 1:]
+
+    latch, copies = met_at(ball, 0)
+    assert latch == 0.0 and copies == [0.0] * count  # not seen yet: the copies are 0
+    latch, copies = met_at(rival, 1)
+    assert latch == 1.0 and copies == base.encode(rival)  # seen: they repeat the base inputs
+    latch, copies = met_at(ball, 2)
+    assert latch == 1.0 and copies == base.encode(ball)  # and go on once it is out of sight
+    # A tick no later than the last one is a new trial; so is reset().
+    assert met_at(ball, 2)[0] == 0.0
+    met_at(rival, 3)
+    encoder.reset()
+    assert met_at(ball, 4)[0] == 0.0
+    with pytest.raises(ValueError, match="rival 'referee' is not a target"):
+        type(encoder)(base, "referee")
+
+
 def test_the_network_controller_resets_its_encoder_each_trial(phase2):
     spec = load_world("phase2_wall_v1")
     genome = Path(__file__).resolve().parents[2] / "genomes" / \

@@ -35,15 +35,19 @@ from neatsoccer.evolution.refine import (
     shortfall,
     soup,
     stepped,
+    switched,
     tenures,
     weight_bounds,
     weights,
     widened,
 )
 from neatsoccer.vision.spec import CameraSpec
+from neatsoccer.world.loading import load_world
 
 ROOT = Path(__file__).resolve().parents[2]
 SHIPPED = ROOT / "genomes" / "phase2_wall_mixed_worlds_shipped-player.json"
+REFINED = ROOT / "genomes" / "phase2_wall_refined-player.json"
+EARLY = ROOT / "genomes" / "phase2_wall_early-player.json"
 DEFENDER = ROOT / "genomes" / "phase2-seed1-defender.json"
 TARGETS = {"a": 0.9, "b": 0.8}
 ES = RefineSettings(targets=TARGETS, candidates=4, sigma=0.3, fraction=1.0, seed=10,
@@ -811,6 +815,96 @@ def test_the_soup_command_writes_judges_and_refuses_bad_input(monkeypatch, capsy
             ([str(SHIPPED), "--out", str(out), "--judge", "--defender", "nobody"], "nobody"),
             ([str(SHIPPED), "--out", str(tmp_path / "s.json"), "--trials", "0"], "--trials")):
         monkeypatch.setattr(sys, "argv", ["soup.py", *argv])
+        with pytest.raises(SystemExit) as stop:
+            command.main()
+        assert stop.value.code == 2
+        error = capsys.readouterr().err.strip().splitlines()
+        assert len(error) >= 1 and expected in error[-1]
+    assert out.read_bytes() == before and not (tmp_path / "s.json").exists()
+
+
+def test_a_switch_plays_before_until_it_sees_the_defender_then_after():
+    from neatsoccer.sim.trial import observation
+    from neatsoccer.vision.blobs import Blobs
+    from neatsoccer.vision.spec import DEFAULT_COLOURS
+    from neatsoccer.world.scenario import draw_scenario
+    from neatsoccer.world.world import World
+
+    before, after = load_genome_file(REFINED), load_genome_file(EARLY)
+    made = switched(before, after)
+    assert made.encoder == "blobs_edges_met" and len(made.network.inputs) == 39
+    assert made.provenance["switch_of"] == [str(REFINED), str(EARLY)] and made.fitness == {}
+    # The shipped switch is what the command makes of the two.
+    assert load_genome_file(ROOT / "genomes" / "phase2_wall_switch-player.json").network == \
+        made.network
+    spec = load_world("phase2_wall_v1")
+    players = [record.controller(spec, "player") for record in (made, before, after)]
+    rng = np.random.default_rng(5)
+    view = World(spec, draw_scenario(spec, rng)).view()
+    grey = DEFAULT_COLOURS.index("grey")
+    for tick in range(40):
+        rows = np.zeros((len(DEFAULT_COLOURS), 6))
+        rows[:, 0] = rng.random(len(rows)) < 0.7
+        rows[:, 1:3] = rng.uniform(-1, 1, (len(rows), 2)) * rows[:, :1]
+        rows[:, 3:6] = rng.uniform(0, 0.3, (len(rows), 3)) * rows[:, :1]
+        rows[grey] = rows[grey] * (tick >= 20)  # the defender first seen at tick 20
+        obs = dataclasses.replace(observation(view, "player", Blobs(DEFAULT_COLOURS, rows)),
+                                  tick=tick)
+        switch, first, second = (player.act(obs) for player in players)
+        outputs = [player.last_outputs for player in players]
+        if tick < 20:
+            assert switch == first and outputs[0] == outputs[1]
+        else:
+            assert outputs[0] == pytest.approx(outputs[2], abs=1e-12)
+    assert players[0].encoder.met
+
+
+def test_a_switch_without_a_defender_is_its_first_player_to_the_bit(tmp_path):
+    path = save_genome_file(switched(load_genome_file(REFINED), load_genome_file(EARLY)),
+                            tmp_path / "switch.json")
+    for index, condition in enumerate(WALL_CONDITIONS[:3]):  # the goalies alone
+        jobs = [EvaluationJob.of(str(p), str(DEFENDER), None, 120, 4, 3) for p in (path, REFINED)]
+        for trial in range(2):
+            made, plain = (held_out_trial(job, index, condition, trial)[0] for job in jobs)
+            assert np.array_equal(made.poses, plain.poses)
+            assert made.outputs["player"].tolist() == plain.outputs["player"].tolist()
+
+
+def test_a_switch_refuses_players_it_cannot_join():
+    before = dataclasses.replace(load_genome_file(REFINED), source="before.json")
+    after = dataclasses.replace(load_genome_file(EARLY), source="after.json")
+    hidden = dataclasses.replace(widened(after, 1, np.random.default_rng(0)), source="h.json")
+    with pytest.raises(ValueError, match="h.json: a switch needs a feed-forward network"):
+        switched(before, hidden)
+    blobs = dataclasses.replace(after, encoder="blobs")
+    with pytest.raises(ValueError, match="after.json: reads 'blobs'"):
+        switched(before, blobs)
+    nodes = after.network.nodes
+    other = dataclasses.replace(after, network=dataclasses.replace(after.network, nodes=(
+        dataclasses.replace(nodes[0], response=2.0), *nodes[1:])))
+    with pytest.raises(ValueError, match="after.json: not the same kind of network"):
+        switched(before, other)
+
+
+def test_the_switch_command_writes_and_refuses_bad_input(monkeypatch, capsys, tmp_path):
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    import switch as command
+
+    out = tmp_path / "made" / "switch.json"
+    monkeypatch.setattr(sys, "argv", ["switch.py", str(REFINED), str(EARLY), "--out", str(out)])
+    command.main()
+    assert json.loads(capsys.readouterr().out)["out"] == str(out)
+    assert load_genome_file(out).network == switched(load_genome_file(REFINED),
+                                                     load_genome_file(EARLY)).network
+    before = out.read_bytes()
+    hidden = save_genome_file(widened(load_genome_file(EARLY), 1, np.random.default_rng(0)),
+                              tmp_path / "hidden.json")
+    for argv, expected in (
+            ([str(tmp_path / "nope.json"), str(EARLY), "--out", str(tmp_path / "s.json")],
+             "nope.json"),
+            ([str(REFINED), str(EARLY), "--out", str(EARLY)], "--out"),
+            ([str(REFINED), str(hidden), "--out", str(tmp_path / "s.json")], "hidden nodes")):
+        monkeypatch.setattr(sys, "argv", ["switch.py", *argv])
         with pytest.raises(SystemExit) as stop:
             command.main()
         assert stop.value.code == 2

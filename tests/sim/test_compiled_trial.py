@@ -83,6 +83,8 @@ CASES = [
      ("player", "defender"), True, False, "image"),
     ("phase1_track_wall_v1", "phase2_wall_refined-player.json", None, "track", ("player",),
      False, True, "image"),
+    ("phase2_wall_v1", "phase2_wall_switch-player.json", "phase2-seed1-defender.json",
+     "active", ("player", "defender"), True, True, "analytic"),
 ]
 
 
@@ -187,21 +189,27 @@ def test_every_mix_of_noise_kinds_draws_as_the_python_loop(plans, mode):
     assert compiled_count == 2 * 2 ** len(kinds)
 
 
-def test_controllers_keep_their_state_as_the_python_loop_leaves_it(plans):
-    spec = load_world("phase2_v1")
-    options = TrialOptions(ticks=120, act_every={"defender": 4})
+@pytest.mark.parametrize("player", ["phase2-seed1-player.json",
+                                    "phase2_wall_switch-player.json"])
+def test_controllers_keep_their_state_as_the_python_loop_leaves_it(plans, player):
+    spec = load_world("phase2_wall_v1" if "wall" in player else "phase2_v1")
+    options = TrialOptions(ticks=121, act_every={"player": 3, "defender": 4})
     states = []
     for run in range(2):
         if run:
             plans["off"]()
-        controllers = players(spec, "phase2-seed1-player.json", "phase2-seed1-defender.json",
-                              "active")
-        run_trial(spec, 11, controllers, CameraRig(CameraSpec(), ("player", "defender")),
+        controllers = players(spec, player, "phase2-seed1-defender.json", "active")
+        run_trial(spec, 12, controllers, CameraRig(CameraSpec(), ("player", "defender")),
                   options)
+        encoder = controllers["player"].encoder
         states.append((controllers["player"].last_outputs,
-                       controllers["defender"].last_outputs, controllers["goalie"].hunting))
+                       controllers["defender"].last_outputs, controllers["goalie"].hunting,
+                       getattr(encoder, "met", None), getattr(encoder, "last_tick", None)))
+    assert plans["compiled"] == 1
     assert states[0] == states[1]
     assert all(type(v) is float for v in states[0][0])
+    if "switch" in player:
+        assert states[0][3:] == (True, 120)  # it saw the defender; it last acted at tick 120
 
 
 def test_the_python_loop_plays_what_is_not_compiled(plans):
