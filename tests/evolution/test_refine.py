@@ -702,6 +702,28 @@ def test_the_command_searches_on_trials_of_ticks_ticks(monkeypatch, capsys, tmp_
     assert logged == 5 and set(scored.values()) == {0.0}  # ...none of them within 0.5 s
 
 
+@pytest.mark.parametrize("chosen, labels", [
+    ("alone", ["static goalie", "track goalie", "active goalie"]),
+    ("defender", ["active goalie + defender"])])
+def test_the_command_searches_and_picks_on_the_chosen_conditions(monkeypatch, capsys, tmp_path,
+                                                                  chosen, labels):
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    import refine
+
+    common = ["--trials", "2", "--wall-goals", "--workers", "1", "--conditions", chosen]
+    monkeypatch.setattr(sys, "argv", ["refine.py", str(SHIPPED), "--out", str(tmp_path / "r"),
+                                      "--rounds", "1", "--candidates", "1", "--seed", "40",
+                                      *common])
+    refine.main()
+    row = json.loads(capsys.readouterr().out.splitlines()[0])
+    assert list(row["incumbent"]) == labels
+    assert list(read_log(tmp_path / "r")[0]["settings"]["targets"]) == labels
+    monkeypatch.setattr(sys, "argv", ["refine.py", str(SHIPPED), "--out", str(tmp_path / "r"),
+                                      "--pick", *common])
+    refine.main()
+    assert list(json.loads(capsys.readouterr().out.splitlines()[0])["rates"]) == labels
+
+
 def test_best_of_takes_the_best_objective_and_the_later_on_ties():
     rates = [{"a": 0.9, "b": 0.7}, {"a": 0.95, "b": 0.85}, {"a": 0.91, "b": 0.85},
              {"a": 0.95, "b": 0.85}]
