@@ -7,9 +7,11 @@ from __future__ import annotations
 import argparse
 import contextlib
 import multiprocessing
-from collections.abc import Iterable, Iterator, Sequence
+import sys
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from pathlib import Path
 
+from neatsoccer.control.genome_file import GenomeRecord, save_genome_file
 from neatsoccer.control.resolve import resolve_controller
 from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evaluation.benchmark import (
@@ -89,3 +91,21 @@ def process_pool(workers: int) -> Iterator[multiprocessing.pool.Pool | None]:
         if pool is not None:
             pool.close()
             pool.join()
+
+
+def save_made(program: str, make: Callable[[], GenomeRecord], out: Path) -> None:
+    """Save the genome ``make`` makes (from genome files it reads) to ``out``, its folder made
+    if need be. A bad genome file or argument (``NeatsoccerError`` or ``ValueError`` from
+    ``make``), or an ``out`` that cannot be written, is one line on stderr naming ``program``
+    and exit status 2; nothing is written then."""
+    try:
+        made = make()
+        out.parent.mkdir(parents=True, exist_ok=True)
+        save_genome_file(made, out)
+    except (NeatsoccerError, ValueError) as error:
+        print(f"{program}: {error}", file=sys.stderr)
+        raise SystemExit(2) from None
+    except OSError as error:
+        print(f"{program}: --out {out}: {error.strerror}", file=sys.stderr)
+        raise SystemExit(2) from None
+

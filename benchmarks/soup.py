@@ -29,8 +29,7 @@ import sys
 import time
 from pathlib import Path
 
-from neatsoccer.control.genome_file import load_genome_file, save_genome_file
-from neatsoccer.errors import NeatsoccerError
+from neatsoccer.control.genome_file import load_genome_file
 from neatsoccer.evaluation.benchmark import scored_on_same_scenarios
 from neatsoccer.evaluation.paired import PairedResult
 from neatsoccer.evolution.refine import rates_of, soup
@@ -64,19 +63,14 @@ def main() -> None:
         parser.error(f"--out {args.out}: is one of the genomes; name a new file")
     conditions = WALL_CONDITIONS if args.wall_goals else CONDITIONS
     others = args.against or args.genomes
-    try:
+    def make():
         made = soup([load_genome_file(path) for path in args.genomes])
         if args.judge:
             held_out.check_players(conditions, ((str(path), "GENOME") for path in others),
                                    args.defender)
-        args.out.parent.mkdir(parents=True, exist_ok=True)
-        save_genome_file(made, args.out)
-    except (NeatsoccerError, ValueError) as error:
-        print(f"soup: {error}", file=sys.stderr)
-        raise SystemExit(2) from None
-    except OSError as error:
-        print(f"soup: --out {args.out}: {error.strerror}", file=sys.stderr)
-        raise SystemExit(2) from None
+        return made
+
+    held_out.save_made("soup", make, args.out)
     print(json.dumps({"benchmark": "soup", "ingredients": [str(p) for p in args.genomes],
                       "out": str(args.out)}), flush=True)
     if args.judge:

@@ -22,9 +22,11 @@ import json
 import sys
 from pathlib import Path
 
-from neatsoccer.control.genome_file import load_genome_file, save_genome_file
-from neatsoccer.errors import NeatsoccerError
+from neatsoccer.control.genome_file import load_genome_file
 from neatsoccer.evolution.refine import switched
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import held_out  # noqa: E402
 
 
 def main() -> None:
@@ -35,16 +37,8 @@ def main() -> None:
     args = parser.parse_args()
     if any(args.out.resolve() == path.resolve() for path in (args.before, args.after)):
         parser.error(f"--out {args.out}: is one of the genomes; name a new file")
-    try:
-        made = switched(load_genome_file(args.before), load_genome_file(args.after))
-        args.out.parent.mkdir(parents=True, exist_ok=True)
-        save_genome_file(made, args.out)
-    except (NeatsoccerError, ValueError) as error:
-        print(f"switch: {error}", file=sys.stderr)
-        raise SystemExit(2) from None
-    except OSError as error:
-        print(f"switch: --out {args.out}: {error.strerror}", file=sys.stderr)
-        raise SystemExit(2) from None
+    held_out.save_made("switch", lambda: switched(load_genome_file(args.before),
+                                                  load_genome_file(args.after)), args.out)
     print(json.dumps({"benchmark": "switch", "before": str(args.before),
                       "after": str(args.after), "out": str(args.out)}), flush=True)
 

@@ -810,6 +810,17 @@ def test_a_soup_refuses_players_of_other_networks():
         soup([])
 
 
+def assert_refused(monkeypatch, capsys, command, argv, expected):
+    """``command.main()`` with ``argv`` exits with status 2, its last line on stderr naming
+    ``expected``."""
+    monkeypatch.setattr(sys, "argv", argv)
+    with pytest.raises(SystemExit) as stop:
+        command.main()
+    assert stop.value.code == 2
+    error = capsys.readouterr().err.strip().splitlines()
+    assert len(error) >= 1 and expected in error[-1]
+
+
 def test_the_soup_command_writes_judges_and_refuses_bad_input(monkeypatch, capsys, tmp_path):
     sys.path.insert(0, str(ROOT / "benchmarks"))
     import soup as command
@@ -836,12 +847,7 @@ def test_the_soup_command_writes_judges_and_refuses_bad_input(monkeypatch, capsy
             ([str(SHIPPED), "--out", str(SHIPPED)], "--out"),
             ([str(SHIPPED), "--out", str(out), "--judge", "--defender", "nobody"], "nobody"),
             ([str(SHIPPED), "--out", str(tmp_path / "s.json"), "--trials", "0"], "--trials")):
-        monkeypatch.setattr(sys, "argv", ["soup.py", *argv])
-        with pytest.raises(SystemExit) as stop:
-            command.main()
-        assert stop.value.code == 2
-        error = capsys.readouterr().err.strip().splitlines()
-        assert len(error) >= 1 and expected in error[-1]
+        assert_refused(monkeypatch, capsys, command, ["soup.py", *argv], expected)
     assert out.read_bytes() == before and not (tmp_path / "s.json").exists()
 
 
@@ -926,10 +932,5 @@ def test_the_switch_command_writes_and_refuses_bad_input(monkeypatch, capsys, tm
              "nope.json"),
             ([str(REFINED), str(EARLY), "--out", str(EARLY)], "--out"),
             ([str(REFINED), str(hidden), "--out", str(tmp_path / "s.json")], "hidden nodes")):
-        monkeypatch.setattr(sys, "argv", ["switch.py", *argv])
-        with pytest.raises(SystemExit) as stop:
-            command.main()
-        assert stop.value.code == 2
-        error = capsys.readouterr().err.strip().splitlines()
-        assert len(error) >= 1 and expected in error[-1]
+        assert_refused(monkeypatch, capsys, command, ["switch.py", *argv], expected)
     assert out.read_bytes() == before and not (tmp_path / "s.json").exists()
