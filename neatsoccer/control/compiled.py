@@ -5,9 +5,8 @@ Selected by :mod:`neatsoccer.kernels`; this module imports numba. :func:`policy_
 when both are of the kinds compiled here (a feed-forward network of ``sum`` nodes with ``tanh``
 or ``sigmoid`` activations, the ones every shipped INI uses; the ``paper7``, ``blobs``,
 ``blobs_edges`` and ``blobs_edges_met`` encoders), else None, and the controller keeps its
-Python path. A policy reads
-the camera's blob rows as they are, without making a :class:`~neatsoccer.vision.blobs.Blob`
-per colour.
+Python path. A policy reads the camera's blob rows as they are, without making a
+:class:`~neatsoccer.vision.blobs.Blob` per colour.
 
 What keeps the bits the same: the encoders' and the generated network code's operations, in
 their order (the network's sums start at 0.0 and add link by link, as the generated code does

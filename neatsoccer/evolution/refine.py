@@ -401,21 +401,20 @@ def switched(before: GenomeRecord, after: GenomeRecord) -> GenomeRecord:
     count = len(before.network.inputs)
     latch = -count - 1
     copy = {-k - count - 1: -k for k in range(1, count + 1)}  # a _met input -> its base input
-    targets = {n.node: n for n in after.network.nodes}
+    first = {n.node: n for n in before.network.nodes}
+    then = {n.node: n for n in after.network.nodes}
     nodes, weights = [], {}
     for node in wide.network.nodes:
-        old = dict(before.network.nodes[[n.node for n in before.network.nodes].index(
-            node.node)].links)
-        new = dict(targets[node.node].links)
+        old, new = dict(first[node.node].links), dict(then[node.node].links)
         links = []
         for source, weight in node.links:
             if source == latch:
-                weight = (targets[node.node].bias - node.bias) / node.response
+                weight = weights[(source, node.node)] = (
+                    then[node.node].bias - node.bias) / node.response
             elif source in copy:
-                base = copy[source]
-                weight = (new.get(base, 0.0) - old.get(base, 0.0)) / node.response
+                weight = weights[(source, node.node)] = (
+                    new.get(copy[source], 0.0) - old.get(copy[source], 0.0)) / node.response
             links.append((source, weight))
-            weights[(source, node.node)] = weight
         nodes.append(dataclasses.replace(node, links=tuple(links)))
     return dataclasses.replace(
         wide, network=dataclasses.replace(wide.network, nodes=tuple(nodes)),
