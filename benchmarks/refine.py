@@ -6,7 +6,7 @@
         [--confirm-trials N] [--rule shortfall|paired_test] [--z 1.5] [--safe-weight 0.25]
         [--connect] [--hidden K] [--encoder NAME] [--steps all|added]
         [--method mutants|es] [--es-step 1.0] [--nodes K ...] [--ticks 250]
-        [--conditions all|alone|defender] [--workers 2] [--resume]
+        [--conditions all|alone|defender|static|track|active ...] [--workers 2] [--resume]
     .venv/bin/python benchmarks/refine.py GENOME.json --out FOLDER --pick [--trials 200]
         [--pick-seed 1] [--wall-goals] [--defender ...]
     .venv/bin/python benchmarks/refine.py GENOME.json --out FOLDER --summary
@@ -39,11 +39,13 @@ round since it was kept, and is confirmed as above.
 ``--nodes K ...`` moves only those nodes' biases and incoming weights (an output alone, such
 as the kick: node 2 of a player). ``--ticks T`` ends the searched trials after T control
 ticks instead of ``evaluate``'s 250, so that copies are judged on how often they score early
-(validation's ``--pick`` plays 250). ``--conditions alone`` searches and picks on the goalies
-alone, ``--conditions defender`` on the active goalie with the defender alone: the two halves
-of a switch (``benchmarks/switch.py``), which plays one player in trials until it sees the
-defender and another after. The defender target is ``--defender-target`` (default
-0.67: about where the lower end of a 200-trial Wilson interval reaches the issue's 0.6).
+(validation's ``--pick`` plays 250). ``--conditions`` names the conditions searched and picked
+on (all four by default): ``alone``, the goalies alone, and ``defender``, the active goalie with
+the defender, are the two halves of a switch (``benchmarks/switch.py``), which plays one player
+in trials until it sees the defender and another after; ``static``, ``track`` and ``active``
+are one goalie each (several names: their union). The defender target is
+``--defender-target`` (default 0.67: about where the lower end of a 200-trial Wilson interval
+reaches the issue's 0.6).
 
 The scenarios are ``evaluate``'s held-out ones with evaluation seeds ``--seed + 2r`` and
 ``--seed + 2r + 1`` in round ``r`` (``--seed`` >= 2), never those of seed 1 (validation, as
@@ -87,7 +89,7 @@ from learning_curve import CONDITIONS, WALL_CONDITIONS  # noqa: E402
 from select_champion import TARGETS  # noqa: E402
 
 DEFENDER_LABEL = "active goalie + defender"
-CONDITION_SETS = ("all", "alone", "defender")
+CONDITION_SETS = ("all", "alone", "defender", "static", "track", "active")
 
 
 def main() -> None:
@@ -141,9 +143,10 @@ def main() -> None:
     parser.add_argument("--ticks", type=int, default=250,
                         help="control ticks a searched trial may last (default: evaluate's "
                         "250; --pick always plays 250)")
-    parser.add_argument("--conditions", default="all", choices=CONDITION_SETS,
+    parser.add_argument("--conditions", nargs="+", default=["all"], choices=CONDITION_SETS,
                         help="the conditions searched and picked on: all four, the goalies "
-                        "alone, or the active goalie with the defender")
+                        "alone, the active goalie with the defender, or one goalie alone "
+                        "(several: their union)")
     parser.add_argument("--workers", type=int, default=2, help="worker processes")
     parser.add_argument("--resume", action="store_true", help="continue the search in --out")
     parser.add_argument("--pick", action="store_true",
@@ -164,7 +167,7 @@ def main() -> None:
     if not 0 < args.defender_target <= 1:
         parser.error(f"--defender-target {args.defender_target}: must be in (0, 1]")
     conditions = [c for c in (WALL_CONDITIONS if args.wall_goals else CONDITIONS)
-                  if args.conditions == "all" or c.defender == (args.conditions == "defender")]
+                  if any(_chosen(c, name) for name in args.conditions)]
     targets = {label: target for label, target in
                {**TARGETS, DEFENDER_LABEL: args.defender_target}.items()
                if label in {c.label for c in conditions}}
@@ -202,6 +205,13 @@ def main() -> None:
             pick(args, kept, conditions, targets, pool, started)
         else:
             search(args, settings, conditions, pool, started)
+
+
+def _chosen(condition, name: str) -> bool:
+    """Whether ``--conditions name`` names this condition."""
+    if name in ("all", "alone", "defender"):
+        return name == "all" or condition.defender == (name == "defender")
+    return not condition.defender and condition.goalie == name
 
 
 def search(args, settings, conditions, pool, started) -> None:

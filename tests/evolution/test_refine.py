@@ -703,14 +703,15 @@ def test_the_command_searches_on_trials_of_ticks_ticks(monkeypatch, capsys, tmp_
 
 
 @pytest.mark.parametrize("chosen, labels", [
-    ("alone", ["static goalie", "track goalie", "active goalie"]),
-    ("defender", ["active goalie + defender"])])
+    (["alone"], ["static goalie", "track goalie", "active goalie"]),
+    (["defender"], ["active goalie + defender"]),
+    (["defender", "track"], ["track goalie", "active goalie + defender"])])
 def test_the_command_searches_and_picks_on_the_chosen_conditions(monkeypatch, capsys, tmp_path,
                                                                   chosen, labels):
     sys.path.insert(0, str(ROOT / "benchmarks"))
     import refine
 
-    common = ["--trials", "2", "--wall-goals", "--workers", "1", "--conditions", chosen]
+    common = ["--trials", "2", "--wall-goals", "--workers", "1", "--conditions", *chosen]
     monkeypatch.setattr(sys, "argv", ["refine.py", str(SHIPPED), "--out", str(tmp_path / "r"),
                                       "--rounds", "1", "--candidates", "1", "--seed", "40",
                                       *common])
