@@ -108,4 +108,3 @@ def save_made(program: str, make: Callable[[], GenomeRecord], out: Path) -> None
     except OSError as error:
         print(f"{program}: --out {out}: {error.strerror}", file=sys.stderr)
         raise SystemExit(2) from None
-
