@@ -95,6 +95,8 @@ class Policy:
                  encoder: Paper7Encoder | BlobsEncoder | MetEncoder) -> None:
         self.net = _arrays(network)
         self.encoder = encoder
+        self.latch: int | None = None
+        """MET: the latch's slot in ``values``."""
         if isinstance(encoder, Paper7Encoder):
             self.kind = PAPER7
             self.colours = (encoder.goal_colour, encoder.ball_colour)
@@ -108,8 +110,8 @@ class Policy:
                 # MET's constants: where the rival's _seen input lies, and where the latch
                 # (after the base inputs), as floats.
                 self.kind = MET
-                self.constants = np.array([encoder.seen_input, len(blobs.input_names)],
-                                          dtype=float)
+                self.latch = len(blobs.input_names)
+                self.constants = np.array([encoder.seen_input, self.latch], dtype=float)
             else:
                 self.kind = BLOBS
                 self.constants = np.zeros(2)
@@ -144,18 +146,17 @@ class Policy:
         if self.kind == PAPER7:
             me, ball = observation.view.robots[observation.robot], observation.view.ball
             distance = math.hypot(ball.x - me.x, ball.y - me.y)
-        net = self.net
-        latch = self.kind == MET
-        if latch:  # the encoder holds the latch, whichever path encodes the tick
+        net, latch = self.net, self.latch
+        if latch is not None:  # the encoder holds the latch, whichever path encodes the tick
             encoder = self.encoder
             encoder.start_tick(observation.tick)
-            self.values[int(self.constants[1])] = 1.0 if encoder.met else 0.0
+            self.values[latch] = 1.0 if encoder.met else 0.0
         policy(self.kind, blobs._rows, self.rows, self.edges, self.constants, distance,
                observation.breakbeam, observation.stalled, _functions(), net.inputs, net.bias,
                net.response, net.activation, net.start, net.source, net.weight, net.outputs,
                self.values, self.out)
-        if latch:
-            encoder.met = self.values[int(self.constants[1])] != 0.0
+        if latch is not None:
+            encoder.met = self.values[latch] != 0.0
         return self.out.tolist()
 
 

@@ -41,7 +41,7 @@ from numba.experimental import structref
 
 from neatsoccer.ccall import call_python, numpy_blas, of_double, python_api
 from neatsoccer.control import compiled as policies
-from neatsoccer.control.compiled import COS, HYPOT, MET, PAPER7, SIN, STATIC, goalie, policy
+from neatsoccer.control.compiled import COS, HYPOT, PAPER7, SIN, STATIC, goalie, policy
 from neatsoccer.control.goalie import Goalie
 from neatsoccer.control.neat_controller import NetworkController
 from neatsoccer.control.protocol import Controller
@@ -487,12 +487,13 @@ def play(plan: Plan, ticks: int, stop_on_goal: bool, noise_rng: np.random.Genera
         played = t + 1
         if stop_on_goal and any(e.kind == "goal" for e in tick_events):
             break
+    # _pack's act_every, value offsets, values and latest outputs
     every, at_values, values, last = (plan.policies[k] for k in (3, -3, -2, -1))
     for p, (controller, column, count) in enumerate(plan.networks.values()):
         controller.last_outputs = last[column:column + count].tolist()  # in column order
-        compiled = controller.policy
-        if compiled.kind == MET and played:  # the latch, as the encoder would hold it
-            controller.encoder.met = bool(values[at_values[p] + int(compiled.constants[1])])
+        latch = controller.policy.latch
+        if latch is not None and played:  # the latch, as the encoder would hold it
+            controller.encoder.met = bool(values[at_values[p] + latch])
             controller.encoder.last_tick = int((played - 1) // every[p] * every[p])
     for scripted, flag in zip(plan.goalie_objects, hunting.tolist(), strict=True):
         if scripted.mode != "static":
