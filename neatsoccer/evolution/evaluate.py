@@ -99,6 +99,15 @@ class _WorldSetup:
                                             f"opponents.{robot.role}"), opponents[robot.role][1])
             for robot in spec.robots if robot.role in opponents}
         """Robot -> (its fixed opponent's controller, act_every)."""
+        self._scripts: dict[tuple[str, str], Controller] = {}
+
+    def script(self, name: str, robot: str, role: str) -> Controller:
+        """The controller ``name`` for ``robot`` (built once; reset at every trial)."""
+        key = (name, robot)
+        if key not in self._scripts:
+            self._scripts[key] = resolve_controller(name, self.spec, robot,
+                                                    f"conditions.{role}")
+        return self._scripts[key]
 
 
 class MatchWorker:
@@ -144,7 +153,7 @@ class MatchWorker:
         lacks sits the match out (it is neither played nor scored), and a match that would
         score no role present is not played at all."""
         context = self.context
-        world = self._worlds[job.trial % len(self._worlds)]
+        world = self._worlds[job.trial % len(self._worlds) if job.world is None else job.world]
         timings: dict[str, float] = {}
         playing = {role: entrant for role, entrant in
                    (("player", job.player), ("defender", job.defender))
@@ -161,14 +170,19 @@ class MatchWorker:
         if world.goalie_robot is not None:
             controllers[world.goalie_robot] = self._goalie(world, job.goalie_mode)
         act_every = {robots[r]: context.roles[r].act_every for r in playing}
-        for robot, (controller, every) in world.opponents.items():
+        fixed = dict(world.opponents)
+        for role, name, every in job.scripted:  # a condition's script for an evolved role
+            robot = world.robots.get(role)
+            if robot is not None and role not in playing:
+                fixed[robot] = (world.script(name, robot, role), every)
+        for robot, (controller, every) in fixed.items():
             controllers[robot] = controller
             act_every[robot] = every
         options = TrialOptions(ticks=context.ticks, stop_on_goal=context.stop_on_goal,
                                act_every=act_every)
         # Opponents see through cameras too, after the evolved robots (as in `evaluate`).
         trace = run_trial(world.spec, job.seed, controllers,
-                          self._rig((*robots.values(), *world.opponents)), options, timings)
+                          self._rig((*robots.values(), *fixed)), options, timings)
         started = perf_counter()
         fitness = {}
         for role in score:

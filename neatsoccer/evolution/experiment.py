@@ -21,7 +21,7 @@ from neatsoccer.control.goalie import GOALIE_MODES
 from neatsoccer.control.neat_controller import OutputMap
 from neatsoccer.control.resolve import resolve_controller
 from neatsoccer.errors import NeatsoccerError, SpecError, missing
-from neatsoccer.evolution.matches import COMBINE_TRIALS
+from neatsoccer.evolution.matches import COMBINE_TRIALS, PlannedCondition
 from neatsoccer.evolution.start import StartError, load_start
 from neatsoccer.fitness.registry import DEFAULT_MODULES, Fitness, fitness_from_config
 from neatsoccer.strict_toml import FieldCheckError, load_dataclass, read_toml, to_plain
@@ -217,6 +217,85 @@ class ChampionConfig:
                                   "is simply the fittest genome)")
 
 
+OPPONENT_KINDS = ("evolved", "champion", "hall_of_fame")
+"""What a ``[[conditions]]`` entry may name for a role besides a controller: the role's own
+population (``evolved``), or the other population's latest champion or one of its hall of
+fame (for the other role's trials)."""
+
+
+@dataclass(frozen=True)
+class TrainingCondition:
+    """One kind of trial in a generation (``[[conditions]]``): every genome of each evolved
+    role that plays in it plays ``trials`` such matches a generation, on scenarios shared by
+    the whole population (common random numbers).
+
+    ``player`` and ``defender`` say who plays each role: ``evolved`` (the role's population;
+    with both evolved, the rotation pairing, and one match scores both), ``champion`` or
+    ``hall_of_fame`` (the other population's latest champion or a past one: an opponent for
+    the evolved role's trials), or a controller name (``chase``, ``striker``, ``stop``, a
+    genome file relative to the experiment, ``package.module:Class``): a fixed opponent. A
+    world without a defender robot plays without one, whatever ``defender`` says."""
+
+    world: str = ""
+    """World id or file; empty: the experiment's ``world``."""
+    goalie: str = ""
+    """Goalie mode (static, track, active); empty: the world file's."""
+    trials: int = 1
+    """Matches per genome per generation in this condition."""
+    player: str = "evolved"
+    defender: str = "evolved"
+    player_every: int = 1
+    """A scripted player acts every k-th control tick."""
+    defender_every: int = 1
+    """A scripted defender acts every k-th control tick (the evolved defender's rate is its
+    role's ``act_every``)."""
+    label: str = ""
+    """A name for statistics and progress lines; empty: made from world, goalie and
+    opponents."""
+
+    def __post_init__(self) -> None:
+        if self.trials < 1:
+            raise FieldCheckError("trials", self.trials, "must be >= 1")
+        for key in ("player_every", "defender_every"):
+            if getattr(self, key) < 1:
+                raise FieldCheckError(key, getattr(self, key), "must be >= 1")
+        if self.goalie and self.goalie not in GOALIE_MODES:
+            raise FieldCheckError("goalie", self.goalie,
+                                  f"unknown goalie mode; valid: {', '.join(GOALIE_MODES)}")
+        if self.player != "evolved" and self.defender != "evolved":
+            raise FieldCheckError("player", self.player,
+                                  f"with defender = {self.defender!r} no evolved role plays: "
+                                  "one of player and defender must be 'evolved'")
+
+
+@dataclass(frozen=True)
+class FinalSelectionConfig:
+    """The run's last stage: choose the champions to keep on validation scenarios.
+
+    With ``trials`` > 0, once the last generation is played, the champions crowned in the last
+    ``candidates`` generations (distinct genomes) of each role play ``trials`` matches per
+    training condition on validation scenarios, the same for every candidate and never used by
+    training, re-judging or the held-out benchmark. Defenders are judged first, against the
+    last player champion where a condition has an evolved player; then the players, against
+    the defender chosen. The candidate with the most net goals (``combine_trials`` rule) is
+    kept as ``champions/ROLE.json`` (what ``--export`` copies), its validation record in
+    ``final.json``. A generation's champion is the best of one generation on a few matches;
+    this picks across generations on many."""
+
+    candidates: int = 0
+    trials: int = 0
+
+    def __post_init__(self) -> None:
+        if self.candidates < 0:
+            raise FieldCheckError("candidates", self.candidates, "must be >= 0")
+        if self.trials < 0:
+            raise FieldCheckError("trials", self.trials, "must be >= 0")
+        if (self.candidates > 0) != (self.trials > 0):
+            raise FieldCheckError("candidates", self.candidates,
+                                  f"candidates and trials (here {self.trials}) are both 0 "
+                                  "(no final selection) or both > 0")
+
+
 @dataclass(frozen=True)
 class ExperimentConfig:
     """A whole experiment. The shipped default, ``configs/phase2.toml``, is the study's
@@ -269,6 +348,14 @@ class ExperimentConfig:
     early_stop: EarlyStopConfig = dc_field(default_factory=EarlyStopConfig)
     curriculum: tuple[CurriculumStage, ...] = ()
     champion: ChampionConfig = dc_field(default_factory=ChampionConfig)
+    conditions: tuple[TrainingCondition, ...] = ()
+    """The kinds of trial each generation plays (``[[conditions]]``), each with its world,
+    goalie mode, opponents and trials per genome; see :class:`TrainingCondition`. Empty: every
+    genome plays ``trials`` matches in ``world`` (mixed with ``more_worlds`` and
+    ``goalie_modes``) against the other population or ``opponents``. With conditions,
+    ``trials`` must be their total and ``more_worlds``, ``goalie_modes``, ``curriculum`` and
+    ``opponents`` are not used."""
+    final: FinalSelectionConfig = dc_field(default_factory=FinalSelectionConfig)
     description: str = ""
 
     def __post_init__(self) -> None:
@@ -315,6 +402,31 @@ class ExperimentConfig:
             raise FieldCheckError("more_worlds", list(self.more_worlds),
                                   f"more worlds than trials ({self.trials}): some would never "
                                   "be played")
+        if self.conditions:
+            for key in ("more_worlds", "goalie_modes", "curriculum", "opponents"):
+                if getattr(self, key):
+                    raise FieldCheckError(key, to_plain(getattr(self, key)),
+                                          "cannot be combined with [[conditions]] (each "
+                                          "condition names its world, goalie and opponents)")
+            total = sum(c.trials for c in self.conditions)
+            if self.trials != total:
+                raise FieldCheckError("trials", self.trials,
+                                      f"must be the conditions' total trials ({total})")
+            for i, condition in enumerate(self.conditions):
+                for role in ("player", "defender"):
+                    name = getattr(condition, role)
+                    if name == "evolved" and role not in self.roles and role == "player":
+                        raise FieldCheckError(f"conditions[{i}].player", name,
+                                              "the player is always evolved")
+                    if name in OPPONENT_KINDS[1:] and getattr(
+                            condition, "defender" if role == "player" else "player") \
+                            != "evolved":
+                        raise FieldCheckError(f"conditions[{i}].{role}", name,
+                                              "a past champion is an opponent for the other "
+                                              "role's evolved genomes")
+        if self.final.trials and not self.conditions:
+            raise FieldCheckError("final", to_plain(self.final),
+                                  "a final selection plays the [[conditions]]; list them")
         if self.pairing.scheme == "rotation" and "defender" not in self.roles:
             object.__setattr__(self, "pairing",
                                dataclasses.replace(self.pairing, scheme="champion"))
@@ -347,6 +459,11 @@ class Experiment:
     start_states: dict[str, dict[str, Any]] = dc_field(default_factory=dict)
     """Role -> the population state its ``start_from`` checkpoint holds (roles that start
     from a random population are absent)."""
+    conditions: tuple[PlannedCondition, ...] = ()
+    """The config's ``[[conditions]]``, resolved: world indices into ``(world,
+    *more_worlds)`` (with conditions, ``more_worlds`` holds their worlds), goalie modes, and
+    controller names with genome files made absolute."""
+    condition_labels: tuple[str, ...] = ()
 
 
 NEAT_SECTIONS = ("NEAT", "DefaultGenome", "DefaultSpeciesSet", "DefaultStagnation",
@@ -368,6 +485,10 @@ def load_experiment(path: str | Path) -> Experiment:
     world = _load_world(path, "world", config.world)
     more_worlds = tuple(_load_world(path, f"more_worlds[{i}]", name)
                         for i, name in enumerate(config.more_worlds))
+    planned: tuple[PlannedCondition, ...] = ()
+    labels: tuple[str, ...] = ()
+    if config.conditions:
+        planned, more_worlds, labels = _plan_conditions(path, config, world)
     neat_configs, fitness, start_states = {}, {}, {}
     for role in config.evolved:
         role_config = config.roles[role]
@@ -401,13 +522,80 @@ def load_experiment(path: str | Path) -> Experiment:
                  for role, opponent in config.opponents.items()}
     return Experiment(config=config, source=path, world=world, neat_configs=neat_configs,
                       fitness=fitness, more_worlds=more_worlds, opponents=opponents,
-                      start_states=start_states)
+                      start_states=start_states, conditions=planned, condition_labels=labels)
 
 
-def _check_opponent(path: Path, role: str, name: str, worlds: tuple[WorldSpec, ...]) -> str:
+def _plan_conditions(path: Path, config: ExperimentConfig, world: WorldSpec
+                     ) -> tuple[tuple[PlannedCondition, ...], tuple[WorldSpec, ...],
+                                tuple[str, ...]]:
+    """The ``[[conditions]]`` resolved against their worlds: each condition's world index in
+    ``(world, *more)``, the extra worlds ``more`` in order of first use, and labels."""
+    names: list[str] = []
+    specs: list[WorldSpec] = [world]
+    planned, labels = [], []
+    for i, condition in enumerate(config.conditions):
+        key = f"conditions[{i}]"
+        name = condition.world or config.world
+        if name == config.world:
+            index = 0
+        elif name in names:
+            index = names.index(name) + 1
+        else:
+            spec = _load_world(path, f"{key}.world", name)
+            names.append(name)
+            specs.append(spec)
+            index = len(specs) - 1
+        spec = specs[index]
+        roles: dict[str, str] = {}
+        for role in ("player", "defender"):
+            value = getattr(condition, role)
+            present = any(r.role == role for r in spec.robots)
+            if not present:
+                if role == "player":
+                    raise SpecError(path, f"{key}.world", name,
+                                    f"world {spec.id} has no player robot")
+                roles[role] = "absent"
+            elif value == "evolved" and role not in config.roles:
+                raise SpecError(path, f"{key}.{role}", value,
+                                f"the {role} is not evolved in this experiment; name its "
+                                "controller (chase, striker, stop, a genome file, "
+                                "package.module:Class)")
+            elif value in OPPONENT_KINDS:
+                if value != "evolved" and getattr(
+                        condition, "player" if role == "defender" else "defender") \
+                        == "evolved" and (role not in config.roles):
+                    raise SpecError(path, f"{key}.{role}", value,
+                                    f"the {role} is not evolved here, so it has no champions")
+                roles[role] = value
+            else:
+                roles[role] = _check_opponent(path, role, value, (spec,),
+                                              f"{key}.{role}")
+        if not any(roles[r] == "evolved" for r in config.roles):
+            raise SpecError(path, key, to_plain(condition),
+                            f"no evolved role plays in world {spec.id}")
+        goalie = condition.goalie or None
+        planned.append(PlannedCondition(index, goalie, condition.trials, roles["player"],
+                                        roles["defender"], condition.player_every,
+                                        condition.defender_every))
+        labels.append(condition.label or _condition_label(spec, goalie, roles))
+    return tuple(planned), tuple(specs[1:]), tuple(labels)
+
+
+def _condition_label(spec: WorldSpec, goalie: str | None, roles: dict[str, str]) -> str:
+    """``phase2_wall_v1 active player=evolved defender=chase``, short names for files."""
+    parts = [spec.id, goalie or spec.goalie_mode or "-"]
+    for role, value in roles.items():
+        if value != "absent":
+            shown = Path(value).stem if value.endswith(".json") else value
+            parts.append(f"{role}={shown}")
+    return " ".join(parts)
+
+
+def _check_opponent(path: Path, role: str, name: str, worlds: tuple[WorldSpec, ...],
+                    key: str = "") -> str:
     """The opponent's controller name (a genome file's path made absolute), built once in
     every world with a robot of its role to check it."""
-    key = f"opponents.{role}.controller"
+    key = key or f"opponents.{role}.controller"
     resolved = str(relative_path(path, name)) if name.endswith(".json") else name
     found = [(spec, r.name) for spec in worlds for r in spec.robots if r.role == role]
     if not found:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 import pickle
 import shutil
 from collections.abc import Sequence
@@ -19,16 +20,25 @@ from time import perf_counter
 from typing import Any, NamedTuple
 
 from neatsoccer.atomic import atomic_write_text
-from neatsoccer.control.genome_file import GenomeRecord, genome_genes, save_genome_file
+from neatsoccer.control.genome_file import (
+    GenomeRecord,
+    genome_genes,
+    load_genome_file,
+    save_genome_file,
+)
 from neatsoccer.control.network import NetworkSpec
 from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evolution.backends import Backend, make_backend
 from neatsoccer.evolution.evaluate import EvaluationContext, RoleSetup
 from neatsoccer.evolution.experiment import Experiment, load_experiment, relative_path
 from neatsoccer.evolution.matches import (
+    CHAMPION_STREAM,
+    VALIDATION_STREAM,
     Entrant,
     combine,
     condition_of,
+    plan_candidate_matches,
+    plan_condition_matches,
     plan_matches,
     plan_rejudging,
 )
@@ -41,6 +51,7 @@ from neatsoccer.world.spec import WorldSpec
 
 RUN_CONFIG = "experiment.json"
 STATS_FILE = "statistics.jsonl"
+FINAL_FILE = "final.json"
 
 
 @dataclass
@@ -56,6 +67,11 @@ class RunState:
     best_fitness: float | None
     stale_generations: int
     stopped_early: bool = False
+    history: dict[str, list[Entrant]] = dataclasses.field(default_factory=dict)
+    """Role -> the champions of the last ``[final] candidates`` generations (oldest first),
+    the final selection's candidates."""
+    selected: dict[str, Any] | None = None
+    """The final selection's record once it has run (see ``FinalSelectionConfig``)."""
 
 
 class Rejudging(NamedTuple):
@@ -119,7 +135,21 @@ class Coevolution:
         resolved["more_worlds"] = [
             _copy_world(experiment, name, spec, run_dir)
             for name, spec in zip(experiment.config.more_worlds, experiment.more_worlds,
-                                  strict=True)]
+                                  strict=True)] if not experiment.conditions else []
+        for i, (condition, planned) in enumerate(zip(experiment.config.conditions,
+                                                     experiment.conditions, strict=True)):
+            table = resolved["conditions"][i]
+            if condition.world:
+                spec = (experiment.world, *experiment.more_worlds)[planned.world]
+                table["world"] = _copy_world(experiment, condition.world, spec, run_dir)
+            for role in ("player", "defender"):
+                controller = getattr(planned, role)
+                if controller.endswith(".json"):
+                    copy = run_dir / f"condition{i}_{role}.json"
+                    shutil.copyfile(controller, copy)
+                    table[role] = copy.name
+        if experiment.conditions:
+            resolved["more_worlds"] = []
         for role, controller in experiment.opponents.items():
             if controller.endswith(".json"):  # a genome file: the run keeps its own copy
                 copy = run_dir / f"opponent_{role}.json"
@@ -196,6 +226,9 @@ class Coevolution:
                     self._checkpoint(snapshot, generation)
                     written = generation
                 self._generation(backend)
+            if self.config.final.trials and self.state.selected is None:
+                self._select_final(backend)
+                written = None  # the checkpoint must hold the selection
             if written != self.state.generation:
                 self._checkpoint(self._snapshot(), self.state.generation)
         except KeyboardInterrupt:
@@ -215,9 +248,14 @@ class Coevolution:
         stages = config.curriculum
         goalie_modes = stages[state.stage].modes if stages else config.goalie_modes
         entrants = {role: self._entrants(role) for role in self.populations}
-        jobs = plan_matches(config.pairing.scheme, generation, config.seed, config.trials,
-                            entrants["player"], entrants.get("defender", []), state.champions,
-                            state.hall_of_fame, goalie_modes)
+        if self.experiment.conditions:
+            jobs = plan_condition_matches(self.experiment.conditions, generation, config.seed,
+                                          entrants["player"], entrants.get("defender", []),
+                                          state.champions, state.hall_of_fame)
+        else:
+            jobs = plan_matches(config.pairing.scheme, generation, config.seed, config.trials,
+                                entrants["player"], entrants.get("defender", []),
+                                state.champions, state.hall_of_fame, goalie_modes)
         results = backend.evaluate(jobs)
 
         worlds = 1 + len(self.config.more_worlds)
@@ -225,6 +263,8 @@ class Coevolution:
             r: {} for r in self.populations}
         terms: dict[str, dict[int, dict[str, float]]] = {r: {} for r in self.populations}
         goals: dict[str, dict[int, list[int]]] = {r: {} for r in self.populations}
+        # Per role and condition: [matches, matches with a goal for the role].
+        by_condition: dict[str, dict[int, list[int]]] = {r: {} for r in self.populations}
         timings: dict[str, float] = {}
         ticks = 0
         for job, result in zip(jobs, results, strict=True):
@@ -235,13 +275,18 @@ class Coevolution:
                 assert entrant is not None
                 primaries[role].setdefault(entrant.key, []).append(
                     (condition_of(job, worlds), primary))
+                if job.condition is not None:
+                    tally = by_condition[role].setdefault(job.condition, [0, 0])
+                    tally[0] += 1
+                    tally[1] += result.goals[role][0] > 0
                 bucket = terms[role].setdefault(entrant.key, {})
                 for name, value in role_terms.items():
                     bucket[name] = bucket.get(name, 0.0) + value
                 goals[role].setdefault(entrant.key, []).append(result.goals[role][0])
 
         line: dict[str, Any] = {"generation": generation,
-                                "goalie": "+".join(goalie_modes) if goalie_modes else self.goalie,
+                                "goalie": "conditions" if self.experiment.conditions else
+                                "+".join(goalie_modes) if goalie_modes else self.goalie,
                                 "evaluations": sum(1 for r in results if r.ticks),
                                 "ticks": ticks, "roles": {}}
         fitness: dict[str, dict[int, float]] = {}
@@ -253,8 +298,9 @@ class Coevolution:
                     raise RuntimeError(f"{role} genome {key} played no match")
                 # On the scale of `trials` matches, where a scheme gave a genome more or
                 # fewer (the study summed over its 3 trials); the terms are sums.
-                fitness[role][key] = combine(played, config.trials, config.combine_trials)
-                scale = config.trials / len(played)
+                expected = self._expected_matches(role)
+                fitness[role][key] = combine(played, expected, config.combine_trials)
+                scale = expected / len(played)
                 terms[role][key] = {n: v * scale for n, v in terms[role][key].items()}
             population.set_fitness(fitness[role])
 
@@ -274,10 +320,18 @@ class Coevolution:
                 sum(1 for g in all_goals if g > 0), len(all_goals))
             if rejudged is not None:
                 line["roles"][role]["champion"]["rejudged"] = rejudged.champions[role]
+            if by_condition[role]:
+                labels = self.experiment.condition_labels
+                line["roles"][role]["conditions"] = {
+                    labels[c]: {"matches": n, "scoring_rate": k / n}
+                    for c, (n, k) in sorted(by_condition[role].items())}
             entrant = next(e for e in entrants[role] if e.key == champion.key)
             state.champions[role] = entrant
             state.hall_of_fame[role] = (state.hall_of_fame[role] + [entrant])[
                 -config.pairing.hall_of_fame:]
+            if config.final.candidates:
+                state.history[role] = (state.history.get(role, []) + [entrant])[
+                    -config.final.candidates:]
             self._save_champion(role, champion, entrant, line["roles"][role])
 
         self._advance_curriculum(line)
@@ -291,6 +345,7 @@ class Coevolution:
         line["timings_s"] = {k: round(v, 4) for k, v in timings.items()}
         line["wall_time_s"] = round(perf_counter() - started, 4)
         state.generation = generation + 1
+        state.selected = None  # a new generation makes new candidates: select again
         state.stats.append(line)
         self._write_stats()
         self.last_line = line
@@ -309,8 +364,13 @@ class Coevolution:
         candidates = {role: [by_key[role][g.key] for g in genomes[:rule.candidates]]
                       for role, genomes in ranked.items()}
         opponents = {role: by_key[role][genomes[0].key] for role, genomes in ranked.items()}
-        jobs = plan_rejudging(generation, self.config.seed, rule.trials, candidates, opponents,
-                              goalie_modes)
+        if self.experiment.conditions:
+            jobs = plan_candidate_matches(self.experiment.conditions, candidates, opponents,
+                                          rule.trials, self.config.seed, generation,
+                                          CHAMPION_STREAM)
+        else:
+            jobs = plan_rejudging(generation, self.config.seed, rule.trials, candidates,
+                                  opponents, goalie_modes)
         records: dict[str, dict[int, dict[str, float]]] = {r: {} for r in candidates}
         # Net goals per condition, for crowning by the worst one.
         nets: dict[str, dict[int, list[tuple[Any, float]]]] = {r: {} for r in candidates}
@@ -347,6 +407,87 @@ class Coevolution:
             found[role] = {"candidates": order, **role_records[crowned[role]]}
         return crowned, Rejudging(found, sum(r["matches"] for rs in records.values()
                                              for r in rs.values()), ticks, timings)
+
+    def _select_final(self, backend: Backend) -> None:
+        """The final selection (see :class:`~neatsoccer.evolution.experiment.
+        FinalSelectionConfig`): defenders first, against the last player champion; then the
+        players, against the defender chosen. Writes ``final.json`` and each chosen genome
+        file as ``champions/ROLE.json``."""
+        started = perf_counter()
+        rule, state = self.config.final, self.state
+        chosen: dict[str, Entrant] = dict(state.champions)
+        record: dict[str, Any] = {"trials_per_condition": rule.trials, "roles": {}}
+        matches = 0
+        for role in sorted(self.populations, key=lambda r: r != "defender"):
+            seen: dict[int, Entrant] = {}
+            for entrant in state.history.get(role, []):
+                seen.pop(entrant.key, None)  # keep each genome's newest crowning
+                seen[entrant.key] = entrant
+            candidates = list(seen.values())
+            if not candidates:
+                continue
+            other = "player" if role == "defender" else "defender"
+            jobs = plan_candidate_matches(
+                self.experiment.conditions, {role: candidates},
+                {other: chosen[other]} if other in chosen else {}, rule.trials,
+                self.config.seed, 0, VALIDATION_STREAM, fixed_seeds=True)
+            tallies: dict[int, dict[str, Any]] = {
+                e.key: {"generation": e.generation, "matches": 0, "goals_for": 0,
+                        "goals_against": 0, "conditions": {}} for e in candidates}
+            nets: dict[int, list[tuple[Any, float]]] = {e.key: [] for e in candidates}
+            labels = self.experiment.condition_labels
+            for job, result in zip(jobs, backend.evaluate(jobs), strict=True):
+                if role not in result.goals:
+                    continue
+                entrant = job.player if role == "player" else job.defender
+                assert entrant is not None and job.condition is not None
+                scored, conceded, _ = result.goals[role]
+                tally = tallies[entrant.key]
+                tally["matches"] += 1
+                tally["goals_for"] += scored
+                tally["goals_against"] += conceded
+                per = tally["conditions"].setdefault(labels[job.condition],
+                                                     {"matches": 0, "scored_in": 0,
+                                                      "conceded_in": 0})
+                per["matches"] += 1
+                per["scored_in"] += scored > 0
+                per["conceded_in"] += conceded > 0
+                nets[entrant.key].append((job.condition, float(scored - conceded)))
+                matches += 1
+            order = [e.key for e in candidates]
+            best = max(order, key=lambda k: (
+                combine(nets[k], len(nets[k]), self.config.combine_trials)
+                if nets[k] else -math.inf, order.index(k)))
+            chosen[role] = seen[best]
+            record["roles"][role] = {
+                "chosen": best, "generation": seen[best].generation,
+                "against": ({"role": other, "key": chosen[other].key,
+                             "generation": chosen[other].generation}
+                            if other in chosen else None),
+                "candidates": [{"key": k, **tallies[k]} for k in order]}
+            self._keep_chosen(role, seen[best], record["roles"][role])
+        record["matches"] = matches
+        record["wall_time_s"] = round(perf_counter() - started, 4)
+        atomic_write_text(self.run_dir / FINAL_FILE, json.dumps(record, indent=1) + "\n")
+        state.selected = record
+        self._emit("on_final", record)
+
+    def _keep_chosen(self, role: str, entrant: Entrant, found: dict[str, Any]) -> None:
+        """Make the generation file of the chosen champion ``champions/ROLE.json``, with what
+        the final selection found in its fitness record."""
+        folder = self.run_dir / "champions"
+        record = load_genome_file(folder / f"{role}-gen{entrant.generation:04d}.json")
+        mine = next(c for c in found["candidates"] if c["key"] == entrant.key)
+        fitness = {**record.fitness, "final_selection": {
+            k: v for k, v in mine.items() if k != "key"}}
+        save_genome_file(dataclasses.replace(record, fitness=fitness), folder / f"{role}.json")
+
+    def _expected_matches(self, role: str) -> int:
+        """Matches a genome of ``role`` plays a generation (its fitness is on this scale)."""
+        if not self.experiment.conditions:
+            return self.config.trials
+        return sum(c.trials for c in self.experiment.conditions
+                   if getattr(c, role) == "evolved")
 
     def _entrants(self, role: str) -> list[Entrant]:
         population = self.populations[role]

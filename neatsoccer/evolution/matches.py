@@ -7,9 +7,11 @@ scheme decides the opponent of each match; a match that pairs two current genome
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Hashable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -18,6 +20,7 @@ from neatsoccer.control.network import NetworkSpec
 SCENARIO_STREAM = 7
 PAIRING_STREAM = 11
 CHAMPION_STREAM = 13
+VALIDATION_STREAM = 17
 
 
 @dataclass(frozen=True)
@@ -37,20 +40,33 @@ class MatchJob:
     index: int
     trial: int
     seed: tuple[int, ...]
-    player: Entrant
+    player: Entrant | None
+    """None: a script plays the player (see ``scripted``)."""
     defender: Entrant | None
     score: tuple[str, ...]
     goalie_mode: str | None
     """The goalie's mode for this match; None: the experiment's ``goalie`` setting."""
+    condition: int | None = None
+    """The training condition (``[[conditions]]`` entry) this match plays; None: the trial
+    index picks the world (``trial mod worlds``)."""
+    world: int | None = None
+    """Index of the match's world in ``[world, *more_worlds]`` of the evaluation context;
+    None: ``trial mod worlds``."""
+    scripted: tuple[tuple[str, str, int], ...] = ()
+    """(role, controller name, act_every) of each evolved role that a fixed controller plays
+    in this match instead of a genome (a condition's ``player``/``defender`` script)."""
 
 
 COMBINE_TRIALS = ("sum", "worst_condition")
 """The ways a genome's matches make its fitness (``combine_trials``; see :func:`combine`)."""
 
 
-def condition_of(job: MatchJob, worlds: int) -> tuple[int, str | None]:
-    """The condition a match plays under: its world's index in ``[world, *more_worlds]``
-    (``worlds`` of them) and its goalie mode (None: the experiment's ``goalie``)."""
+def condition_of(job: MatchJob, worlds: int) -> tuple[Any, ...]:
+    """The condition a match plays under: its ``[[conditions]]`` entry if it has one, else its
+    world's index in ``[world, *more_worlds]`` (``worlds`` of them) and its goalie mode (None:
+    the experiment's ``goalie``)."""
+    if job.condition is not None:
+        return ("condition", job.condition)
     return job.trial % worlds, job.goalie_mode
 
 
@@ -152,3 +168,122 @@ def plan_rejudging(generation: int, run_seed: int, trials: int,
                                      scenario_seed(run_seed, generation, trial, CHAMPION_STREAM),
                                      player, defender, (role,), goalie_for(goalie_modes, trial)))
     return jobs
+
+
+@dataclass(frozen=True)
+class PlannedCondition:
+    """A training condition as the match planner needs it (see
+    :class:`~neatsoccer.evolution.experiment.TrainingCondition`): its world's index in the
+    evaluation context, its goalie mode, its trials per genome, and per role ``evolved``,
+    ``champion``, ``hall_of_fame``, a controller name, or ``absent`` (the world has no such
+    robot), with the act_every of a scripted role."""
+
+    world: int
+    goalie: str | None
+    trials: int
+    player: str
+    defender: str
+    player_every: int = 1
+    defender_every: int = 1
+
+
+POOL_OPPONENTS = ("champion", "hall_of_fame")
+"""Opponent kinds drawn from the other population's past champions."""
+
+
+def plan_condition_matches(conditions: Sequence[PlannedCondition], generation: int,
+                           run_seed: int, players: Sequence[Entrant],
+                           defenders: Sequence[Entrant], champions: dict[str, Entrant],
+                           hall_of_fame: dict[str, Sequence[Entrant]],
+                           stream: int = SCENARIO_STREAM, fixed_seeds: bool = False
+                           ) -> list[MatchJob]:
+    """The generation's matches when the experiment lists ``[[conditions]]``, in a fixed
+    order. Trials are numbered across the conditions (condition 0's first, then condition
+    1's ...), and trial k of the generation uses the scenario seed (run seed, generation,
+    ``stream``, k) for every genome that plays it (common random numbers); with
+    ``fixed_seeds`` the generation is left out, (run seed, ``stream``, k), so the same
+    scenarios come back every generation (validation).
+
+    Per condition of ``trials`` n:
+
+    - both roles ``evolved``: player i meets defender (i + t) mod D in its trial t, and the
+      match scores both (the rotation pairing);
+    - one role ``evolved`` and the other a controller name: each genome of the evolved role
+      plays n matches against that script, scored for it alone;
+    - the other role ``champion`` / ``hall_of_fame``: against the other population's latest
+      champion / one drawn from its hall of fame (seeded by run seed and generation; before
+      the first champion, the other population's first genome);
+    - the other role ``absent`` (a world without its robot): the evolved role plays alone.
+    """
+    jobs: list[MatchJob] = []
+    rng = np.random.default_rng([run_seed, generation, PAIRING_STREAM])
+    populations = {"player": players, "defender": defenders}
+    first = 0
+    for index, condition in enumerate(conditions):
+        roles = {"player": condition.player, "defender": condition.defender}
+        every = {"player": condition.player_every, "defender": condition.defender_every}
+
+        def seed(trial: int) -> tuple[int, ...]:
+            k = first + trial
+            return (run_seed, stream, k) if fixed_seeds else \
+                scenario_seed(run_seed, generation, k, stream)
+
+        def add(trial: int, player: Entrant | None, defender: Entrant | None,
+                score: tuple[str, ...], scripted: tuple[tuple[str, str, int], ...]) -> None:
+            jobs.append(MatchJob(len(jobs), first + trial, seed(trial), player, defender,
+                                 score, condition.goalie, index, condition.world, scripted))
+
+        def opponent(role: str, kind: str) -> tuple[Entrant | None,
+                                                    tuple[tuple[str, str, int], ...]]:
+            if kind == "absent":
+                return None, ()
+            if kind in POOL_OPPONENTS:
+                pool = hall_of_fame.get(role) if kind == "hall_of_fame" else None
+                if pool:
+                    return pool[int(rng.integers(len(pool)))], ()
+                fallback = populations[role][0] if populations[role] else None
+                return champions.get(role, fallback), ()
+            return None, ((role, kind, every[role]),)
+
+        if roles["player"] == "evolved" and roles["defender"] == "evolved":
+            for i, player in enumerate(players):
+                for trial in range(condition.trials):
+                    add(trial, player, defenders[(i + trial) % len(defenders)],
+                        ("player", "defender"), ())
+        else:
+            for role, other in (("player", "defender"), ("defender", "player")):
+                if roles[role] != "evolved":
+                    continue
+                for entrant in populations[role]:
+                    for trial in range(condition.trials):
+                        rival, scripted = opponent(other, roles[other])
+                        pair = {role: entrant, other: rival}
+                        add(trial, pair["player"], pair["defender"], (role,), scripted)
+        first += condition.trials
+    return jobs
+
+
+def plan_candidate_matches(conditions: Sequence[PlannedCondition],
+                           candidates: dict[str, Sequence[Entrant]],
+                           opponents: dict[str, Entrant], trials: int, run_seed: int,
+                           generation: int, stream: int, fixed_seeds: bool = False
+                           ) -> list[MatchJob]:
+    """Matches that judge each role's ``candidates``: ``trials`` per condition in which the
+    role is evolved, every candidate on the same scenarios, against the condition's scripts
+    and, where the other role is evolved, against ``opponents[other role]``. Each match
+    scores only its candidate. Scenario seeds as :func:`plan_condition_matches` with
+    ``stream`` (and ``fixed_seeds``); a role's conditions are numbered as in the full list,
+    so both roles' matches in one condition share scenarios."""
+    jobs: list[MatchJob] = []
+    for role, entrants in candidates.items():
+        other = "defender" if role == "player" else "player"
+        mine = [dataclasses.replace(
+            condition, trials=trials if getattr(condition, role) == "evolved" else 0,
+            **{other: "champion" if getattr(condition, other) == "evolved"
+               else getattr(condition, other)})
+            for condition in conditions]
+        populations = {role: entrants, other: ()}
+        jobs.extend(plan_condition_matches(
+            mine, generation, run_seed, populations["player"], populations["defender"],
+            {other: opponents[other]} if other in opponents else {}, {}, stream, fixed_seeds))
+    return [dataclasses.replace(job, index=i) for i, job in enumerate(jobs)]

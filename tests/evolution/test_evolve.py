@@ -258,6 +258,7 @@ def _crown(goals_of, trials, candidates, goalie_modes=(), combine_trials="sum"):
     run.config = type("C", (), {
         "champion": type("R", (), {"trials": trials, "candidates": candidates})(),
         "seed": 1, "more_worlds": (), "combine_trials": combine_trials})()
+    run.experiment = type("E", (), {"conditions": ()})()
     run.populations = {"player": _Ranked([1, 2, 3])}
     entrants = {"player": [Entrant("player", k, None, 0) for k in (1, 2, 3)]}
     return run._crown(Backend(), 0, entrants, goalie_modes)
