@@ -267,6 +267,29 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_panel(args: argparse.Namespace) -> int:
+    import json
+
+    from neatsoccer.atomic import atomic_write_text
+    from neatsoccer.evaluation.panel import aims_met, panel_table, run_panel, summary
+
+    results = run_panel(args.runs, args.trials, args.seed, args.defender_every, args.ticks,
+                        workers=args.workers or 1)
+    print(f"panel: {args.trials} held-out scenarios per condition (seed {args.seed}), goals "
+          f"across the end walls, defenders acting every {args.defender_every} tick(s); "
+          "rates in %, striker- and player-: points the run's defender takes off the "
+          "striker's and the player's rate against stop")
+    for line in panel_table(results):
+        print(line)
+    if args.json:
+        found = summary(results)
+        atomic_write_text(Path(args.json), json.dumps(
+            {"trials": args.trials, "seed": args.seed, "defender_every": args.defender_every,
+             "ticks": args.ticks, "runs": [r.to_json() for r in results], "summary": found,
+             "aims_met": aims_met(found)}, indent=1) + "\n")
+    return 0
+
+
 def _cmd_compare(args: argparse.Namespace) -> int:
     from neatsoccer.evaluation.benchmark import conditions_for
     from neatsoccer.evaluation.compare import compare, comparison_table, letter
@@ -427,6 +450,27 @@ def build_parser() -> argparse.ArgumentParser:
                           "module:Class; each is compared with the first")
     _held_out_options(compared)
     compared.set_defaults(run=_cmd_compare)
+
+    panel = commands.add_parser(
+        "panel", help="runs' player and defender champions judged on held-out scenarios "
+                      "against opponents neither trained with, with median, quartiles and "
+                      "worst over the runs")
+    panel.add_argument("runs", nargs="+", metavar="RUN",
+                       help="run directories, or exported NAME-player.json files (with "
+                            "NAME-defender.json beside them)")
+    panel.add_argument("--trials", type=_positive_int, default=400,
+                       help="held-out scenarios per condition (default: 400)")
+    panel.add_argument("--seed", type=_non_negative_int, default=0,
+                       help="held-out scenario set (default: 0); report on one that no "
+                            "choice between players has used")
+    panel.add_argument("--defender-every", type=_positive_int, default=1,
+                       help="defenders act every k-th tick (default: 1, every tick)")
+    panel.add_argument("--ticks", type=_positive_int, default=250,
+                       help="control ticks per trial (default: 250)")
+    panel.add_argument("--workers", type=_non_negative_int, default=1,
+                       help="worker processes (default: 1)")
+    panel.add_argument("--json", metavar="FILE", help="also write the results as JSON")
+    panel.set_defaults(run=_cmd_panel)
 
     plot = commands.add_parser("plot", help="PNG plots of a run (fitness, species, terms)")
     plot.add_argument("run_dir")

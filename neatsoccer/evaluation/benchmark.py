@@ -190,12 +190,17 @@ def held_out_trial(job: EvaluationJob, index: int, condition: Condition, trial: 
     return trace, player
 
 
-def _play(args: tuple[EvaluationJob, int, Condition, int]) -> tuple[int, int, int | None, int]:
-    """One held-out trial: (condition index, goals for, first goal tick, goals against)."""
+def play_held_out(args: tuple[EvaluationJob, int, Condition, int]
+                  ) -> tuple[int, int, int | None, int]:
+    """One held-out trial, ``(job, condition number, condition, trial)``: (condition number,
+    goals for, first goal tick, goals against). A pool can map it."""
     job, index, condition, trial = args
     trace, player = held_out_trial(job, index, condition, trial)
     record = goal_record(trace, player)
     return index, record.goals_for, record.first_goal_tick, record.goals_against
+
+
+_play = play_held_out
 
 
 def _outcomes(job: EvaluationJob, conditions: Sequence[Condition], trials: int,

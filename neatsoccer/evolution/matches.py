@@ -218,49 +218,58 @@ def plan_condition_matches(conditions: Sequence[PlannedCondition], generation: i
     jobs: list[MatchJob] = []
     rng = np.random.default_rng([run_seed, generation, PAIRING_STREAM])
     populations = {"player": players, "defender": defenders}
-    first = 0
+
+    def opponent(role: str, kind: str, every: int
+                 ) -> tuple[Entrant | None, tuple[tuple[str, str, int], ...]]:
+        """Who plays ``role`` against the other role's genome: an entrant, or a script."""
+        if kind == "absent":
+            return None, ()
+        if kind in POOL_OPPONENTS:
+            pool = hall_of_fame.get(role) if kind == "hall_of_fame" else None
+            if pool:
+                return pool[int(rng.integers(len(pool)))], ()
+            fallback = populations[role][0] if populations[role] else None
+            return champions.get(role, fallback), ()
+        return None, ((role, kind, every),)
+
+    first = 0  # the condition's first trial number in the generation
     for index, condition in enumerate(conditions):
-        roles = {"player": condition.player, "defender": condition.defender}
-        every = {"player": condition.player_every, "defender": condition.defender_every}
-
-        def seed(trial: int) -> tuple[int, ...]:
+        for trial, player, defender, score, scripted in _condition_pairings(
+                condition, populations, opponent):
             k = first + trial
-            return (run_seed, stream, k) if fixed_seeds else \
+            seed = (run_seed, stream, k) if fixed_seeds else \
                 scenario_seed(run_seed, generation, k, stream)
-
-        def add(trial: int, player: Entrant | None, defender: Entrant | None,
-                score: tuple[str, ...], scripted: tuple[tuple[str, str, int], ...]) -> None:
-            jobs.append(MatchJob(len(jobs), first + trial, seed(trial), player, defender,
-                                 score, condition.goalie, index, condition.world, scripted))
-
-        def opponent(role: str, kind: str) -> tuple[Entrant | None,
-                                                    tuple[tuple[str, str, int], ...]]:
-            if kind == "absent":
-                return None, ()
-            if kind in POOL_OPPONENTS:
-                pool = hall_of_fame.get(role) if kind == "hall_of_fame" else None
-                if pool:
-                    return pool[int(rng.integers(len(pool)))], ()
-                fallback = populations[role][0] if populations[role] else None
-                return champions.get(role, fallback), ()
-            return None, ((role, kind, every[role]),)
-
-        if roles["player"] == "evolved" and roles["defender"] == "evolved":
-            for i, player in enumerate(players):
-                for trial in range(condition.trials):
-                    add(trial, player, defenders[(i + trial) % len(defenders)],
-                        ("player", "defender"), ())
-        else:
-            for role, other in (("player", "defender"), ("defender", "player")):
-                if roles[role] != "evolved":
-                    continue
-                for entrant in populations[role]:
-                    for trial in range(condition.trials):
-                        rival, scripted = opponent(other, roles[other])
-                        pair = {role: entrant, other: rival}
-                        add(trial, pair["player"], pair["defender"], (role,), scripted)
+            jobs.append(MatchJob(len(jobs), k, seed, player, defender, score,
+                                 condition.goalie, index, condition.world, scripted))
         first += condition.trials
     return jobs
+
+
+def _condition_pairings(condition: PlannedCondition,
+                        populations: dict[str, Sequence[Entrant]], opponent: Any
+                        ) -> list[tuple[int, Entrant | None, Entrant | None, tuple[str, ...],
+                                        tuple[tuple[str, str, int], ...]]]:
+    """(trial, player, defender, scored roles, scripts) of one condition's matches, in
+    order; ``opponent(role, kind, every)`` gives who plays a role that is not evolved."""
+    roles = {"player": condition.player, "defender": condition.defender}
+    every = {"player": condition.player_every, "defender": condition.defender_every}
+    found = []
+    if roles["player"] == "evolved" and roles["defender"] == "evolved":
+        defenders = populations["defender"]
+        for i, player in enumerate(populations["player"]):
+            for trial in range(condition.trials):
+                found.append((trial, player, defenders[(i + trial) % len(defenders)],
+                              ("player", "defender"), ()))
+        return found
+    for role, other in (("player", "defender"), ("defender", "player")):
+        if roles[role] != "evolved":
+            continue
+        for entrant in populations[role]:
+            for trial in range(condition.trials):
+                rival, scripted = opponent(other, roles[other], every[other])
+                pair = {role: entrant, other: rival}
+                found.append((trial, pair["player"], pair["defender"], (role,), scripted))
+    return found
 
 
 def plan_candidate_matches(conditions: Sequence[PlannedCondition],
