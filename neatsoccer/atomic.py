@@ -20,7 +20,16 @@ def _umask() -> int:
 
 
 def atomic_write(path: str | Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` all or nothing; an OSError names ``path``."""
     path = Path(path)
+    try:
+        _atomic_write(path, data)
+    except OSError as exc:
+        # The temporary file's name (or none, for a failed write()) would mislead: name the target.
+        raise OSError(exc.errno, exc.strerror or str(exc), str(path)) from None
+
+
+def _atomic_write(path: Path, data: bytes) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
@@ -43,3 +52,9 @@ def atomic_write(path: str | Path, data: bytes) -> None:
 
 def atomic_write_text(path: str | Path, text: str) -> None:
     atomic_write(path, text.encode())
+
+
+def atomic_copy(source: str | Path, target: str | Path) -> None:
+    """Copy a file's bytes to ``target`` with :func:`atomic_write` (a copy cut short by a full
+    disk leaves no half file)."""
+    atomic_write(target, Path(source).read_bytes())

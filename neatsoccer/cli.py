@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from neatsoccer import __version__
-from neatsoccer.errors import NeatsoccerError
+from neatsoccer.errors import NeatsoccerError, os_error_text
 
 EXIT_USAGE = 2
 DEFAULT_CONTROLLERS = {"player": "chase", "defender": "chase", "goalie": "goalie"}
@@ -234,7 +234,8 @@ def _cmd_trial(args: argparse.Namespace) -> int:
     for line in trial_lines(trace):
         print(line)
     if args.png:
-        print(f"wrote {write_trial_frame(trace, spec, Path(args.png), camera=cameras)}")
+        written = write_trial_frame(trace, spec, Path(args.png), camera=cameras, option="--png")
+        print(f"wrote {written}")
     return 0
 
 
@@ -346,7 +347,7 @@ def _cmd_replay(args: argparse.Namespace) -> int:
         trials=args.trials, seed=args.seed, ticks=args.ticks,
         act_every={r.name: args.defender_every for r in spec.robots if r.role == "defender"},
         frame_every=args.frame_every or (2 if gif else 1),
-        scale=args.scale or (0.6 if gif else 1.0))
+        scale=args.scale if args.scale is not None else (0.6 if gif else 1.0))
     traces, frames = play_and_film(spec, controllers, cameras, options, film=bool(args.out))
     for trace in traces:
         for line in trial_lines(trace):
@@ -368,8 +369,22 @@ def _cmd_snapshot(args: argparse.Namespace) -> int:
     return 0
 
 
-def _whole_number(minimum: int) -> Callable[[str], int]:
-    """An argparse type: a whole number of at least ``minimum``."""
+MAX_TICKS = 100_000
+"""Control ticks a trial may ask for: 10,000 s of play at the 0.1 s tick, forty times the
+study's 250. More is a typo, and would run for hours and hold a Trace of that length."""
+MAX_COUNT = 100_000
+"""Trials, scenarios and generations one command may ask for (evaluate's largest shipped
+figure uses 2,000 scenarios per condition); more is taken for a typo, not queued for days."""
+MAX_SEED = 2**63 - 1
+"""Seeds are numpy SeedSequence entropy; beyond 63 bits they would only be truncated."""
+MAX_WORKERS = 1024
+"""Worker processes: far more than any machine's cores (0: one per core)."""
+MAX_SCALE = 4.0
+"""Replay frame scale: at 4 a frame is about 2,400 pixels wide already."""
+
+
+def _whole_number(minimum: int, maximum: int, reason: str = "") -> Callable[[str], int]:
+    """An argparse type: a whole number from ``minimum`` to ``maximum``."""
 
     def parse(text: str) -> int:
         try:
@@ -378,13 +393,29 @@ def _whole_number(minimum: int) -> Callable[[str], int]:
             raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
         if value < minimum:
             raise argparse.ArgumentTypeError(f"{value} must be >= {minimum}")
+        if value > maximum:
+            raise argparse.ArgumentTypeError(f"{value} must be <= {maximum:,}{reason}")
         return value
 
     return parse
 
 
-_positive_int = _whole_number(1)
-_non_negative_int = _whole_number(0)
+def _scale(text: str) -> float:
+    """An argparse type: a replay frame scale, a finite number in (0, MAX_SCALE]."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not 0 < value <= MAX_SCALE:  # also false for nan
+        raise argparse.ArgumentTypeError(f"{text} must be > 0 and <= {MAX_SCALE:g} (1: full "
+                                         "size, 0.5: half)")
+    return value
+
+
+_positive_int = _whole_number(1, MAX_COUNT, " (a larger count is taken for a typo)")
+_non_negative_int = _whole_number(0, MAX_SEED)
+_tick_count = _whole_number(1, MAX_TICKS, " control ticks (10,000 s of play)")
+_worker_count = _whole_number(0, MAX_WORKERS, " workers")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -399,7 +430,7 @@ def build_parser() -> argparse.ArgumentParser:
     check = commands.add_parser("check-world", help="validate a world file and play it")
     check.add_argument("world", help="a world file (.toml) or a world id")
     check.add_argument("--scenarios", type=_positive_int, default=20)
-    check.add_argument("--ticks", type=_positive_int, default=200)
+    check.add_argument("--ticks", type=_tick_count, default=200)
     check.add_argument("--seed", type=_non_negative_int, default=0)
     check.set_defaults(run=_cmd_check_world)
 
@@ -409,7 +440,7 @@ def build_parser() -> argparse.ArgumentParser:
     trial.add_argument("world", nargs="?", default="phase2_v1", help="world id or file")
     _controller_options(trial)
     trial.add_argument("--seed", type=_non_negative_int, default=0, help="scenario seed")
-    trial.add_argument("--ticks", type=_positive_int, default=250)
+    trial.add_argument("--ticks", type=_tick_count, default=250)
     trial.add_argument("--png", help="save the last frame (top-down view) to this PNG")
     trial.set_defaults(run=_cmd_trial)
 
@@ -460,11 +491,11 @@ def build_parser() -> argparse.ArgumentParser:
     replay.add_argument("--seed", type=_non_negative_int, default=0,
                         help="scenario seed of the first trial (trial t uses seed + t)")
     replay.add_argument("--trials", type=_positive_int, default=1)
-    replay.add_argument("--ticks", type=_positive_int, default=250)
+    replay.add_argument("--ticks", type=_tick_count, default=250)
     replay.add_argument("--out", help="demo.mp4 or demo.gif; without it, print the events")
     replay.add_argument("--frame-every", type=_positive_int,
                         help="keep every k-th frame (default: 1 for MP4, 2 for GIF)")
-    replay.add_argument("--scale", type=float, help="frame scale (default: 1 for MP4, 0.6 "
+    replay.add_argument("--scale", type=_scale, help="frame scale (default: 1 for MP4, 0.6 "
                                                     "for GIF)")
     replay.set_defaults(run=_cmd_replay)
 
@@ -484,7 +515,7 @@ def build_parser() -> argparse.ArgumentParser:
     evolve.add_argument("--run-dir", help="where the run is written (default: runs/NAME-seedS)")
     evolve.add_argument("--generations", type=_positive_int)
     evolve.add_argument("--seed", type=_non_negative_int)
-    evolve.add_argument("--ticks", type=_positive_int, help="control ticks per trial")
+    evolve.add_argument("--ticks", type=_tick_count, help="control ticks per trial")
     evolve.add_argument("--trials", type=_positive_int, help="matches per genome per generation")
     evolve.add_argument("--camera", choices=("analytic", "image"))
     evolve.add_argument("--resume", action="store_true",
@@ -531,11 +562,11 @@ def _held_out_options(parser: argparse.ArgumentParser) -> None:
                              "worlds, each goal across its end wall")
     parser.add_argument("--trials", type=_positive_int, default=200)
     parser.add_argument("--seed", type=_non_negative_int, default=0)
-    parser.add_argument("--ticks", type=_positive_int, default=250)
+    parser.add_argument("--ticks", type=_tick_count, default=250)
     parser.add_argument("--defender-every", type=_positive_int, default=4)
     parser.add_argument("--camera", choices=("analytic", "image"), help=CAMERA_HELP)
     _noise_options(parser)
-    parser.add_argument("--workers", type=_non_negative_int, default=1)
+    parser.add_argument("--workers", type=_worker_count, default=1)
     parser.add_argument("--json", action="store_true", help="print JSON")
 
 
@@ -550,7 +581,7 @@ def _noise_options(parser: argparse.ArgumentParser) -> None:
 
 def _run_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--backend", choices=("serial", "process", "ray"))
-    parser.add_argument("--workers", type=_non_negative_int, help="0: one per core")
+    parser.add_argument("--workers", type=_worker_count, help="0: one per core")
     parser.add_argument("--ray-address", help="an existing Ray cluster (implies --backend ray)")
     parser.add_argument("--export", action="store_true",
                         help="copy the final champions into --export-dir")
@@ -582,6 +613,13 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 128 + getattr(signal, "SIGPIPE", 13)  # 141; Windows has no SIGPIPE
+    except OSError as exc:
+        # A fault no check foresaw (a full disk, a folder made read-only mid-run): every
+        # write is atomic, so what was saved before is intact; say so in one line.
+        after = " (what was saved before is intact; resume the run once this is fixed)" \
+            if args.command in ("evolve", "resume") else ""
+        print(f"neatsoccer {args.command}: {os_error_text(exc)}{after}", file=sys.stderr)
+        return EXIT_USAGE
 
 
 if __name__ == "__main__":

@@ -47,3 +47,16 @@ def _show(value: Any) -> str | None:
 def missing() -> Any:
     """Sentinel for SpecError when there is no value to show (a missing key, an unreadable file)."""
     return _MISSING_VALUE
+
+
+def os_error_text(exc: OSError) -> str:
+    """An OSError as one line naming the file: ``runs/x/statistics.jsonl: No space left on
+    device (errno 28)``."""
+    reason = exc.strerror or str(exc) or type(exc).__name__
+    if exc.errno is not None and exc.strerror:
+        reason = f"{reason} (errno {exc.errno})"
+    where = exc.filename if exc.filename is not None else None
+    if exc.filename2 is not None:
+        where = f"{exc.filename} -> {exc.filename2}"
+    text = f"{where}: {reason}" if where is not None else reason
+    return " ".join(text.split())

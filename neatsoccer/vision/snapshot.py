@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING
 import cv2
 import numpy as np
 
+from neatsoccer.atomic import atomic_write
 from neatsoccer.errors import NeatsoccerError
 from neatsoccer.vision.camera import Camera
 from neatsoccer.vision.render import render_scene
@@ -83,10 +84,11 @@ def view_at(trace: Trace, spec: WorldSpec, index: int = -1) -> WorldView:
 
 def write_trial_frame(trace: Trace, spec: WorldSpec, out: Path,
                       camera: Mapping[str, Camera] | CameraSpec | None = None,
-                      index: int = -1) -> Path:
+                      index: int = -1, option: str = "--out") -> Path:
     """Write one moment of a trial (default: its last state) as a PNG: the field with view
     cones, and a panel per camera. ``camera`` is the trial's cameras by robot name, or one
-    spec for every robot (default: the default camera). Panels show the noise-free image."""
+    spec for every robot (default: the default camera). Panels show the noise-free image.
+    ``option`` is what errors call ``out`` (the command line's ``trial`` names it ``--png``)."""
     view = view_at(trace, spec, index)
     if isinstance(camera, Mapping):
         cameras = {name: Camera(dataclasses.replace(c.spec, mode="image"), name)
@@ -94,19 +96,22 @@ def write_trial_frame(trace: Trace, spec: WorldSpec, out: Path,
     else:
         spec_ = dataclasses.replace(camera or CameraSpec(), mode="image")
         cameras = {name: Camera(spec_, name) for name in trace.robots}
-    return _write_png(render_scene(view, cameras), out)
+    return _write_png(render_scene(view, cameras), out, option)
 
 
-def _write_png(image: np.ndarray, out: Path) -> Path:
+def _write_png(image: np.ndarray, out: Path, option: str = "--out") -> Path:
     out = Path(out)
     if out.suffix.lower() != ".png":
-        raise NeatsoccerError(f"--out {out}: a snapshot is a PNG image; give a .png file name")
+        raise NeatsoccerError(f"{option} {out}: a snapshot is a PNG image; give a .png file name")
     ok, encoded = cv2.imencode(".png", image)
     if not ok:
-        raise NeatsoccerError(f"--out {out}: OpenCV could not encode the picture as PNG")
+        raise NeatsoccerError(f"{option} {out}: OpenCV could not encode the picture as PNG")
+    folder = out.parent if str(out.parent) else Path(".")
+    if not folder.is_dir():  # a picture does not make folders: a typo'd path is an error
+        raise NeatsoccerError(f"{option} {out}: cannot write the picture (no folder {folder})")
     try:
-        out.write_bytes(encoded.tobytes())
+        atomic_write(out, encoded.tobytes())
     except OSError as exc:
         reason = exc.strerror or str(exc)
-        raise NeatsoccerError(f"--out {out}: cannot write the snapshot ({reason})") from None
+        raise NeatsoccerError(f"{option} {out}: cannot write the picture ({reason})") from None
     return out

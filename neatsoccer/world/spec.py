@@ -430,6 +430,9 @@ def validate_world(spec: WorldSpec) -> None:
                                       f"there is no {wanted} goal to face")
         _check_start(robot.start, f"{key}.start", min(robot.width, robot.length) / 2,
                      half_length, half_width)
+    from neatsoccer.world.limits import check_limits  # limits reads this module's classes
+
+    check_limits(spec)
 
 
 def _claim_colour(colours: dict[str, str], colour: str, key: str, owner: str) -> None:
