@@ -110,6 +110,7 @@ def _terminate_as_interrupt() -> Iterator[None]:
 
 def _cmd_evolve(args: argparse.Namespace) -> int:
     from neatsoccer.evolution.experiment import load_experiment, with_overrides
+    from neatsoccer.evolution.guards import check_resume
     from neatsoccer.evolution.loop import RUN_CONFIG, Coevolution
     from neatsoccer.evolution.reporting import ConsoleReporter
 
@@ -127,6 +128,7 @@ def _cmd_evolve(args: argparse.Namespace) -> int:
                 raise NeatsoccerError(f"{run_dir}: --{role}-from starts a new run, and a run "
                                       f"exists here; resume it without --{role}-from, or "
                                       "choose another --run-dir")
+        check_resume(experiment, load_experiment(run_dir / RUN_CONFIG), run_dir)
         run = Coevolution.resume(run_dir, reporter, backend, generations=args.generations)
     else:
         run = Coevolution.start(experiment, run_dir, reporter, backend)

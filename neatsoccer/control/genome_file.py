@@ -11,6 +11,7 @@ is a SpecError naming the file, the key and the value.
 from __future__ import annotations
 
 import json
+import math
 import platform
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
@@ -179,14 +180,18 @@ def load_genome_file(path: str | Path) -> GenomeRecord:
         network = NetworkSpec.from_json(_require(data, "network", dict, source))
     except (KeyError, TypeError, ValueError) as exc:
         raise SpecError(source, "network", missing(), f"damaged network ({exc})") from None
+    _check_network_numbers(network, source)
+    _check_genes(data.get("genome"), network, source)
     generation = data.get("generation")
     seed = data.get("seed")
     camera = load_dataclass(CameraSpec, data["camera"], source, "camera") \
         if "camera" in data else None
+    role, robot, world = (_require(data, key, str, source) for key in ("role", "robot", "world"))
+    _check_robot(role, robot, world, source)
     return GenomeRecord(
-        role=_require(data, "role", str, source),
-        robot=_require(data, "robot", str, source),
-        world=_require(data, "world", str, source),
+        role=role,
+        robot=robot,
+        world=world,
         encoder=encoder,
         outputs=output_map,
         network=network,
@@ -199,3 +204,72 @@ def load_genome_file(path: str | Path) -> GenomeRecord:
         camera=camera,
         source=source,
     )
+
+
+ROLES = ("player", "defender", "goalie")
+
+
+def _finite(source: str, key: str, value: float) -> None:
+    if not math.isfinite(value):
+        raise SpecError(source, key, value, "must be a finite number (a network with it plays "
+                        "nothing but NaN)")
+
+
+def _check_network_numbers(network: NetworkSpec, source: str) -> None:
+    """Every bias, response and weight of the network is a finite number (JSON lets NaN and
+    Infinity through)."""
+    for i, node in enumerate(network.nodes):
+        key = f"network.nodes[{i}]"
+        _finite(source, f"{key}.bias", node.bias)
+        _finite(source, f"{key}.response", node.response)
+        for j, (_, weight) in enumerate(node.links):
+            _finite(source, f"{key}.links[{j}]", weight)
+
+
+def _check_genes(genes: Any, network: NetworkSpec, source: str) -> None:
+    """The genes (``genome``), where given, are nodes and connections whose numbers are
+    finite and whose links join nodes that exist: an input of the network or a node gene."""
+    if not genes:
+        return
+    try:
+        nodes = {int(n["key"]): n for n in genes["nodes"]}
+        connections = [(tuple(int(k) for k in c["key"]), c) for c in genes["connections"]]
+    except (KeyError, TypeError, ValueError) as exc:
+        raise SpecError(source, "genome", missing(), f"damaged genes ({exc!r})") from None
+    known = set(nodes) | set(network.inputs)
+    for i, (key, gene) in enumerate(connections):
+        if len(key) != 2:
+            raise SpecError(source, f"genome.connections[{i}].key", list(key),
+                            "must be [from, to]")
+        for end in key:
+            if end not in known:
+                raise SpecError(source, f"genome.connections[{i}].key", list(key),
+                                f"node {end} is neither an input nor a node gene")
+        weight = gene.get("weight", 0.0)
+        if isinstance(weight, (int, float)):
+            _finite(source, f"genome.connections[{i}].weight", weight)
+    for key, gene in nodes.items():
+        for name in ("bias", "response"):
+            value = gene.get(name, 0.0)
+            if isinstance(value, (int, float)):
+                _finite(source, f"genome.nodes[key {key}].{name}", value)
+
+
+def _check_robot(role: str, robot: str, world: str, source: str) -> None:
+    """``role`` is a robot role; ``robot`` is a robot of that role in ``world``, where the
+    world can be found (a genome file may name a world this machine does not have)."""
+    if role not in ROLES:
+        raise SpecError(source, "role", role, f"must be one of {', '.join(ROLES)}")
+    from neatsoccer.world.loading import load_world
+
+    try:
+        spec = load_world(world)
+    except SpecError:
+        return
+    roles = {r.name: r.role for r in spec.robots}
+    if robot not in roles:
+        raise SpecError(source, "robot", robot, f"world {spec.id} has no such robot; robots: "
+                        f"{', '.join(roles)}")
+    if roles[robot] != role:
+        raise SpecError(source, "robot", robot, f"is the {roles[robot]} in world {spec.id}, "
+                        f"not a {role}")

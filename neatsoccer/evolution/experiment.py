@@ -272,6 +272,7 @@ class ExperimentConfig:
     description: str = ""
 
     def __post_init__(self) -> None:
+        check_experiment_bounds(self)
         for key in ("generations", "trials", "ticks"):
             if getattr(self, key) < 1:
                 raise FieldCheckError(key, getattr(self, key), "must be >= 1")
@@ -326,6 +327,28 @@ class ExperimentConfig:
 
     def resolved(self) -> dict[str, Any]:
         return to_plain(self)
+
+
+EXPERIMENT_BOUNDS = {
+    "generations": (100_000, "a run of more is taken for a typo (the study's: 30)"),
+    "trials": (1000, "matches per genome per generation (the study's: 3)"),
+    "ticks": (100_000, "control ticks per trial, 10,000 s at 0.1 s (the study's: 250)"),
+}
+"""Key -> (the largest value, why): counts past these would run for weeks, not fail."""
+
+
+def check_experiment_bounds(config: ExperimentConfig) -> None:
+    """The run's name makes its run directory (``runs/NAME-seedS``) and its exported files,
+    so it must be a plain file name; counts have the upper bounds of EXPERIMENT_BOUNDS."""
+    name = config.name
+    if not name or name.startswith(".") or \
+            not all(c.isascii() and (c.isalnum() or c in "_-.") for c in name):
+        raise FieldCheckError("name", name, "must be a plain name of letters, digits, '_', '-' "
+                              "and '.', not starting with '.' (it names the run directory, "
+                              "runs/NAME-seedS, which must not leave runs/)")
+    for key, (most, reason) in EXPERIMENT_BOUNDS.items():
+        if getattr(config, key) > most:
+            raise FieldCheckError(key, getattr(config, key), f"must be <= {most:,}: {reason}")
 
 
 @dataclass(frozen=True)
@@ -479,15 +502,28 @@ def check_neat_ini(path: Path, num_inputs: int, num_outputs: int, recurrent: boo
     accepts them silently), and input/output counts that match the encoder and the role."""
     parser = configparser.ConfigParser()
     try:
-        with path.open() as handle:
+        with path.open(encoding="utf-8") as handle:
             parser.read_file(handle)
     except FileNotFoundError:
         raise SpecError(source, key, str(path), "no such NEAT config file") from None
+    except IsADirectoryError:
+        raise SpecError(source, key, str(path), "is a directory, not a NEAT config file") \
+            from None
+    except OSError as exc:
+        raise SpecError(source, key, str(path), f"cannot read the NEAT config file "
+                        f"({exc.strerror or exc})") from None
+    except UnicodeDecodeError:
+        raise SpecError(path, "", missing(), "not a NEAT INI (not UTF-8 text)") from None
+    except configparser.MissingSectionHeaderError as exc:
+        raise SpecError(path, "", missing(), f"not a NEAT INI: line {exc.lineno} comes before "
+                        "any [section] header") from None
     except configparser.Error as exc:
-        raise SpecError(path, "", missing(), f"not a valid NEAT INI ({exc})") from None
+        reason = " ".join(str(exc).split())  # configparser's messages span lines
+        raise SpecError(path, "", missing(), f"not a valid NEAT INI ({reason})") from None
     for section in NEAT_SECTIONS:
         if not parser.has_section(section):
             raise SpecError(path, f"[{section}]", missing(), "section is missing")
+    check_neat_counts(parser, path)
     genome = parser["DefaultGenome"]
     valid = _genome_keys()
     for name in genome:
@@ -514,7 +550,56 @@ def check_neat_ini(path: Path, num_inputs: int, num_outputs: int, recurrent: boo
     try:
         load_neat_config(path)
     except Exception as exc:  # neat's own checks: missing keys, bad values
-        raise SpecError(path, "", missing(), f"neat-python rejects it: {exc}") from None
+        reason = " ".join(str(exc).split())
+        raise SpecError(path, "", missing(), f"neat-python rejects it: {reason}") from None
+
+
+MAX_POP_SIZE = 5000
+"""Genomes per population. The study's is 30; 5,000 genomes x 3 trials x 250 ticks are
+3.75 million control ticks (hours) a generation, and neat-python holds every genome in
+memory, so a larger figure is taken for a typo rather than allocated."""
+MAX_NUM_HIDDEN = 1000
+"""Hidden nodes a genome starts with (the shipped INIs: 0); fully connected, more would
+give millions of links per genome."""
+
+
+def _ini_int(parser: configparser.ConfigParser, path: Path, section: str, name: str,
+             default: int | None = None) -> int:
+    text = parser.get(section, name, fallback=None)
+    if text is None:
+        if default is not None:
+            return default
+        raise SpecError(path, f"{section}.{name}", missing(), "required key is missing")
+    try:
+        return int(text)
+    except ValueError:
+        raise SpecError(path, f"{section}.{name}", text, "must be a whole number") from None
+
+
+def check_neat_counts(parser: configparser.ConfigParser, path: Path) -> None:
+    """Counts neat-python takes on trust: ``pop_size`` (0 or less leaves a population with
+    no genome; 1e9 allocates until memory runs out; fewer than ``min_species_size`` or
+    ``elitism`` cannot reproduce), ``num_hidden``, ``elitism`` and ``min_species_size``."""
+    pop_size = _ini_int(parser, path, "NEAT", "pop_size")
+    elitism = _ini_int(parser, path, "DefaultReproduction", "elitism", 0)
+    min_species = _ini_int(parser, path, "DefaultReproduction", "min_species_size", 1)
+    for name, value in (("elitism", elitism), ("min_species_size", min_species)):
+        if value < (0 if name == "elitism" else 1):
+            raise SpecError(path, f"DefaultReproduction.{name}", value,
+                            f"must be >= {0 if name == 'elitism' else 1}")
+    least = max(min_species, elitism, 1)
+    if pop_size < least:
+        raise SpecError(path, "NEAT.pop_size", pop_size,
+                        f"must be >= {least}: a species needs max(min_species_size "
+                        f"{min_species}, elitism {elitism}) members to reproduce")
+    if pop_size > MAX_POP_SIZE:
+        raise SpecError(path, "NEAT.pop_size", pop_size,
+                        f"must be <= {MAX_POP_SIZE:,}: the study's is 30, and {MAX_POP_SIZE:,} "
+                        "genomes already take hours a generation")
+    hidden = _ini_int(parser, path, "DefaultGenome", "num_hidden", 0)
+    if not 0 <= hidden <= MAX_NUM_HIDDEN:
+        raise SpecError(path, "DefaultGenome.num_hidden", hidden,
+                        f"must be from 0 to {MAX_NUM_HIDDEN:,} (the shipped INIs: 0)")
 
 
 def load_neat_config(path: Path) -> Any:

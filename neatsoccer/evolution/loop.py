@@ -25,6 +25,7 @@ from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evolution.backends import Backend, make_backend
 from neatsoccer.evolution.evaluate import EvaluationContext, RoleSetup
 from neatsoccer.evolution.experiment import Experiment, load_experiment, relative_path
+from neatsoccer.evolution.guards import check_generations, new_run_dir, probe_writable
 from neatsoccer.evolution.matches import (
     Entrant,
     combine,
@@ -100,6 +101,8 @@ class Coevolution:
                 population.restore(state.populations[role])
         self.state = state
         self.last_line: dict[str, Any] | None = None
+        self.checkpointed: int | None = None
+        """The generation whose checkpoint is on disk as this run holds it (a resumed one's)."""
 
     # -- construction ---------------------------------------------------------------------
 
@@ -107,12 +110,19 @@ class Coevolution:
     def start(cls, experiment: Experiment, run_dir: str | Path,
               subscribers: Sequence[Any] = (), backend: dict[str, Any] | None = None
               ) -> Coevolution:
-        """A new run: the run directory gets copies of the experiment, its world and INIs."""
+        """A new run: the run directory gets copies of the experiment, its world and INIs.
+        A setup that fails (the folder cannot be made or written, the disk fills) removes
+        what it wrote and raises one NeatsoccerError naming the file."""
         run_dir = Path(run_dir)
         if (run_dir / RUN_CONFIG).exists():
             raise NeatsoccerError(f"{run_dir}: a run already exists here; resume it with "
                                   f"'neatsoccer resume {run_dir}' or choose another --run-dir")
-        run_dir.mkdir(parents=True, exist_ok=True)
+        with new_run_dir(run_dir):
+            return cls._start(experiment, run_dir, subscribers, backend)
+
+    @classmethod
+    def _start(cls, experiment: Experiment, run_dir: Path, subscribers: Sequence[Any],
+               backend: dict[str, Any] | None) -> Coevolution:
         resolved = experiment.config.resolved()
         resolved["world"] = _copy_world(experiment, experiment.config.world,
                                         experiment.world, run_dir)
@@ -148,16 +158,21 @@ class Coevolution:
         if not (run_dir / RUN_CONFIG).is_file():
             raise NeatsoccerError(f"{run_dir}: not a run directory (no {RUN_CONFIG})")
         experiment = load_experiment(run_dir / RUN_CONFIG)
+        saved = latest_checkpoint(run_dir / "checkpoints")
+        check_generations(run_dir, generations, 0 if saved is None else saved["generation"])
+        for folder in (run_dir, run_dir / "checkpoints"):
+            if folder.is_dir():
+                probe_writable(folder, "resume the run")
         if generations is not None and generations != experiment.config.generations:
             config = dataclasses.replace(experiment.config, generations=generations)
             experiment = dataclasses.replace(experiment, config=config)
             resolved = json.loads((run_dir / RUN_CONFIG).read_text())
             resolved["generations"] = generations
             atomic_write_text(run_dir / RUN_CONFIG, json.dumps(resolved, indent=1) + "\n")
-        saved = latest_checkpoint(run_dir / "checkpoints")
         state = RunState(**saved["run"]) if saved is not None else None
         run = cls(experiment, run_dir, state, subscribers, backend)
         if state is not None:
+            run.checkpointed = state.generation  # on disk already: never rewritten
             run._write_stats()
         return run
 
@@ -186,7 +201,7 @@ class Coevolution:
         self._emit("on_start")
         backend: Backend | None = None
         snapshot: bytes | None = None
-        written: int | None = None
+        written: int | None = self.checkpointed
         try:
             backend = make_backend(context=self.context(), **self.backend_options)
             while not self.finished:

@@ -27,6 +27,8 @@ from neatsoccer.world.spec import WorldSpec
 from neatsoccer.world.state import WorldView
 
 FORMATS = (".mp4", ".gif")
+MAX_SCALE = 4.0
+"""Frame scale: at 4 a frame is about 2,400 pixels wide already."""
 
 
 @dataclass(frozen=True)
@@ -41,6 +43,14 @@ class ReplayOptions:
     """Keep every k-th frame (GIFs get large)."""
     scale: float = 1.0
     """Scale of the frames (0.5 halves width and height)."""
+
+    def __post_init__(self) -> None:
+        if not 0 < self.scale <= MAX_SCALE:  # also false for NaN
+            raise NeatsoccerError(f"scale = {self.scale!r}: must be > 0 and <= {MAX_SCALE:g} "
+                                  "(1: full size, 0.5: half)")
+        for key in ("trials", "ticks", "frame_every"):
+            if getattr(self, key) < 1:
+                raise NeatsoccerError(f"{key} = {getattr(self, key)!r}: must be >= 1")
 
 
 def check_output(out: Path) -> None:
@@ -102,13 +112,33 @@ def play_and_film(spec: WorldSpec, controllers: Mapping[str, Controller],
 
 
 def write_video(frames: list[np.ndarray], out: Path, fps: float) -> Path:
-    """Write BGR frames (all the same size) as MP4 or GIF, by ``out``'s extension."""
+    """Write BGR frames (all the same size) as MP4 or GIF, by ``out``'s extension.
+
+    The file is written beside ``out`` under a temporary name and renamed over it at the end,
+    so a write that fails (a full disk, a folder made read-only) leaves no half video and any
+    older file of that name as it was; the error names ``out``."""
     if not frames:
         raise NeatsoccerError(f"{out}: no frames to write")
     out = Path(out)
+    temporary = out.with_name(f".{out.stem}.{os.getpid()}.tmp{out.suffix}")
+    try:
+        _write_frames(frames, out, temporary, fps)
+        if not temporary.is_file() or temporary.stat().st_size == 0:
+            raise NeatsoccerError(f"{out}: writing the replay produced no file")
+        os.replace(temporary, out)
+    except OSError as exc:
+        raise NeatsoccerError(f"{out}: cannot write the replay ({exc.strerror or exc})") \
+            from None
+    finally:
+        temporary.unlink(missing_ok=True)
+    return out
+
+
+def _write_frames(frames: list[np.ndarray], out: Path, temporary: Path, fps: float) -> None:
     height, width = frames[0].shape[:2]
     if out.suffix.lower() == ".mp4":
-        writer = cv2.VideoWriter(str(out), cv2.VideoWriter_fourcc(*"mp4v"), fps, (width, height))
+        writer = cv2.VideoWriter(str(temporary), cv2.VideoWriter_fourcc(*"mp4v"), fps,
+                                 (width, height))
         if not writer.isOpened():
             raise NeatsoccerError(f"{out}: OpenCV cannot open an MP4 writer here")
         for frame in frames:
@@ -120,12 +150,5 @@ def write_video(frames: list[np.ndarray], out: Path, fps: float) -> Path:
         images = [Image.fromarray(cv2.cvtColor(f, cv2.COLOR_BGR2RGB)) for f in frames]
         palette = images[0].quantize(colors=128, method=Image.Quantize.MEDIANCUT)
         quantized = [im.quantize(palette=palette, dither=Image.Dither.NONE) for im in images]
-        try:
-            quantized[0].save(out, save_all=True, append_images=quantized[1:], loop=0,
-                              duration=round(1000 / fps), optimize=False)
-        except OSError as exc:
-            raise NeatsoccerError(f"{out}: cannot write the GIF ({exc})") from None
-    if not out.is_file() or out.stat().st_size == 0:
-        raise NeatsoccerError(f"{out}: writing the replay produced no file")
-    return out
-
+        quantized[0].save(temporary, format="GIF", save_all=True, append_images=quantized[1:],
+                          loop=0, duration=round(1000 / fps), optimize=False)
