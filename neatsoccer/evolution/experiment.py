@@ -385,6 +385,9 @@ def load_experiment(path: str | Path) -> Experiment:
             data = json.loads(path.read_text())
         except (OSError, json.JSONDecodeError) as exc:
             raise SpecError(path, "", missing(), f"cannot read the experiment ({exc})") from None
+        except UnicodeDecodeError:
+            raise SpecError(path, "", missing(), "cannot read the experiment (not UTF-8 "
+                            "text)") from None
     else:
         data = read_toml(path)
     config = load_dataclass(ExperimentConfig, data, path)
