@@ -41,7 +41,12 @@ def save_checkpoint(folder: Path, generation: int, state: dict[str, Any], keep: 
     manifest = {"format": CHECKPOINT_FORMAT, "version": CHECKPOINT_VERSION,
                 "generation": generation, "data": data_path.name,
                 "sha256": hashlib.sha256(blob).hexdigest(), "bytes": len(blob)}
-    atomic_write_text(manifest_path, json.dumps(manifest, indent=1) + "\n")
+    try:
+        atomic_write_text(manifest_path, json.dumps(manifest, indent=1) + "\n")
+    except OSError:
+        if not manifest_path.exists():  # data without a manifest never counts: leave none
+            data_path.unlink(missing_ok=True)
+        raise
     for old in list_checkpoints(folder)[:-keep]:
         for stale in checkpoint_paths(folder, old):
             stale.unlink(missing_ok=True)
