@@ -227,3 +227,24 @@ def test_a_fault_while_writing_a_picture_leaves_no_file(tmp_path, capsys, monkey
     assert main(["snapshot", "phase2_v1", "--out", str(tmp_path / "x.png")]) == 2
     assert "x.png: cannot write the picture (No space left on device)" in one_line(capsys)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_resume_in_a_folder_that_cannot_be_written_is_one_line(tmp_path, capsys, monkeypatch):
+    import tempfile
+
+    experiment = write_tiny_experiment(tmp_path / "exp")
+    run_dir = tmp_path / "run"
+    assert main(["evolve", str(experiment), "--run-dir", str(run_dir), "--quiet",
+                 "--generations", "1"]) == 0
+    files = {p: p.read_bytes() for p in run_dir.rglob("*") if p.is_file()}
+
+    def denied(*args, **kwargs):
+        raise PermissionError(errno.EACCES, os.strerror(errno.EACCES))
+
+    monkeypatch.setattr(tempfile, "mkstemp", denied)  # as a read-only or foreign folder
+    capsys.readouterr()
+    assert main(["resume", str(run_dir), "--generations", "2", "--quiet"]) == 2
+    line = one_line(capsys)
+    assert f"{run_dir}: cannot resume the run: the folder is not writable (Permission " \
+        "denied)" in line, line
+    assert {p: p.read_bytes() for p in run_dir.rglob("*") if p.is_file()} == files
