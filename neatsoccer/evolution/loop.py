@@ -278,7 +278,7 @@ class Coevolution:
             r: {} for r in self.populations}
         terms: dict[str, dict[int, dict[str, float]]] = {r: {} for r in self.populations}
         goals: dict[str, dict[int, list[int]]] = {r: {} for r in self.populations}
-        # Per role and condition: [matches, matches with a goal for the role].
+        # Per role and condition: [matches, with a goal for the role, with one against it].
         by_condition: dict[str, dict[int, list[int]]] = {r: {} for r in self.populations}
         timings: dict[str, float] = {}
         ticks = 0
@@ -291,9 +291,10 @@ class Coevolution:
                 primaries[role].setdefault(entrant.key, []).append(
                     (condition_of(job, worlds), primary))
                 if job.condition is not None:
-                    tally = by_condition[role].setdefault(job.condition, [0, 0])
+                    tally = by_condition[role].setdefault(job.condition, [0, 0, 0])
                     tally[0] += 1
                     tally[1] += result.goals[role][0] > 0
+                    tally[2] += result.goals[role][1] > 0
                 bucket = terms[role].setdefault(entrant.key, {})
                 for name, value in role_terms.items():
                     bucket[name] = bucket.get(name, 0.0) + value
@@ -338,8 +339,8 @@ class Coevolution:
             if by_condition[role]:
                 labels = self.experiment.condition_labels
                 line["roles"][role]["conditions"] = {
-                    labels[c]: {"matches": n, "scoring_rate": k / n}
-                    for c, (n, k) in sorted(by_condition[role].items())}
+                    labels[c]: {"matches": n, "scoring_rate": k / n, "conceding_rate": a / n}
+                    for c, (n, k, a) in sorted(by_condition[role].items())}
             entrant = next(e for e in entrants[role] if e.key == champion.key)
             state.champions[role] = entrant
             state.hall_of_fame[role] = (state.hall_of_fame[role] + [entrant])[
