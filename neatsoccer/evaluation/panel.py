@@ -119,7 +119,14 @@ def run_panel(sources: Sequence[str | Path], trials: int, seed: int, defender_ev
               ) -> list[PanelResult]:
     """The panel of each source (see :func:`champions_of`) on ``trials`` held-out scenarios
     per condition. The numbers are the same for any ``workers``."""
-    runs = [(str(source), *champions_of(source)) for source in sources]
+    return run_pairs([(str(source), *champions_of(source)) for source in sources], trials,
+                     seed, defender_every, ticks, camera, workers)
+
+
+def run_pairs(runs: Sequence[tuple[str, str, str]], trials: int, seed: int,
+              defender_every: int = 1, ticks: int = 250, camera: CameraSpec | None = None,
+              workers: int = 1) -> list[PanelResult]:
+    """The panel of each (name, player file, defender file), as :func:`run_panel`."""
     tasks, owners = [], []
     for r, (_, player, defender) in enumerate(runs):
         for column, attacker, rival, played in _pairings(player, defender):
