@@ -23,8 +23,26 @@ CAMERA_HELP = "the camera's mode (default: the one the player's genome file reco
 DEFAULT_EXPERIMENT = Path(__file__).resolve().parents[1] / "configs" / "phase2.toml"
 
 
+class _HelpFormatter(argparse.HelpFormatter):
+    """argparse's help, each option's default shown after its help where it has one (an
+    option that defaults to nothing says what happens then in its own words)."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        if "default" in text or any(action.default is none for none in
+                                    (None, False, argparse.SUPPRESS)) \
+                or not (action.option_strings or action.nargs in ("?", "*")):
+            return text
+        return f"{text} (default: %(default)s)"
+
+
 class _Parser(argparse.ArgumentParser):
-    """argparse, but a usage error is one line on stderr (exit 2), not usage plus error."""
+    """argparse, but a usage error is one line on stderr (exit 2), not usage plus error; help
+    shows every option's default."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        kwargs.setdefault("formatter_class", _HelpFormatter)
+        super().__init__(*args, **kwargs)
 
     def error(self, message: str) -> None:  # type: ignore[override]
         self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see --help)\n")
@@ -398,9 +416,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     check = commands.add_parser("check-world", help="validate a world file and play it")
     check.add_argument("world", help="a world file (.toml) or a world id")
-    check.add_argument("--scenarios", type=_positive_int, default=20)
-    check.add_argument("--ticks", type=_positive_int, default=200)
-    check.add_argument("--seed", type=_non_negative_int, default=0)
+    check.add_argument("--scenarios", type=_positive_int, default=20,
+                       help="scenarios of random play")
+    check.add_argument("--ticks", type=_positive_int, default=200,
+                       help="control ticks per scenario")
+    check.add_argument("--seed", type=_non_negative_int, default=0,
+                       help="seed of the scenarios and the random play")
     check.set_defaults(run=_cmd_check_world)
 
 
@@ -409,8 +430,9 @@ def build_parser() -> argparse.ArgumentParser:
     trial.add_argument("world", nargs="?", default="phase2_v1", help="world id or file")
     _controller_options(trial)
     trial.add_argument("--seed", type=_non_negative_int, default=0, help="scenario seed")
-    trial.add_argument("--ticks", type=_positive_int, default=250)
-    trial.add_argument("--png", help="save the last frame (top-down view) to this PNG")
+    trial.add_argument("--ticks", type=_positive_int, default=250, help="control ticks")
+    trial.add_argument("--png", help="save the last frame (top-down view) to this PNG "
+                                     "(default: none saved)")
     trial.set_defaults(run=_cmd_trial)
 
     evaluate = commands.add_parser("evaluate", help="score a player genome on held-out "
@@ -429,7 +451,7 @@ def build_parser() -> argparse.ArgumentParser:
     compared.set_defaults(run=_cmd_compare)
 
     plot = commands.add_parser("plot", help="PNG plots of a run (fitness, species, terms)")
-    plot.add_argument("run_dir")
+    plot.add_argument("run_dir", help="the run directory")
     plot.add_argument("--out", help="folder for the PNGs (default: RUN_DIR/plots)")
     plot.add_argument("--tournament", action="store_true",
                       help="add the CIAO matrix: each player champion vs earlier defenders")
@@ -439,9 +461,11 @@ def build_parser() -> argparse.ArgumentParser:
     plot.set_defaults(run=_cmd_plot)
 
     show = commands.add_parser("show", help="draw a genome's network (PNG or SVG)")
-    show.add_argument("genome")
+    show.add_argument("genome", help="a genome file (.json)")
     show.add_argument("--out", required=True, help="net.png or net.svg")
-    show.add_argument("--engine", choices=("auto", "matplotlib", "graphviz"), default="auto")
+    show.add_argument("--engine", choices=("auto", "matplotlib", "graphviz"), default="auto",
+                      help="who draws it (auto: graphviz where it is installed, else "
+                           "matplotlib)")
     show.set_defaults(run=_cmd_show)
 
     replay = commands.add_parser("replay", help="replay trials of a genome as MP4/GIF, or print "
@@ -453,15 +477,18 @@ def build_parser() -> argparse.ArgumentParser:
         replay.add_argument(f"--{role}", help="a genome file, goalie[:mode], chase, striker, "
                                               f"stop or module:Class (default: "
                                               f"{DEFAULT_CONTROLLERS[role]})")
-    replay.add_argument("--defender-every", type=_positive_int, default=4)
+    replay.add_argument("--defender-every", type=_positive_int, default=4,
+                        help="the defender acts every k-th tick (the study: 4)")
     replay.add_argument("--camera", choices=("analytic", "image"),
                         help=CAMERA_HELP)
     _noise_options(replay)
     replay.add_argument("--seed", type=_non_negative_int, default=0,
                         help="scenario seed of the first trial (trial t uses seed + t)")
-    replay.add_argument("--trials", type=_positive_int, default=1)
-    replay.add_argument("--ticks", type=_positive_int, default=250)
-    replay.add_argument("--out", help="demo.mp4 or demo.gif; without it, print the events")
+    replay.add_argument("--trials", type=_positive_int, default=1, help="trials to play")
+    replay.add_argument("--ticks", type=_positive_int, default=250,
+                        help="control ticks per trial")
+    replay.add_argument("--out", help="demo.mp4 or demo.gif (default: none; the events are "
+                                      "printed)")
     replay.add_argument("--frame-every", type=_positive_int,
                         help="keep every k-th frame (default: 1 for MP4, 2 for GIF)")
     replay.add_argument("--scale", type=float, help="frame scale (default: 1 for MP4, 0.6 "
@@ -471,37 +498,44 @@ def build_parser() -> argparse.ArgumentParser:
     snapshot = commands.add_parser("snapshot", help="draw a scenario from above with what each "
                                                     "robot's camera sees")
     snapshot.add_argument("world", help="world id or file")
-    snapshot.add_argument("--seed", type=_non_negative_int, default=0)
+    snapshot.add_argument("--seed", type=_non_negative_int, default=0, help="scenario seed")
     snapshot.add_argument("--out", required=True, help="scene.png")
-    snapshot.add_argument("--robot", help="show only this robot's camera panel")
-    snapshot.add_argument("--camera", choices=("analytic", "image"), default="image")
-    snapshot.add_argument("--no-noise", action="store_true")
+    snapshot.add_argument("--robot", help="show only this robot's camera panel (default: every "
+                                          "robot's)")
+    snapshot.add_argument("--camera", choices=("analytic", "image"), default="image",
+                          help="the camera's mode")
+    snapshot.add_argument("--no-noise", action="store_true", help="turn the camera noise off")
     snapshot.set_defaults(run=_cmd_snapshot)
 
     evolve = commands.add_parser("evolve", help="co-evolve the player (and defender) with NEAT")
     evolve.add_argument("experiment", nargs="?", default=str(DEFAULT_EXPERIMENT),
                         help="experiment TOML (default: configs/phase2.toml, the study's phase 2)")
     evolve.add_argument("--run-dir", help="where the run is written (default: runs/NAME-seedS)")
-    evolve.add_argument("--generations", type=_positive_int)
-    evolve.add_argument("--seed", type=_non_negative_int)
-    evolve.add_argument("--ticks", type=_positive_int, help="control ticks per trial")
-    evolve.add_argument("--trials", type=_positive_int, help="matches per genome per generation")
-    evolve.add_argument("--camera", choices=("analytic", "image"))
+    evolve.add_argument("--generations", type=_positive_int,
+                        help="generations to evolve (default: the experiment's)")
+    evolve.add_argument("--seed", type=_non_negative_int,
+                        help="the run's seed (default: the experiment's)")
+    evolve.add_argument("--ticks", type=_positive_int,
+                        help="control ticks per trial (default: the experiment's)")
+    evolve.add_argument("--trials", type=_positive_int,
+                        help="matches per genome per generation (default: the experiment's)")
+    evolve.add_argument("--camera", choices=("analytic", "image"),
+                        help="the camera's mode (default: the experiment's)")
     evolve.add_argument("--resume", action="store_true",
                         help="continue the run in --run-dir if there is one")
     for role in ("player", "defender"):
         evolve.add_argument(f"--{role}-from", metavar="CHECKPOINT",
                             help=f"start the {role}s from another run's population: a "
                             "checkpoint (RUN/checkpoints/gen-NNNNN.json) or a run directory "
-                            "(its newest checkpoint)")
-    _run_options(evolve)
+                            "(its newest checkpoint); default: a new population")
+    _run_options(evolve, "the experiment's")
     evolve.set_defaults(run=_cmd_evolve)
 
     resume = commands.add_parser("resume", help="continue an interrupted run")
     resume.add_argument("run_dir", help="the run directory")
     resume.add_argument("--generations", type=_positive_int,
-                        help="evolve up to this many generations in all")
-    _run_options(resume)
+                        help="evolve up to this many generations in all (default: the run's)")
+    _run_options(resume, "the run's")
     resume.set_defaults(run=_cmd_resume)
     return parser
 
@@ -529,13 +563,18 @@ def _held_out_options(parser: argparse.ArgumentParser) -> None:
     worlds.add_argument("--wall-goals", action="store_true",
                         help="the default conditions in the study's geometry: the *_wall_v1 "
                              "worlds, each goal across its end wall")
-    parser.add_argument("--trials", type=_positive_int, default=200)
-    parser.add_argument("--seed", type=_non_negative_int, default=0)
-    parser.add_argument("--ticks", type=_positive_int, default=250)
-    parser.add_argument("--defender-every", type=_positive_int, default=4)
+    parser.add_argument("--trials", type=_positive_int, default=200,
+                        help="held-out scenarios per condition")
+    parser.add_argument("--seed", type=_non_negative_int, default=0,
+                        help="evaluation seed: which held-out scenarios")
+    parser.add_argument("--ticks", type=_positive_int, default=250,
+                        help="control ticks per trial")
+    parser.add_argument("--defender-every", type=_positive_int, default=4,
+                        help="the defender acts every k-th tick (the study: 4)")
     parser.add_argument("--camera", choices=("analytic", "image"), help=CAMERA_HELP)
     _noise_options(parser)
-    parser.add_argument("--workers", type=_non_negative_int, default=1)
+    parser.add_argument("--workers", type=_non_negative_int, default=1,
+                        help="worker processes (0: one per core; the numbers are the same)")
     parser.add_argument("--json", action="store_true", help="print JSON")
 
 
@@ -548,13 +587,22 @@ def _noise_options(parser: argparse.ArgumentParser) -> None:
                             "(its other camera settings stay)")
 
 
-def _run_options(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--backend", choices=("serial", "process", "ray"))
-    parser.add_argument("--workers", type=_non_negative_int, help="0: one per core")
-    parser.add_argument("--ray-address", help="an existing Ray cluster (implies --backend ray)")
+def _run_options(parser: argparse.ArgumentParser, source: str) -> None:
+    """What ``evolve`` and ``resume`` share; ``source`` names where the backend comes from
+    when not given ("the experiment's", "the run's"). Backend choices given here are kept in
+    the run directory, so that a later ``resume`` uses them too."""
+    parser.add_argument("--backend", choices=("serial", "process", "ray"),
+                        help="where the matches are played: in this process, in a pool of "
+                             f"worker processes, or on Ray (default: {source} [backend] "
+                             "kind; the results are the same)")
+    parser.add_argument("--workers", type=_non_negative_int,
+                        help=f"worker processes, 0: one per core (default: {source})")
+    parser.add_argument("--ray-address", help="an existing Ray cluster (implies --backend ray; "
+                                              "default: a local one)")
     parser.add_argument("--export", action="store_true",
                         help="copy the final champions into --export-dir")
-    parser.add_argument("--export-dir", default="genomes")
+    parser.add_argument("--export-dir", default="genomes",
+                        help="where --export writes the champions' genome files")
     parser.add_argument("--quiet", action="store_true", help="no progress output")
 
 

@@ -114,6 +114,7 @@ class Coevolution:
                                   f"'neatsoccer resume {run_dir}' or choose another --run-dir")
         run_dir.mkdir(parents=True, exist_ok=True)
         resolved = experiment.config.resolved()
+        resolved["backend"].update(backend or {})  # kept for resume
         resolved["world"] = _copy_world(experiment, experiment.config.world,
                                         experiment.world, run_dir)
         resolved["more_worlds"] = [
@@ -154,6 +155,11 @@ class Coevolution:
             resolved = json.loads((run_dir / RUN_CONFIG).read_text())
             resolved["generations"] = generations
             atomic_write_text(run_dir / RUN_CONFIG, json.dumps(resolved, indent=1) + "\n")
+        if backend:  # the run keeps the backend it was last told to use
+            resolved = json.loads((run_dir / RUN_CONFIG).read_text())
+            resolved["backend"].update(backend)
+            atomic_write_text(run_dir / RUN_CONFIG, json.dumps(resolved, indent=1) + "\n")
+            experiment = load_experiment(run_dir / RUN_CONFIG)  # generations as written above
         saved = latest_checkpoint(run_dir / "checkpoints")
         state = RunState(**saved["run"]) if saved is not None else None
         run = cls(experiment, run_dir, state, subscribers, backend)

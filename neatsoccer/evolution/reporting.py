@@ -7,18 +7,25 @@ import sys
 from typing import Any, TextIO
 
 
+def _goals_in_matches(goals: int, matches: int) -> str:
+    """``6 goals in 3 matches`` (a count and a count, not a fraction)."""
+    return (f"{goals} goal{'' if goals == 1 else 's'} in {matches} "
+            f"match{'' if matches == 1 else 'es'}")
+
+
 def generation_summary(line: dict[str, Any], generations: int) -> str:
-    """``gen 3/30  player best 812.0 mean 401.2 sp 3 goals 1/3  defender ...  2.1 s``; with
-    re-judged champions, ``goals 1/3 rejudged 7/12`` (the champion's goals in its extra
-    matches)."""
+    """``gen 3/30  player best 812.0 mean 401.2 sp 3, champion 1 goal in 3 matches
+    defender ...  2.1 s``; with re-judged champions, ``..., champion 1 goal in 3 matches,
+    rejudged 7 goals in 12 matches`` (the champion's goals in its extra matches)."""
     parts = [f"gen {line['generation'] + 1}/{generations}"]
     for role, stats in line["roles"].items():
         fitness, champion = stats["fitness"], stats["champion"]
         text = (f"{role} best {fitness['best']:.1f} mean {fitness['mean']:.1f} "
-                f"sp {stats['species']} goals {champion['goals']}/{champion['matches']}")
+                f"sp {stats['species']}, champion "
+                f"{_goals_in_matches(champion['goals'], champion['matches'])}")
         if "rejudged" in champion:
             judged = champion["rejudged"]
-            text += f" rejudged {judged['goals_for']}/{judged['matches']}"
+            text += f", rejudged {_goals_in_matches(judged['goals_for'], judged['matches'])}"
         parts.append(text)
     parts.append(f"goalie {line['goalie']}")
     parts.append(f"{line['wall_time_s']:.1f} s")

@@ -255,7 +255,8 @@ def sense(trig, bodies, tick, blobs, generator, jitter, drop, edges, chance, *ca
             if drop:
                 fill_uniform01(generator, chance[n])
     _poses(trig, bodies, camera[2])
-    blobs[tick] = project_rows(*camera[:BALL_AT], bodies[0], bodies[1], *camera[BALL_AT:])
+    _put(blobs, tick, project_rows(*camera[:BALL_AT], bodies[0], bodies[1],
+                                   *camera[BALL_AT:]))
 
 
 @numba.njit(cache=True)
@@ -275,8 +276,20 @@ def sense_image(trig, bodies, tick, blobs, generator, jitters, grainy, drops, sh
     _poses(trig, bodies, camera[2])
     rows, painted = project_image_rows(*camera[:BALL_AT], bodies[0], bodies[1],
                                        *camera[BALL_AT:])
-    blobs[tick] = rows
+    _put(blobs, tick, rows)
     return painted
+
+
+@numba.njit(cache=True)
+def _put(blobs, tick, rows) -> None:
+    """``blobs[tick] = rows`` (N, C, 6), element by element: numba's array assignment would
+    compile its shape-mismatch error message (some seconds of a first run's compiling) for a
+    mismatch that cannot happen here."""
+    record = blobs[tick]
+    for n in range(rows.shape[0]):
+        for c in range(rows.shape[1]):
+            for j in range(rows.shape[2]):
+                record[n, c, j] = rows[n, c, j]
 
 
 @numba.njit(cache=True)

@@ -27,8 +27,13 @@ def trial_summary(trace: Trace) -> str:
             f" (last touch {first.robot})" if first.robot else "")
     else:
         result = f"no goal in {trace.duration:.1f} s"
-    counts = {kind: sum(1 for e in trace.events if e.kind == kind)
-              for kind in ("touch", "kick", "stall", "collision")}
+    # A "kick" is the kicker hitting the ball, as the event list prints it; the kicker firing
+    # with the ball out of its zone is a "missed kick" (both are kick events).
+    counts = {"touch": 0, "kick": 0, "missed kick": 0, "stall": 0, "collision": 0}
+    for event in trace.events:
+        kind = "missed kick" if event.kind == "kick" and not event.hit else event.kind
+        if kind in counts:
+            counts[kind] += 1
     plural = {"touch": "touches"}
     tally = ", ".join(f"{n} {kind if n == 1 else plural.get(kind, kind + 's')}"
                       for kind, n in counts.items())

@@ -232,7 +232,9 @@ def test_rejudging_crowns_a_candidate_on_extra_matches(tiny_experiment, tmp_path
 
     line = json.loads((tmp_path / "run" / "statistics.jsonl").read_text().splitlines()[0])
     judged = line["roles"]["player"]["champion"]["rejudged"]
-    assert f"rejudged {judged['goals_for']}/4" in generation_summary(line, 2)
+    goals = judged["goals_for"]
+    assert f"rejudged {goals} goal{'' if goals == 1 else 's'} in 4 matches" in \
+        generation_summary(line, 2)
 
 
 class _Ranked:
