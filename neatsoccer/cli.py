@@ -386,6 +386,21 @@ def _cmd_snapshot(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_kernels(args: argparse.Namespace) -> int:
+    from neatsoccer.kernels import status
+
+    if args.player is not None:
+        from neatsoccer.sim.trial import TrialOptions, run_trial
+
+        spec, controllers, cameras = _trial_setup(args)
+        act_every = {r.name: args.defender_every for r in spec.robots if r.role == "defender"}
+        run_trial(spec, args.seed, controllers, cameras,
+                  TrialOptions(ticks=args.ticks, act_every=act_every))
+    for entry in status().values():
+        print(entry.line())
+    return 0
+
+
 def _whole_number(minimum: int) -> Callable[[str], int]:
     """An argparse type: a whole number of at least ``minimum``."""
 
@@ -506,6 +521,19 @@ def build_parser() -> argparse.ArgumentParser:
                           help="the camera's mode")
     snapshot.add_argument("--no-noise", action="store_true", help="turn the camera noise off")
     snapshot.set_defaults(run=_cmd_snapshot)
+
+    kernels = commands.add_parser("kernels", help="say which compiled (numba) paths are used "
+                                                  "here, and why not")
+    kernels.add_argument("world", nargs="?", default="phase2_v1",
+                         help="the world of the trial --player plays")
+    _controller_options(kernels)
+    kernels.add_argument("--seed", type=_non_negative_int, default=0,
+                         help="scenario seed of the trial --player plays")
+    kernels.add_argument("--ticks", type=_positive_int, default=5,
+                         help="control ticks of the trial --player plays")
+    kernels.epilog = ("With --player, first plays one short trial with these controllers, and "
+                      "says whether it ran as compiled calls and if not, why.")
+    kernels.set_defaults(run=_cmd_kernels)
 
     evolve = commands.add_parser("evolve", help="co-evolve the player (and defender) with NEAT")
     evolve.add_argument("experiment", nargs="?", default=str(DEFAULT_EXPERIMENT),

@@ -18,6 +18,10 @@ The default is ``numba`` when numba imports (``pip install 'neatsoccer[fast]'``)
 ``numpy``. The environment variable ``NEATSOCCER_NUMBA`` overrides the default: ``0`` forces
 numpy, ``1`` demands numba (an error if it does not import). A world, camera or network
 controller built with an explicit ``kernels=`` argument ignores both.
+
+Each compiled path says whether it is used and why not: :func:`status` (``neatsoccer kernels``
+on the command line), which also counts the trials and networks of this process that fell
+back to Python, and for what reason.
 """
 
 from __future__ import annotations
@@ -25,6 +29,9 @@ from __future__ import annotations
 import functools
 import hashlib
 import os
+import sys
+from collections import Counter
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal, get_args
 
@@ -113,3 +120,121 @@ def refresh_caches(root: Path) -> bool:
     except OSError:
         return False  # a read-only install: numba keeps its caches elsewhere
     return True
+
+
+# -- which compiled paths are used, and why not ------------------------------------------------
+
+PATHS = ("world", "camera", "network", "noise draws", "trial")
+"""The compiled paths :func:`status` reports: the world's tick, the camera's frame (both
+modes), the network controllers' encoder and network, the camera noise's draws inside the
+compiled trial loop, and that loop itself (every part of a trial compiled)."""
+
+
+@dataclass(frozen=True)
+class PathStatus:
+    """Whether a compiled path is used in this process, and why not (or with what caveat)."""
+
+    path: str
+    used: bool
+    reason: str
+    """Why it is not used; where it is, what it runs on or when it still falls back."""
+    fallbacks: tuple[tuple[str, int], ...] = ()
+    """(reason, count) of this process's cases that fell back to Python (trials, networks or
+    frames), most frequent first."""
+    compiled: int = 0
+    """Trials of this process that ran as compiled calls (the ``trial`` path only)."""
+
+    def line(self) -> str:
+        """``world        used: ...`` or ``trial        not used: ...``, then the counts."""
+        text = f"{self.path:<12} {'used' if self.used else 'not used'}: {self.reason}"
+        if self.compiled:
+            text += f"\n{'':<12}   {self.compiled} compiled"
+        for reason, count in self.fallbacks:
+            text += f"\n{'':<12}   {count} in Python: {reason}"
+        return text
+
+
+_FALLBACKS: Counter[tuple[str, str]] = Counter()
+"""(path, reason) -> how many times this process fell back to Python there: a diagnostic tally
+that :func:`status` reports and nothing else reads (results never depend on it)."""
+
+
+_COMPILED: Counter[str] = Counter()
+"""path -> how many times this process ran it compiled, where counted (trials)."""
+
+
+def note_fallback(path: str, reason: str) -> None:
+    """Count one fall-back to Python on ``path`` (one of :data:`PATHS`) for ``reason``."""
+    _FALLBACKS[path, reason] += 1
+
+
+def note_compiled(path: str) -> None:
+    """Count one run of ``path`` as compiled calls."""
+    _COMPILED[path] += 1
+
+
+def _fallbacks(path: str) -> tuple[tuple[str, int], ...]:
+    found = [(reason, n) for (where, reason), n in _FALLBACKS.items() if where == path]
+    return tuple(sorted(found, key=lambda item: -item[1]))
+
+
+def _numba_problem() -> str | None:
+    """Why the numba kernels are not the default here, or None."""
+    setting = os.environ.get(ENVIRONMENT_VARIABLE)
+    if setting == "0":
+        return f"{ENVIRONMENT_VARIABLE}=0 asks for the numpy kernels"
+    if not numba_imports():
+        return "numba does not import (pip install 'neatsoccer[fast]')"
+    return None
+
+
+def status() -> dict[str, PathStatus]:
+    """Each compiled path (:data:`PATHS`): used or not in this process by default, and why.
+
+    Checks what a path needs once a process (numba, the Chipmunk calls on a probe body, the C
+    library, numpy's BLAS), which imports numba and compiles the small probe kernels. The
+    ``fallbacks`` count what fell back to Python so far in this process: a trial with a part
+    that has no compiled twin (a scripted controller other than the goalie, a gripper, a
+    camera with perceptual decay, an observer), a network of a kind not compiled."""
+    problem = _numba_problem()
+    if problem is not None:
+        return {path: PathStatus(path, False, problem, _fallbacks(path), _COMPILED[path])
+                for path in PATHS}
+    from neatsoccer.ccall import libm_found, numpy_blas
+    from neatsoccer.draws import TABLES
+    from neatsoccer.world.compiled import calls_problem
+
+    world = calls_problem()
+    found: dict[str, PathStatus] = {}
+    found["world"] = PathStatus("world", world is None, world or
+                                "World.step and World.view call Chipmunk from compiled code")
+    blas = numpy_blas()
+    found["camera"] = PathStatus(
+        "camera", True, "analytic and image frames compiled" + (
+            ", their matrix products through numpy's own BLAS" if blas is not None else
+            "; numpy's BLAS is not callable from compiled code, so numpy makes the two "
+            "matrix products between two compiled calls"), _fallbacks("camera"))
+    network = None
+    if not libm_found():
+        network = "the C library's tanh and exp cannot be found"
+    elif sys.version_info >= (3, 12):
+        network = ("Python 3.12 sums a network's links in another order than the kernel "
+                   "does; the networks run in Python")
+    found["network"] = PathStatus(
+        "network", network is None,
+        network or "feed-forward sum networks (tanh, sigmoid) with the paper7, blobs, "
+                   "blobs_edges and blobs_edges_met encoders", _fallbacks("network"))
+    draws = None if TABLES and libm_found() else (
+        "numba's ziggurat tables or the C library are missing; the compiled trial loop "
+        "draws the noise in Python before each tick")
+    found["noise draws"] = PathStatus("noise draws", draws is None, draws or
+                                      "drawn in the compiled trial loop from the generator's "
+                                      "own C functions", _fallbacks("noise draws"))
+    trial = world or (None if blas is not None else
+                      "numpy's BLAS is not callable from compiled code")
+    found["trial"] = PathStatus(
+        "trial", trial is None,
+        trial or "a trial whose every part has a compiled twin (world, one camera spec "
+                 "without perceptual decay, network controllers, the scripted goalie) "
+                 "runs its ticks as compiled calls", _fallbacks("trial"), _COMPILED["trial"])
+    return found

@@ -21,6 +21,8 @@ from __future__ import annotations
 import functools
 import math
 import sys
+import weakref
+from collections.abc import Mapping
 
 import numba
 import numpy as np
@@ -29,7 +31,7 @@ from neatsoccer.ccall import call_python, libm, libm_found, of_double
 from neatsoccer.control.encoders import CAMERA_THIRD, BlobsEncoder, MetEncoder, Paper7Encoder
 from neatsoccer.control.network import CompiledNetwork
 from neatsoccer.control.protocol import Observation
-from neatsoccer.kernels import fresh_caches
+from neatsoccer.kernels import fresh_caches, note_fallback
 from neatsoccer.vision.blobs import AREA, SEEN, WIDTH, Blobs, X
 
 fresh_caches()  # before any kernel here loads its cache (see neatsoccer.kernels)
@@ -41,7 +43,7 @@ _THIRD = CAMERA_THIRD  # numba's cache sees this file alone: a test checks they 
 
 
 @functools.cache
-def _functions() -> np.ndarray:
+def network_functions() -> np.ndarray:
     """The C library's ``tanh`` and ``exp``, by address."""
     table = np.array(libm("tanh", "exp"), dtype=np.intp)
     table.setflags(write=False)
@@ -80,11 +82,16 @@ class NetworkArrays:
                         for n in spec.nodes))
 
 
+_ARRAYS: weakref.WeakKeyDictionary[CompiledNetwork, NetworkArrays] = \
+    weakref.WeakKeyDictionary()
+"""Each live compiled network's arrays (a cache: they are a function of the network)."""
+
+
 def _arrays(network: CompiledNetwork) -> NetworkArrays:
     """The network's arrays, made once per compiled network (matches share them)."""
-    arrays = getattr(network, "_arrays", None)
+    arrays = _ARRAYS.get(network)
     if arrays is None:
-        arrays = network._arrays = NetworkArrays(network)
+        arrays = _ARRAYS[network] = NetworkArrays(network)
     return arrays
 
 
@@ -121,7 +128,7 @@ class Policy:
         self.values = np.zeros(self.net.size)
         self.out = np.zeros(len(self.net.outputs))
 
-    def colour_rows(self, index: dict[str, int]) -> list[int] | None:
+    def colour_rows(self, index: Mapping[str, int]) -> list[int] | None:
         """The blob row of each colour the encoder reads, from a camera's colour ``index``
         (-1 for a colour the camera does not see); None where ``paper7`` lacks one (Python
         raises that error)."""
@@ -135,13 +142,15 @@ class Policy:
         ``paper7`` needs: Python raises the error)."""
         blobs = observation.blobs
         if type(blobs) is not Blobs:
+            note_fallback("network", "an observation's blobs are not a camera's Blobs")
             return None
-        if blobs._colours is not self._rows_for:
-            rows = self.colour_rows(blobs._index)
+        if blobs.colours is not self._rows_for:
+            rows = self.colour_rows(blobs.colour_index)
             if rows is None:
+                note_fallback("network", "the camera lacks a colour the encoder reads")
                 return None
             self.rows[:] = rows
-            self._rows_for = blobs._colours
+            self._rows_for = blobs.colours
         distance = 0.0
         if self.kind == PAPER7:
             me, ball = observation.view.robots[observation.robot], observation.view.ball
@@ -151,10 +160,10 @@ class Policy:
             encoder = self.encoder
             encoder.start_tick(observation.tick)
             self.values[latch] = 1.0 if encoder.met else 0.0
-        policy(self.kind, blobs._rows, self.rows, self.edges, self.constants, distance,
-               observation.breakbeam, observation.stalled, _functions(), net.inputs, net.bias,
-               net.response, net.activation, net.start, net.source, net.weight, net.outputs,
-               self.values, self.out)
+        policy(self.kind, blobs.rows, self.rows, self.edges, self.constants, distance,
+               observation.breakbeam, observation.stalled, network_functions(), net.inputs,
+               net.bias, net.response, net.activation, net.start, net.source, net.weight,
+               net.outputs, self.values, self.out)
         if latch is not None:
             encoder.met = self.values[latch] != 0.0
         return self.out.tolist()
@@ -162,11 +171,31 @@ class Policy:
 
 def policy_for(network: CompiledNetwork, encoder) -> Policy | None:
     """A :class:`Policy` for this network and encoder, or None where either is of a kind not
-    compiled here."""
-    if type(encoder) not in (Paper7Encoder, BlobsEncoder, MetEncoder) \
-            or not NetworkArrays.supports(network) or not libm_found():
+    compiled here (:func:`policy_problem` says which; the tally of
+    :func:`neatsoccer.kernels.status` counts it)."""
+    problem = policy_problem(network, encoder)
+    if problem is not None:
+        note_fallback("network", problem)
         return None
     return Policy(network, encoder)
+
+
+def policy_problem(network: CompiledNetwork, encoder) -> str | None:
+    """Why this network and encoder have no compiled policy, or None where they have one."""
+    if type(encoder) not in (Paper7Encoder, BlobsEncoder, MetEncoder):
+        return f"the {type(encoder).__name__} encoder is not compiled"
+    if not libm_found():
+        return "the C library's tanh and exp cannot be found"
+    if not NetworkArrays.supports(network):
+        spec = network.spec
+        if spec.recurrent:
+            return "a recurrent network"
+        if sys.version_info >= (3, 12):
+            return "Python 3.12 sums a network's links in another order than the kernel"
+        kinds = sorted({f"{n.aggregation}/{n.activation}" for n in spec.nodes
+                        if n.aggregation != "sum" or n.activation not in _ACTIVATIONS})
+        return f"nodes of kinds the kernel lacks ({', '.join(kinds)})"
+    return None
 
 
 # -- the kernel ------------------------------------------------------------------------------

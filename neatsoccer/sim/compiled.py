@@ -87,47 +87,68 @@ class Plan:
 def plan(world: World, cameras: Mapping[str, Camera], controllers: Mapping[str, Controller],
          act_every: Mapping[str, int], noisy: bool) -> Plan | None:
     """The compiled calls' arguments for this trial, or None where a part has no compiled
-    twin (then :func:`run_trial <neatsoccer.sim.trial.run_trial>` plays it in Python).
-    ``cameras`` (a rig's, or cameras of one spec) are computed together, as a
-    :class:`~neatsoccer.vision.camera.CameraRig` computes them: the same rows and draws."""
-    tick = world._compiled
-    if tick is None or not cameras:
-        return None
+    twin (then :func:`run_trial <neatsoccer.sim.trial.run_trial>` plays it in Python; see
+    :func:`plan_or_reason` for why). ``cameras`` (a rig's, or cameras of one spec) are
+    computed together, as a :class:`~neatsoccer.vision.camera.CameraRig` computes them: the
+    same rows and draws."""
+    found = plan_or_reason(world, cameras, controllers, act_every, noisy)
+    return found if isinstance(found, Plan) else None
+
+
+def plan_or_reason(world: World, cameras: Mapping[str, Camera],
+                   controllers: Mapping[str, Controller], act_every: Mapping[str, int],
+                   noisy: bool) -> Plan | str:
+    """:func:`plan`, or where a part has no compiled twin, why not (a phrase)."""
+    tick = world.compiled_tick
+    if tick is None:
+        return "the world ticks in Python"
+    if not cameras:
+        return "no robot has a camera"
     robots = tuple(cameras)
     lead = cameras[robots[0]]
-    if lead._compiled is None or any(
-            type(c) is not Camera or c.robot != name or c.spec != lead.spec
-            or c._afterimage.ticks for name, c in cameras.items()):
-        return None
+    if lead.compiled is None:
+        return "the cameras compute with the numpy kernels"
+    for name, camera in cameras.items():
+        if type(camera) is not Camera or camera.robot != name:
+            return f"robot {name}'s camera is not a neatsoccer Camera on that robot"
+        if camera.spec != lead.spec:
+            return "the cameras have different specs"
+        if camera.decay_ticks:
+            return "the camera has perceptual decay (decay_ticks > 0)"
     if any(r.spec.gripper.enabled for r in world.robots.values()):
-        return None  # the breakbeam uses math.hypot on Chipmunk's rotation: not compiled
+        # the breakbeam uses math.hypot on Chipmunk's rotation: not compiled
+        return "a robot has a gripper (its breakbeam is not compiled)"
     if len({id(c) for c in controllers.values()}) < len(controllers):
-        return None  # one object driving two robots: Python's order of acts decides its state
+        # Python's order of acts decides the shared object's state
+        return "one controller object drives two robots"
     names = list(world.robots)
     slots = {name: i for i, name in enumerate(robots)}
     for name, controller in controllers.items():
         if type(controller) is Goalie:
             if controller.mode not in policies.GOALIE_MODES:
-                return None
+                return f"goalie mode {controller.mode!r} is not compiled"
             if controller.mode != "static" and not _defends(world, name):
-                return None
+                return f"robot {name}'s goalie defends no goal"
             continue
-        if not (type(controller) is NetworkController and controller.policy is not None
-                and name in slots):
-            return None
+        if type(controller) is not NetworkController:
+            return f"robot {name}'s controller ({type(controller).__name__}) has no compiled twin"
+        if controller.policy is None:
+            return f"robot {name}'s network has no compiled policy"
+        if name not in slots:
+            return f"robot {name}'s network has no camera"
     view = world.view()
     missing = [name for name in robots if name not in view.robots]
     if missing:
-        return None  # Python raises the error
-    camera = lead._compiled
+        return f"no robot {missing[0]} in the view"  # Python raises the error
+    camera = lead.compiled
     image = lead.spec.mode == "image"
     if not image:  # what Camera.observe checks: the analytic mode's one object per colour
         for each in cameras.values():
-            each._check_colours(view)
-    prepared = camera._poses(view, robots)
+            each.check_colours(view)
+    prepared = camera.poses(view, robots)
     if not prepared.blas_agrees:
-        return None
-    index = lead._index
+        return "numpy's BLAS gives other bits than the compiled call for this camera's shapes"
+    index = lead.colour_index
     networks: dict[str, tuple[NetworkController, int, int]] = {}
     packed: list[tuple] = []
     column = 0
@@ -136,7 +157,7 @@ def plan(world: World, cameras: Mapping[str, Camera], controllers: Mapping[str, 
             compiled = controller.policy
             rows = compiled.colour_rows(index)
             if rows is None:
-                return None  # Python raises the missing colour's error
+                return f"the camera lacks a colour robot {name}'s encoder reads"
             count = len(compiled.net.outputs)
             networks[name] = (controller, column, count)
             packed.append((compiled, names.index(name), slots[name], act_every[name],
@@ -245,7 +266,7 @@ def sense(trig, bodies, tick, blobs, generator, jitter, drop, edges, chance, *ca
     """The analytic cameras' frame of this tick from the bodies' state (World.view's
     numbers): the noise draws from ``generator`` (:func:`neatsoccer.draws.addresses`; none
     if it is empty) into ``edges`` and ``chance``, camera by camera, as
-    :meth:`_Prepared.draw <neatsoccer.vision.compiled._Prepared.draw>` makes them in Python;
+    :meth:`Prepared.draw <neatsoccer.vision.compiled.Prepared.draw>` makes them in Python;
     the poses (:func:`_poses`); then :func:`project_rows`, whose rows go into ``blobs[tick]``
     (N, C, 6)."""
     if generator.shape[0]:
@@ -262,8 +283,8 @@ def sense(trig, bodies, tick, blobs, generator, jitter, drop, edges, chance, *ca
 @numba.njit(cache=True)
 def sense_image(trig, bodies, tick, blobs, generator, jitters, grainy, drops, shifts, grains,
                 chance, *camera):
-    """:func:`sense` for image cameras: the draws of :meth:`_ImagePrepared.draw
-    <neatsoccer.vision.compiled_image._ImagePrepared.draw>`, then :func:`project_image_rows
+    """:func:`sense` for image cameras: the draws of :meth:`ImagePrepared.draw
+    <neatsoccer.vision.compiled_image.ImagePrepared.draw>`, then :func:`project_image_rows
     <neatsoccer.vision.compiled_image.project_image_rows>`. Returns its painting flag."""
     if generator.shape[0]:
         for n in range(shifts.shape[0]):
@@ -445,7 +466,7 @@ def play(plan: Plan, ticks: int, stop_on_goal: bool, noise_rng: np.random.Genera
     ``ball``, ``actions``, ``breakbeam``, ``stalled`` (arrays), ``blobs`` and ``outputs``
     (name -> array), ``events``. Adds the seconds spent to ``spent``."""
     world = plan.world
-    tick = world._compiled
+    tick = world.compiled_tick
     robots, cameras, colours = len(world.robots), len(plan.robots), plan.colours
     functions, handles = tick.functions, tick.handles
     bodies = tick.state
@@ -457,7 +478,7 @@ def play(plan: Plan, ticks: int, stop_on_goal: bool, noise_rng: np.random.Genera
     outputs_log = np.zeros((ticks, width))
     read(functions, tick.ball, handles, bodies)
     record(0, bodies, tick.counters, poses, balls, stalled)
-    net_functions, goalie_functions = policies._functions(), policies.goalie_functions()
+    net_functions, goalie_functions = policies.network_functions(), policies.goalie_functions()
     api, scratch = python_api(), np.zeros(2, dtype=np.int64)
     # The noise is drawn in the kernels, from the generator's own C functions (as its methods
     # would draw it); where they cannot be called (no C library), in Python before each tick.
@@ -473,7 +494,7 @@ def play(plan: Plan, ticks: int, stop_on_goal: bool, noise_rng: np.random.Genera
         (net_functions, goalie_functions, api, scratch, *plan.policies, goalie_floats,
          goalie_ints, hunting, tick.actions, outputs_log, actions_log, functions, handles,
          tick.parameters, tick.settings, tick.wheels, tick.kicks),
-        (functions, tick.space, tick.ball, world._ball_half_decay, tick.substeps, tick.dt,
+        (functions, tick.space, tick.ball, world.ball_half_decay, tick.substeps, tick.dt,
          handles, tick.parameters, tick.counters, tick.wheels, bodies, poses, balls, stalled))
     events: list = []
     played = 0

@@ -21,6 +21,7 @@ from neatsoccer.control.neat_controller import NetworkController
 from neatsoccer.control.protocol import Controller, Observation
 from neatsoccer.fitness.trace import Trace
 from neatsoccer.frozen import frozen
+from neatsoccer.kernels import note_compiled, note_fallback
 from neatsoccer.vision.camera import Camera, CameraRig
 from neatsoccer.world.scenario import draw_scenario
 from neatsoccer.world.spec import WorldSpec
@@ -126,11 +127,21 @@ def run_trial(spec: WorldSpec, seed: int | Sequence[int],
     clock = perf_counter if timings is not None else _no_clock
     spent = {"camera": 0.0, "controllers": 0.0, "simulation": 0.0}
     plan = None
-    if observer is None and world._compiled is not None:
+    if observer is not None:
+        fallback = "an observer watches every tick (replay films with one)"
+    elif world.compiled_tick is None:
+        fallback = "the world ticks in Python"
+    else:
         # Every part compiled: the ticks run as compiled calls (neatsoccer.sim.compiled).
         from neatsoccer.sim import compiled
 
-        plan = compiled.plan(world, cameras, controllers, act_every, noise_rng is not None)
+        found = compiled.plan_or_reason(world, cameras, controllers, act_every,
+                                        noise_rng is not None)
+        plan, fallback = (found, "") if isinstance(found, compiled.Plan) else (None, found)
+    if plan is not None:
+        note_compiled("trial")
+    elif world.kernels == "numba":
+        note_fallback("trial", fallback)
     if plan is not None:
         recorded = compiled.play(plan, options.ticks, options.stop_on_goal, noise_rng, clock,
                                  spent)

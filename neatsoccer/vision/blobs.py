@@ -64,10 +64,10 @@ class Blobs(Mapping[str, Blob]):
         self._rows = rows
 
     @classmethod
-    def _trusted(cls, colours: tuple[str, ...], index: dict[str, int], rows: np.ndarray
-                 ) -> Blobs:
-        """A camera's own fast constructor: ``rows`` is already a (C, 6) float64 array that
-        nothing else writes to, and ``index`` maps ``colours`` to rows."""
+    def of_rows(cls, colours: tuple[str, ...], index: Mapping[str, int], rows: np.ndarray
+                ) -> Blobs:
+        """A camera's own fast constructor, without checks: ``rows`` is already a (C, 6)
+        float64 array that nothing else writes to, and ``index`` maps ``colours`` to rows."""
         blobs = cls.__new__(cls)
         rows.flags.writeable = False
         blobs._colours, blobs._index, blobs._rows = colours, index, rows
@@ -80,7 +80,20 @@ class Blobs(Mapping[str, Blob]):
 
     @property
     def colours(self) -> tuple[str, ...]:
+        """The colour classes, in row order (the same tuple object for every frame of a
+        camera, so that compiled readers can tell a camera's frames apart by identity)."""
         return self._colours
+
+    @property
+    def colour_index(self) -> Mapping[str, int]:
+        """Colour class -> its row. Read only."""
+        return self._index
+
+    @property
+    def rows(self) -> np.ndarray:
+        """(C, 6) the rows, in ``colours`` order, fields as :data:`BLOB_FIELDS` (read-only;
+        :meth:`as_array` gives the same)."""
+        return self._rows
 
     def __getitem__(self, colour: str) -> Blob:
         # A row is in BLOB_FIELDS order; tolist() gives Python floats, as float() would.
@@ -165,7 +178,15 @@ class BlobExtractor:
             centre = np.array(bgr(name), dtype=np.int16)
             low = np.clip(centre - tolerance, 0, 255).astype(np.uint8)
             high = np.clip(centre + tolerance, 0, 255).astype(np.uint8)
+            low.setflags(write=False)
+            high.setflags(write=False)
             self._bounds.append((low, high))
+
+    @property
+    def bounds(self) -> tuple[tuple[np.ndarray, np.ndarray], ...]:
+        """Per colour class, its least and greatest BGR values (uint8, read-only), which
+        ``cv2.inRange`` tests a pixel against."""
+        return tuple(self._bounds)
 
     def boxes(self, image: np.ndarray) -> np.ndarray:
         """(C, 5) left, top, width, height, pixel count of each colour's largest blob in a BGR

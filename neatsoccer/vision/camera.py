@@ -16,7 +16,8 @@ replay and debugging, are always numpy's and OpenCV's.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
+from types import MappingProxyType
 
 import numpy as np
 
@@ -42,11 +43,16 @@ class Painter:
         self.horizon = height_px // 2
         """First floor row: the first whose centre is not above the image centre."""
         labels = len(BGR_TABLE) + 1
-        self._above = np.zeros((labels, 3), np.uint8)
-        self._below = np.zeros((labels, 3), np.uint8)
-        self._above[1:] = self._below[1:] = BGR_TABLE
-        self._above[0] = BGR_TABLE[BACKDROP]
-        self._below[0] = BGR_TABLE[FLOOR]
+        above = np.zeros((labels, 3), np.uint8)
+        below = np.zeros((labels, 3), np.uint8)
+        above[1:] = below[1:] = BGR_TABLE
+        above[0] = BGR_TABLE[BACKDROP]
+        below[0] = BGR_TABLE[FLOOR]
+        above.setflags(write=False)
+        below.setflags(write=False)
+        self.above, self.below = above, below
+        """(labels, 3) BGR palettes above and below the horizon: label 0 (no run) is the
+        backdrop or the floor, label k + 1 colour index k. Read only."""
         self._cells = (height_px + 1) * width_px
         self._columns = np.arange(width_px)
 
@@ -64,8 +70,8 @@ class Painter:
         labels = steps.reshape(self.height + 1, width)[:-1].cumsum(axis=0).astype(np.intp)
         image = np.empty((self.height, width, 3), np.uint8)
         h = self.horizon
-        np.take(self._above, labels[:h], axis=0, out=image[:h])
-        np.take(self._below, labels[h:], axis=0, out=image[h:])
+        np.take(self.above, labels[:h], axis=0, out=image[:h])
+        np.take(self.below, labels[h:], axis=0, out=image[h:])
         return image
 
 
@@ -79,6 +85,7 @@ class Camera:
         self.robot = robot
         self.colours = spec.colours
         self._index = {name: i for i, name in enumerate(spec.colours)}
+        self._index_view = MappingProxyType(self._index)
         self._robots = (robot,)
         self._caster = ColumnCaster(spec)
         width, height = spec.width_px, spec.height_px
@@ -105,8 +112,28 @@ class Camera:
 
             painter = self._painter
             self._compiled = CompiledImage(spec, self._caster, self._analytic,
-                                           self._extractor, painter._above, painter._below,
+                                           self._extractor, painter.above, painter.below,
                                            painter.horizon)
+
+    # -- what the compiled trial loop reads (neatsoccer.sim.compiled) ----------------------
+
+    @property
+    def compiled(self):
+        """The compiled frame this camera's observations use
+        (:class:`~neatsoccer.vision.compiled.CompiledAnalytic` or
+        :class:`~neatsoccer.vision.compiled_image.CompiledImage`), or None with the numpy
+        kernels."""
+        return self._compiled
+
+    @property
+    def colour_index(self) -> Mapping[str, int]:
+        """Colour class -> its row in this camera's blobs. Read only."""
+        return self._index_view
+
+    @property
+    def decay_ticks(self) -> int:
+        """Control ticks a lost sighting persists (perceptual decay; 0: none)."""
+        return self._afterimage.ticks
 
     # -- the observation ------------------------------------------------------------------
 
@@ -143,7 +170,7 @@ class Camera:
 
     def _remember(self, rows: np.ndarray, tick: int) -> Blobs:
         """Blobs of this frame's rows (C, 6), after perceptual decay."""
-        return Blobs._trusted(self.colours, self._index, self._afterimage.apply(rows, tick))
+        return Blobs.of_rows(self.colours, self._index, self._afterimage.apply(rows, tick))
 
     def reset(self) -> None:
         """Forget the afterimage: call at the start of every trial."""
@@ -181,7 +208,7 @@ class Camera:
 
     def analytic(self, view: WorldView) -> Blobs:
         """The analytic noise-free blobs (no noise, no decay), whatever the spec's mode."""
-        self._check_colours(view)
+        self.check_colours(view)
         boxes = self._analytic.boxes(self.layers(view))
         return Blobs(self.colours, rows_from_boxes(boxes, self.spec.width_px,
                                                    self.spec.height_px, self.spec.min_blob_px))
@@ -190,7 +217,7 @@ class Camera:
         """Where the camera is in ``view``: metres and radians, world frame."""
         return _camera_pose(view.robots[self.robot])
 
-    def _check_colours(self, view: WorldView) -> None:
+    def check_colours(self, view: WorldView) -> None:
         """The analytic mode needs each colour class on at most one object (fact 2 of
         :mod:`neatsoccer.vision.analytic`). World files guarantee it; hand-built views may not.
         Colours are fixed for a world, so this checks once per world (its geometry object)."""
@@ -266,7 +293,7 @@ def _observe(cameras: Sequence[Camera], robots: tuple[str, ...], view: WorldView
         return [camera._from_image(lead._paint(cast, bottom, i), view, rng)
                 for i, camera in enumerate(cameras)]
     for camera in cameras:
-        camera._check_colours(view)
+        camera.check_colours(view)
     if lead._compiled is not None:
         rows = lead._compiled.rows(view, robots, rng)
     else:

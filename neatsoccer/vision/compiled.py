@@ -24,7 +24,7 @@ rows (:func:`cast_layers`), then occlusion, column chains and blob rows with the
   (:func:`neatsoccer.ccall.matmul`, numpy's own OpenBLAS), where a check on random matrices of
   the workspace's shapes gives numpy's bits; else numpy makes them between two calls. Every
   noise draw is made before the kernel runs, with the same generator calls in the same order
-  (a frame's draws never depend on the scene): in Python (:meth:`_Prepared.draw`), or in the
+  (a frame's draws never depend on the scene): in Python (:meth:`Prepared.draw`), or in the
   compiled trial loop from the generator's own C functions (:mod:`neatsoccer.draws`).
 - The rest is integers: rows, runs and boxes.
 
@@ -57,7 +57,7 @@ from neatsoccer.vision.raycast import (
     NEAR_M,
     WALL_LAYER,
     ColumnCaster,
-    _Workspace,
+    Workspace,
 )
 from neatsoccer.vision.spec import CameraSpec
 from neatsoccer.world.state import WorldView
@@ -71,11 +71,11 @@ class CompiledAnalytic:
 
     def __init__(self, spec: CameraSpec, caster: ColumnCaster, analytic: AnalyticBlobs) -> None:
         self.spec = spec
-        self._caster = caster
-        self._analytic = analytic
-        self._colours = len(spec.colours)
-        self._class_colour = analytic.colour_of_class.astype(np.int64)
-        self._prepared: dict[tuple[str, ...], _Prepared] = {}
+        self.caster = caster
+        self.analytic = analytic
+        self.colour_count = len(spec.colours)
+        self.class_colour = analytic.colour_of_class.astype(np.int64)
+        self._prepared: dict[tuple[str, ...], Prepared] = {}
 
     def layers(self, view: WorldView, robots: tuple[str, ...]
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -96,21 +96,21 @@ class CompiledAnalytic:
         return frame_rows(self._products(prepared)[1], *prepared.head, *ball_args, *tail)
 
     def project(self, view: WorldView, robots: tuple[str, ...]
-                ) -> tuple[_Workspace, np.ndarray, np.ndarray]:
+                ) -> tuple[Workspace, np.ndarray, np.ndarray]:
         """:meth:`ColumnCaster.project <neatsoccer.vision.raycast.ColumnCaster.project>`
         compiled, with the same bits: the workspace, (2, N) the cameras' positions, and
         (2B, N) ``local``; the workspace's rays and their matrix product as there. One compiled
         call (:func:`prepare`) does the per-robot arithmetic and the rays, and numpy makes the
         same two matrix products, because BLAS decides their bits."""
-        prepared = self._poses(view, robots)
+        prepared = self.poses(view, robots)
         positions, local = self._products(prepared)
         return prepared.work, positions, local
 
-    def _poses(self, view: WorldView, robots: tuple[str, ...]) -> _Prepared:
+    def poses(self, view: WorldView, robots: tuple[str, ...]) -> Prepared:
         """The prepared workspace for ``view`` and these cameras, with this frame's robot
         poses in it (x, y, and the heading's cosine and sine: Python's ``math``, as on the
         numpy path)."""
-        work = self._caster._workspace(view, robots)
+        work = self.caster.workspace(view, robots)
         prepared = self._prepared.get(robots)
         if prepared is None or prepared.work is not work:
             prepared = self._prepared[robots] = self._prepare(work, view, robots)
@@ -122,11 +122,11 @@ class CompiledAnalytic:
         prepared.flat_state[:] = values
         return prepared
 
-    def _prepare(self, work: _Workspace, view: WorldView, robots: tuple[str, ...]
-                 ) -> _Prepared:
-        return _Prepared(self, work, view, robots)
+    def _prepare(self, work: Workspace, view: WorldView, robots: tuple[str, ...]
+                 ) -> Prepared:
+        return Prepared(self, work, view, robots)
 
-    def _products(self, prepared: _Prepared) -> tuple[np.ndarray, np.ndarray]:
+    def _products(self, prepared: Prepared) -> tuple[np.ndarray, np.ndarray]:
         """:func:`prepare`, then numpy's two matrix products: (2, N) the cameras' positions
         and (2B, N) ``local``; the rays' product into the workspace."""
         prepare(*prepared.projection)
@@ -136,11 +136,11 @@ class CompiledAnalytic:
         return prepared.positions, local
 
     def _frame_inputs(self, view: WorldView, robots: tuple[str, ...],
-                      rng: np.random.Generator | None) -> tuple[_Prepared, tuple, tuple]:
+                      rng: np.random.Generator | None) -> tuple[Prepared, tuple, tuple]:
         """A frame's prepared workspace (with this frame's poses, and its noise drawn from
         ``rng`` when given), the ball's arguments and the arguments after them (with or
         without noise)."""
-        prepared = self._poses(view, robots)
+        prepared = self.poses(view, robots)
         tail = prepared.clean
         if rng is not None:
             tail = prepared.noisy
@@ -162,24 +162,24 @@ class CompiledAnalytic:
         return (local, *prepared.head, *self._ball_arguments(view), *prepared.tail)
 
 
-class _Prepared:
+class Prepared:
     """What the compiled frame keeps for one workspace (a world and a set of cameras): the
     blob finder's class layers, scratch for the noise draws and the robots' poses, which robot
     carries each camera, and the cameras' distances ahead of their robots' centres; and the
     kernels' arguments that stay the same from frame to frame (before and after the ball's)."""
 
-    def __init__(self, compiled: CompiledAnalytic, work: _Workspace, view: WorldView,
+    def __init__(self, compiled: CompiledAnalytic, work: Workspace, view: WorldView,
                  robots: tuple[str, ...]) -> None:
         self.work = work
-        self.class_layer = compiled._analytic.sources(work.layer_colours).astype(np.int64)
-        self.edges = np.zeros((len(robots), compiled._colours, 4))
-        self.chance = np.zeros((len(robots), compiled._colours))
+        self.class_layer = compiled.analytic.sources(work.layer_colours).astype(np.int64)
+        self.edges = np.zeros((len(robots), compiled.colour_count, 4))
+        self.chance = np.zeros((len(robots), compiled.colour_count))
         self.state = np.zeros((len(work.names), 4))
         self.flat_state = self.state.reshape(-1)
         self.cameras = np.array([work.names.index(name) for name in robots], dtype=np.int64)
         self.half_lengths = np.array([view.robots[name].length / 2 for name in robots])
         self.positions = np.zeros((2, len(robots)))
-        spec, caster = compiled.spec, compiled._caster
+        spec, caster = compiled.spec, compiled.caster
         self.projection = (self.state, self.cameras, self.half_lengths, work.robot_slots,
                            caster.u, work.constants, work.trig, work.rays, self.positions)
         """:func:`prepare`'s arguments."""
@@ -201,7 +201,7 @@ class _Prepared:
         """:func:`cast_layers`' arguments after the ball's."""
         self.jitter = float(spec.noise.blob_jitter_px)
         self.drop = float(spec.noise.drop_probability)
-        blobs = (self.class_layer, compiled._class_colour, self.edges, self.chance)
+        blobs = (self.class_layer, compiled.class_colour, self.edges, self.chance)
         self.noisy = (*self.tail, *blobs, self.jitter, self.drop, spec.min_blob_px)
         """:func:`frame_rows`' arguments after the ball's, with the spec's blob noise."""
         self.clean = (*self.tail, *blobs, 0.0, 0.0, spec.min_blob_px)

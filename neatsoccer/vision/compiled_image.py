@@ -40,13 +40,13 @@ from neatsoccer.vision.analytic import AnalyticBlobs
 from neatsoccer.vision.blobs import BlobExtractor
 from neatsoccer.vision.compiled import (
     CompiledAnalytic,
-    _Prepared,
+    Prepared,
     cast_layers,
     occlude,
     project_products,
 )
 from neatsoccer.vision.noise import grain_draws, grain_table
-from neatsoccer.vision.raycast import WALL_LAYER, ColumnCaster, _Workspace
+from neatsoccer.vision.raycast import WALL_LAYER, ColumnCaster, Workspace
 from neatsoccer.vision.spec import CameraSpec
 from neatsoccer.world.state import WorldView
 
@@ -64,7 +64,7 @@ class CompiledImage(CompiledAnalytic):
         ``horizon`` row."""
         super().__init__(spec, caster, analytic)
         self.channel_bits = channel_bits(extractor)
-        self.bounds = np.array(extractor._bounds, dtype=np.int64).reshape(-1, 2, 3)
+        self.bounds = np.array(extractor.bounds, dtype=np.int64).reshape(-1, 2, 3)
         """(C, 2, 3) each class's least and greatest BGR values (``cv2.inRange``'s)."""
         self.above, self.below, self.horizon = above, below, horizon
 
@@ -84,7 +84,7 @@ class CompiledImage(CompiledAnalytic):
         return rows, prepared.images.copy()
 
     def _frame(self, view: WorldView, robots: tuple[str, ...], rng: np.random.Generator | None,
-               full: bool) -> tuple[np.ndarray, _ImagePrepared]:
+               full: bool) -> tuple[np.ndarray, ImagePrepared]:
         prepared, ball_args, tail = self._frame_inputs(view, robots, rng)
         if full:
             tail = (*tail[:-2], True, tail[-1])
@@ -98,9 +98,9 @@ class CompiledImage(CompiledAnalytic):
         check_painted(painted)
         return rows, prepared
 
-    def _prepare(self, work: _Workspace, view: WorldView, robots: tuple[str, ...]
-                 ) -> _ImagePrepared:
-        return _ImagePrepared(self, work, view, robots)
+    def _prepare(self, work: Workspace, view: WorldView, robots: tuple[str, ...]
+                 ) -> ImagePrepared:
+        return ImagePrepared(self, work, view, robots)
 
 
 def check_painted(painted: bool) -> None:
@@ -116,18 +116,18 @@ def channel_bits(extractor: BlobExtractor) -> np.ndarray:
     class ``k``'s tolerance range on that BGR channel, as ``cv2.inRange`` tests it."""
     bits = np.zeros((3, 256), dtype=np.int64)
     values = np.arange(256)
-    for k, (low, high) in enumerate(extractor._bounds):
+    for k, (low, high) in enumerate(extractor.bounds):
         for channel in range(3):
             inside = (values >= low[channel]) & (values <= high[channel])
             bits[channel, inside] |= 1 << k
     return bits
 
 
-class _ImagePrepared(_Prepared):
+class ImagePrepared(Prepared):
     """What the compiled image frame keeps for one workspace: the analytic frame's (its cast
     arguments), scratch for the pixel noise, colour shift and drop draws, and the images."""
 
-    def __init__(self, compiled: CompiledImage, work: _Workspace, view: WorldView,
+    def __init__(self, compiled: CompiledImage, work: Workspace, view: WorldView,
                  robots: tuple[str, ...]) -> None:
         super().__init__(compiled, work, view, robots)
         spec = compiled.spec

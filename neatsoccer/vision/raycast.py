@@ -102,7 +102,7 @@ class Projection(NamedTuple):
     """N cameras' positions and rays in the frames of B boxes (walls, then robots), before the
     slab test: what :meth:`ColumnCaster.project` gives both cast paths."""
 
-    work: _Workspace
+    work: Workspace
     """The caster's constants and scratch arrays for this world and these cameras."""
     xs: list[float]
     """(N,) metres: each camera's x (world frame)."""
@@ -143,7 +143,7 @@ class _Walls:
             self.half[:, i] = length / 2, wall.thickness / 2
 
 
-class _Workspace:
+class Workspace:
     """What :meth:`ColumnCaster.cast_many` needs for one world and one set of N cameras.
 
     Boxes are the walls, then the robots in the view's order; the slab test has a row per box
@@ -303,11 +303,12 @@ class ColumnCaster:
         self._horizon = min(max(math.ceil(self.centre_row - 0.5), 0), height)
         """The first and one-past-last row of a layer at infinite depth."""
         self._walls: _Walls | None = None
-        self._workspaces: dict[tuple[str, ...], _Workspace] = {}
+        self._workspaces: dict[tuple[str, ...], Workspace] = {}
 
-    def _workspace(self, view: WorldView, cameras: tuple[str, ...]) -> _Workspace:
+    def workspace(self, view: WorldView, cameras: tuple[str, ...]) -> Workspace:
         """The workspace for ``view``'s world and these cameras: the kept one while it fits,
-        else a new one."""
+        else a new one. The compiled frame (:mod:`neatsoccer.vision.compiled`) reads its
+        arrays; nothing else writes them."""
         work = self._workspaces.get(cameras)
         if work is not None and work.fits(view):
             return work
@@ -316,7 +317,7 @@ class ColumnCaster:
                              and view.geometry != walls.geometry):
             walls = self._walls = _Walls(view.geometry)
             self._workspaces.clear()
-        work = self._workspaces[cameras] = _Workspace(self, walls, view, cameras)
+        work = self._workspaces[cameras] = Workspace(self, walls, view, cameras)
         return work
 
     def cast(self, view: WorldView, robot: str) -> Layers:
@@ -347,7 +348,7 @@ class ColumnCaster:
         <neatsoccer.vision.compiled.CompiledAnalytic.project>`) makes the same two calls.
         Sines and cosines are Python's ``math`` (the C library's), on both paths."""
         cameras = tuple(robots)
-        work = self._workspace(view, cameras)
+        work = self.workspace(view, cameras)
         everyone = view.robots
         values = []
         for r in everyone.values():
@@ -448,7 +449,7 @@ class ColumnCaster:
         np.minimum(whole, self.spec.height_px, out=rows[:cut], casting="unsafe")
         return Cast(depth, rows[:, 0], rows[:, 1], wall_colour, seen, work.layer_colours)
 
-    def _ball(self, work: _Workspace, ball, xs: list[float], ys: list[float], trig: np.ndarray,
+    def _ball(self, work: Workspace, ball, xs: list[float], ys: list[float], trig: np.ndarray,
               depth: np.ndarray) -> list | tuple[np.ndarray, np.ndarray] | None:
         """Writes the ball layer's depth (N, W) into ``depth``: an upright cylinder, solving
         ``|camera + t * ray - centre| = radius``. Returns None if no column sees it, else the

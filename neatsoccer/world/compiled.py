@@ -44,6 +44,7 @@ from pymunk._chipmunk import ffi
 
 from neatsoccer.ccall import get_double, get_vect, libm, of_double, set_double, set_vect
 from neatsoccer.kernels import fresh_caches
+from neatsoccer.world import chipmunk as cp
 from neatsoccer.world.robot import Robot
 from neatsoccer.world.spec import RobotSpec
 from neatsoccer.world.state import STOP, Event
@@ -250,7 +251,7 @@ def calls_problem() -> str | None:
     space.add(body, anchor, pivot)
     values = np.array([0.3, -1.7, 2.25, -0.5, 0.9, -1.3, 0.125, -0.375])
     out = np.zeros(10)
-    _probe(functions(), address(body._body), address(pivot._constraint), values, out)
+    _probe(functions(), address(cp.handle(body)), address(cp.handle(pivot)), values, out)
     expected = [*body.position, *body.velocity, body.angle, body.angular_velocity,
                 *body.rotation_vector, math.cos(values[4]), math.sin(values[4])]
     if out.tolist() != expected or tuple(pivot.anchor_a) != (0.125, -0.375):
@@ -318,10 +319,10 @@ class CompiledTick:
         robots = list(world.robots.values())
         self.robots = tuple(world.robots.items())
         self.functions = functions()
-        self.space = address(world._space)
-        self.ball = address(world._ball)
-        self.handles = np.array([[address(r._body), address(r._control), address(r._pivot)]
-                                 for r in robots], dtype=np.intp).reshape(len(robots), 3)
+        self.space = address(world.space_handle)
+        self.ball = address(world.ball_handle)
+        self.handles = np.array([[address(handle) for handle in r.handles] for r in robots],
+                                dtype=np.intp).reshape(len(robots), 3)
         self.parameters = np.array(
             [[r.spec.max_wheel_speed, r.spec.wheel_base, r.half_wheel_base,
               r.spec.stall.min_command, r.spec.stall.speed_fraction] for r in robots],
@@ -351,7 +352,7 @@ class CompiledTick:
                    self.wheels, self.actions, self.kicks):
             self.kick(events)
         self.end(events, advance(self.functions, self.space, self.ball,
-                                 self.world._ball_half_decay, self.substeps, self.dt,
+                                 self.world.ball_half_decay, self.substeps, self.dt,
                                  self.handles, self.parameters, self.counters, self.wheels))
         return events
 
@@ -360,17 +361,13 @@ class CompiledTick:
 
     def begin(self) -> list:
         """Start a tick: its (empty) event list, which the collision callbacks fill."""
-        world = self.world
-        world._events = events = []
-        world._seen_this_tick = set()
-        world._view = None
-        return events
+        return self.world.begin_tick()
 
     def kick(self, events: list) -> None:
         """The kicks :func:`command` fired (``kicks``): World.step's, in robot order."""
         for (name, robot), fired in zip(self.robots, self.kicks.tolist(), strict=True):
             if fired:
-                self.world._fire_kicker(name, robot, events)
+                self.world.fire_kicker(name, robot, events)
 
     def end(self, events: list, stalls: int) -> None:
         """Finish a tick after :func:`advance` (which found ``stalls`` stalled robots)."""

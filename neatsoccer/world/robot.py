@@ -18,6 +18,7 @@ with the robot by itself and the physics steps run without any Python in between
 from __future__ import annotations
 
 import math
+from typing import Any, NamedTuple
 
 import pymunk
 
@@ -39,6 +40,15 @@ _get_rotation, _get_angular_velocity = cp.get_rotation, cp.get_angular_velocity
 _set_angular_velocity, _set_pivot_anchor_a = cp.set_angular_velocity, cp.set_pivot_anchor_a
 _cos, _sin = math.cos, math.sin
 _ORIGIN = (0.0, 0.0)
+
+
+class RobotHandles(NamedTuple):
+    """A robot's Chipmunk handles (cffi pointers; see :func:`neatsoccer.world.chipmunk.handle`)."""
+
+    body: Any
+    control: Any
+    """The kinematic body that drives ``body`` through the pivot and gear joints."""
+    pivot: Any
 
 
 def _clip(value: float) -> float:
@@ -90,6 +100,9 @@ class Robot:
         self._body = cp.handle(body)
         self._control = cp.handle(control)
         self._pivot = cp.handle(pivot)
+        self.handles = RobotHandles(self._body, self._control, self._pivot)
+        """Chipmunk's handles of the robot's body, its control body and their pivot joint:
+        what compiled code (:mod:`neatsoccer.world.compiled`) calls Chipmunk with. Read only."""
 
         self.front = half_l
         self.gripper = gripper.enabled

@@ -203,16 +203,14 @@ class World:
         """
         if self._compiled is not None:
             return self._compiled.step(actions)
-        self._events = events = []
-        self._seen_this_tick = set()
-        self._view = None
+        events = self.begin_tick()
         for name, robot in self.robots.items():
             kick = robot.command(actions.get(name, STOP))
             if robot.kick_cooldown > 0:
                 robot.kick_cooldown -= 1
             elif kick and robot.spec.kicker.enabled:
                 robot.kick_cooldown = robot.spec.kicker.cooldown_ticks
-                self._fire_kicker(name, robot, events)
+                self.fire_kicker(name, robot, events)
 
         self._damp_ball()
         step, space, dt = cp.space_step, self._space, self._physics_dt
@@ -226,9 +224,19 @@ class World:
         self.tick += 1
         return events
 
-    def _fire_kicker(self, name: str, robot: Robot, events: list[Event]) -> None:
+    def begin_tick(self) -> list[Event]:
+        """Start a control tick: its (empty) event list, which the collision callbacks and
+        the kicks fill. ``step`` calls this; so does compiled code that makes a tick's calls
+        itself (:mod:`neatsoccer.world.compiled`, :mod:`neatsoccer.sim.compiled`)."""
+        self._events = events = []
+        self._seen_this_tick = set()
+        self._view = None
+        return events
+
+    def fire_kicker(self, name: str, robot: Robot, events: list[Event]) -> None:
         """``robot``'s kicker fires: the ball, if in its zone, gets the kick's impulse along
-        the robot's heading; a ``kick`` event either way."""
+        the robot's heading; a ``kick`` event either way (appended to ``events``). Part of
+        ``step``; compiled ticks call it between their calls."""
         position = self.ball.position
         hit = robot.ball_in_kick_zone(position.x, position.y, self.spec.ball.radius)
         if hit:
@@ -264,6 +272,28 @@ class World:
     # -- reading --------------------------------------------------------------------------
 
     @property
+    def compiled_tick(self):
+        """The compiled tick (:class:`neatsoccer.world.compiled.CompiledTick`) that ``step``
+        and ``view`` use, or None where the world ticks in Python (see :attr:`kernels`)."""
+        return self._compiled
+
+    @property
+    def ball_half_decay(self) -> float:
+        """The factor the ball's velocity and spin are multiplied by before and after a
+        tick's physics steps (half a control tick of rolling friction)."""
+        return self._ball_half_decay
+
+    @property
+    def space_handle(self):
+        """Chipmunk's handle of the Space (see :func:`neatsoccer.world.chipmunk.handle`)."""
+        return self._space
+
+    @property
+    def ball_handle(self):
+        """Chipmunk's handle of the ball's body."""
+        return self._ball
+
+    @property
     def time(self) -> float:
         """Seconds since the start of the trial."""
         return self.tick * self.spec.physics.control_dt
@@ -281,7 +311,7 @@ class World:
             get_position, get_velocity = cp.get_position, cp.get_velocity
             get_angle, get_spin = cp.get_angle, cp.get_angular_velocity
             for robot in self.robots.values():
-                body = robot._body
+                body = robot.handles.body
                 position, velocity = get_position(body), get_velocity(body)
                 bodies += (position.x, position.y, get_angle(body), velocity.x, velocity.y,
                            get_spin(body))

@@ -29,17 +29,17 @@ def plans(monkeypatch):
     from neatsoccer.sim import compiled
 
     made = {"compiled": 0, "python": 0}
-    original = compiled.plan
+    original = compiled.plan_or_reason
 
     def counting(*args):
         result = original(*args)
-        made["compiled" if result is not None else "python"] += 1
+        made["compiled" if isinstance(result, compiled.Plan) else "python"] += 1
         return result
 
-    monkeypatch.setattr(compiled, "plan", counting)
+    monkeypatch.setattr(compiled, "plan_or_reason", counting)
 
     def python():
-        monkeypatch.setattr(compiled, "plan", lambda *args: None)
+        monkeypatch.setattr(compiled, "plan_or_reason", lambda *args: "turned off by a test")
 
     made["off"] = python
     return made

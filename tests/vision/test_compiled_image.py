@@ -72,7 +72,7 @@ def test_the_compiled_frame_paints_and_corrupts_the_numpy_image(phase2, numba_ke
     spec = with_noise(IMAGE, noise)
     views = random_play(phase2, 3, 20)
     for robots in (ROBOTS, ("goalie",)):
-        compiled = Camera(spec, robots[0], "numba")._compiled
+        compiled = Camera(spec, robots[0], "numba").compiled
         cameras = [Camera(spec, name, "numpy") for name in robots]
         rng, expected_rng = np.random.default_rng(3), np.random.default_rng(3)
         for scene in views:
@@ -153,7 +153,7 @@ def test_the_default_pixel_noise_never_changes_a_pixels_class(numba_kernels):
     a pixel sigma of 7 frays blobs."""
     from neatsoccer.vision.compiled_image import UNFIXED, _fixed_classes
 
-    compiled = Camera(IMAGE, "player", "numba")._compiled
+    compiled = Camera(IMAGE, "player", "numba").compiled
     fixed = np.empty((2, len(compiled.above)), dtype=np.int64)
     extremes = [np.array(shift, dtype=np.float32)
                 for shift in itertools.product((-10.0, 0.0, 10.0), repeat=3)]

@@ -93,7 +93,7 @@ def test_kernels_agree_with_and_without_numpy_blas(phase2, numba_kernels, monkey
     for robots in (ROBOTS, ("player",)):  # one camera: numpy's product is a matrix-vector one
         rig = CameraRig(CameraSpec(noise=DEFAULT_NOISE), robots, "numba")
         rig.observe(views[0], np.random.default_rng(0))
-        prepared = next(iter(rig._cameras[0]._compiled._prepared.values()))
+        prepared = next(iter(rig.cameras[rig.robots[0]].compiled._prepared.values()))
         assert prepared.blas_agrees == (blas != "numpy")
         assert_kernels_agree(CameraSpec(noise=DEFAULT_NOISE), views, robots)
 
@@ -172,7 +172,7 @@ def test_the_compiled_cast_is_the_numpy_cast_to_the_bit(phase2, geometry, numba_
     for spec, scene in cases:
         for robots in (ROBOTS, ("defender",)):
             camera = Camera(spec, robots[0], "numba")
-            depth, start, end, wall_colour = camera._compiled.layers(scene, robots)
+            depth, start, end, wall_colour = camera.compiled.layers(scene, robots)
             cast = camera._caster.cast_layer_major(scene, robots)
             assert np.array_equal(depth.view(np.int64), cast.depth.view(np.int64))
             assert np.array_equal(start, cast.start)

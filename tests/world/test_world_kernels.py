@@ -47,7 +47,7 @@ def play_both(spec, seed: int, ticks: int, hold: float) -> dict[str, int]:
     rng = np.random.default_rng(seed)
     scenario = draw_scenario(spec, rng)
     reference, compiled = World(spec, scenario, "numpy"), World(spec, scenario, "numba")
-    assert reference._compiled is None and compiled._compiled is not None
+    assert reference.compiled_tick is None and compiled.compiled_tick is not None
     assert compiled.view() == reference.view()
     counts: dict[str, int] = {}
     held = {name: random_action(rng) for name in spec.robot_names}
@@ -105,7 +105,7 @@ def test_compiled_world_keeps_the_robot_module_constants():
 def test_default_kernels_pick_the_compiled_tick(phase2):
     world = World.from_rng(phase2, np.random.default_rng(0))
     assert world.kernels == default_kernels()
-    assert (world._compiled is not None) == (world.kernels == "numba")
+    assert (world.compiled_tick is not None) == (world.kernels == "numba")
 
 
 def test_a_world_that_cannot_call_chipmunk_warns_and_ticks_in_python(phase2, monkeypatch):
@@ -115,6 +115,6 @@ def test_a_world_that_cannot_call_chipmunk_warns_and_ticks_in_python(phase2, mon
     monkeypatch.delenv("NEATSOCCER_NUMBA", raising=False)
     with pytest.warns(RuntimeWarning, match="the probe disagrees: the world ticks in Python"):
         world = World.from_rng(phase2, np.random.default_rng(0))
-    assert world.kernels == "numpy" and world._compiled is None
+    assert world.kernels == "numpy" and world.compiled_tick is None
     with pytest.raises(RuntimeError, match="the probe disagrees; set NEATSOCCER_NUMBA=0"):
         World(phase2, draw_scenario(phase2, np.random.default_rng(0)), "numba")
