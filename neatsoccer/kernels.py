@@ -33,7 +33,7 @@ import sys
 from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Literal, get_args
+from typing import Any, Literal, get_args
 
 Kernels = Literal["numpy", "numba"]
 
@@ -74,6 +74,26 @@ def check_kernels(kernels: str) -> Kernels:
                           "with pip install 'neatsoccer[fast]', or set "
                           f"{ENVIRONMENT_VARIABLE}=0")
     return kernels  # type: ignore[return-value]
+
+
+_SHARED_COMPILING: list[tuple[tuple[Any, ...], int]] = []
+"""This process's part in a worker pool's first compile (see :func:`share_compiling`)."""
+
+
+def share_compiling(locks: tuple[Any, ...], turn: int) -> None:
+    """Make this process (one worker of a pool) compile the trial loop's kernel groups in
+    its own order, each under its group's lock: ``locks`` (one per group, shared by the
+    pool's workers, e.g. ``multiprocessing`` locks) and ``turn`` (the worker's number). Two
+    workers that start together then compile different groups at the same time, and each
+    loads the other's from numba's cache instead of compiling it again (see
+    :func:`neatsoccer.sim.compiled.compile_kernels`). Call once per worker process, at its
+    start."""
+    _SHARED_COMPILING[:] = [(tuple(locks), turn)]
+
+
+def compiling_shared() -> tuple[tuple[Any, ...], int] | None:
+    """The locks and turn :func:`share_compiling` set in this process, or None."""
+    return _SHARED_COMPILING[0] if _SHARED_COMPILING else None
 
 
 COMPILED_SOURCES = ("ccall.py", "draws.py", "world/compiled.py", "world/robot.py",

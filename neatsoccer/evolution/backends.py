@@ -17,6 +17,12 @@ from typing import Any, Protocol
 from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evolution.evaluate import EvaluationContext, MatchResult, MatchWorker
 from neatsoccer.evolution.matches import MatchJob
+from neatsoccer.kernels import share_compiling
+
+KERNEL_GROUPS = 2
+"""The trial loop's kernel groups that a pool's workers compile side by side (as many as
+:data:`neatsoccer.sim.compiled.KERNEL_GROUPS`, which imports numba; a test checks they
+agree)."""
 
 
 class Backend(Protocol):
@@ -61,8 +67,13 @@ class SerialBackend:
 _PROCESS_WORKER: MatchWorker | None = None
 
 
-def _init_process(context: EvaluationContext) -> None:
+def _init_process(context: EvaluationContext, compile_locks: tuple, started: Any) -> None:
     global _PROCESS_WORKER  # one worker object per pool process, built once
+    with started.get_lock():
+        turn = started.value
+        started.value += 1
+    # The workers split numba's first compile between them (see neatsoccer.kernels).
+    share_compiling(compile_locks, turn)
     _PROCESS_WORKER = MatchWorker(context)
 
 
@@ -80,8 +91,10 @@ class ProcessBackend:
         self.workers = workers or os.cpu_count() or 1
         self.chunk_size = chunk_size
         # spawn: no inherited locks or threads, and the same behaviour on every platform.
-        self._pool = multiprocessing.get_context("spawn").Pool(
-            self.workers, initializer=_init_process, initargs=(context,))
+        spawn = multiprocessing.get_context("spawn")
+        locks = tuple(spawn.Lock() for _ in range(KERNEL_GROUPS))
+        self._pool = spawn.Pool(self.workers, initializer=_init_process,
+                                initargs=(context, locks, spawn.Value("i", 0)))
 
     def evaluate(self, jobs: Sequence[MatchJob]) -> list[MatchResult]:
         results: list[MatchResult] = []

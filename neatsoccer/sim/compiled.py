@@ -5,10 +5,10 @@ Where every part of a trial has a compiled twin (the world's tick, a rig's camer
 numpy's BLAS, network controllers with compiled policies, the scripted goalie), a tick needs
 no world view, observation or blobs in Python. :func:`plan` says whether a trial qualifies
 and gathers what the calls take; :func:`play` runs it. Each tick makes three calls:
-:func:`sense` (the camera noise, drawn from the trial generator's own C functions as the
-camera's Python calls would draw it, see :mod:`neatsoccer.draws`; the bodies' poses into the
-camera's frame, its blob rows into the record), :func:`decide` (every controller that acts
-this tick, then the world's commands, :func:`neatsoccer.world.compiled.command`) and
+:func:`sense_tick` (the camera noise, drawn from the trial generator's own C functions as
+the camera's Python calls would draw it, see :mod:`neatsoccer.draws`; the bodies' poses into
+the camera's frame, its blob rows into the record), :func:`decide_tick` (every controller that
+acts this tick, then the world's commands, :func:`neatsoccer.world.compiled.command`) and
 :func:`finish` (the physics, :func:`neatsoccer.world.compiled.advance`, and the tick's
 record). Kicks and events stay in Python between them, as in :meth:`CompiledTick.step
 <neatsoccer.world.compiled.CompiledTick.step>`. What the calls take but the tick is held
@@ -22,8 +22,8 @@ the camera's frame (:func:`neatsoccer.vision.compiled.project_rows`, or
 :func:`neatsoccer.vision.compiled_image.project_image_rows` for image cameras). A test plays
 trials both ways and compares the traces; ``benchmarks/trace_digest.py`` hashes them.
 
-What is timed as ``camera`` is :func:`sense` (and the noise draws, where Python makes them);
-``controllers`` is :func:`decide`, which also sets up the world's commands (part of
+What is timed as ``camera`` is :func:`sense_tick` (and the noise draws, where Python makes them);
+``controllers`` is :func:`decide_tick`, which also sets up the world's commands (part of
 ``simulation`` in the Python loop); ``simulation`` the rest.
 """
 
@@ -46,10 +46,11 @@ from neatsoccer.control.goalie import Goalie
 from neatsoccer.control.neat_controller import NetworkController
 from neatsoccer.control.protocol import Controller
 from neatsoccer.draws import addresses, fill_standard_normal, fill_uniform01
-from neatsoccer.kernels import fresh_caches
+from neatsoccer.kernels import compiling_shared, fresh_caches
 from neatsoccer.vision.camera import Camera
-from neatsoccer.vision.compiled import project_rows
+from neatsoccer.vision.compiled import blob_rows, cast_layers, project_products
 from neatsoccer.vision.compiled_image import check_painted, project_image_rows
+from neatsoccer.vision.raycast import NEAR_M
 from neatsoccer.world.compiled import STALLED, advance, command, read
 from neatsoccer.world.world import World
 
@@ -70,14 +71,14 @@ class Plan:
     colours: int
     image: bool
     """Whether the cameras are image cameras (:func:`sense_image`), else analytic
-    (:func:`sense`)."""
+    (:func:`sense_tick`)."""
     camera: tuple
-    """:func:`sense`'s or :func:`sense_image`'s camera arguments: the frame's prepared
+    """:func:`sense_tick`'s or :func:`sense_image`'s camera arguments: the frame's prepared
     arrays."""
     frame: Any
     """The camera frame's prepared workspace (its noise draws)."""
     policies: tuple
-    """:func:`decide`'s arrays for the network controllers, packed (see :func:`_pack`)."""
+    """:func:`decide_tick`'s arrays for the network controllers, packed (see :func:`_pack`)."""
     goalies: tuple
     networks: dict[str, tuple[NetworkController, int, int]]
     """name -> (controller, first output column, output count) in the outputs record."""
@@ -181,9 +182,13 @@ def plan_or_reason(world: World, cameras: Mapping[str, Camera],
     tail = prepared.noisy if noisy else prepared.clean
     camera_args = (*numpy_blas(), *prepared.projection, prepared.local, *prepared.head,
                    float(ball.radius), 2 * ball.radius <= spec.mount_height_m, *tail)
-    # sense() fills the poses (the projection's first array) and puts the ball's x and y at
-    # BALL_AT, where project_rows takes them.
+    # sense_tick() fills the poses (the projection's first array) and puts the ball's x and y
+    # at BALL_AT, where project_rows takes them (and, for analytic cameras, splits the rest
+    # at CAST_AT and BLOBS_AT as project_rows does).
     assert camera_args[2] is prepared.state and camera_args[BALL_AT - 1] is prepared.head[-1]
+    assert image or (camera_args[CAST_AT] is prepared.local
+                     and camera_args[HEIGHT_AT] == spec.height_px
+                     and camera_args[BLOBS_AT - 1] == NEAR_M)
     goalies = (np.array(goalie_rows, dtype=float).reshape(-1, 10),
                np.array(goalie_modes, dtype=np.int64).reshape(-1, 3),
                np.zeros(len(goalie_rows), dtype=np.int64))
@@ -255,35 +260,52 @@ def _heading(angle: float) -> float:
 BALL_AT = 20
 """Where the ball's x and y go among :func:`project_rows`' arguments (after the BLAS pair,
 the nine of the projection, ``local`` and the eight of the cast)."""
+CAST_AT = 11
+"""Where :func:`~neatsoccer.vision.compiled.cast_layers`' arguments start among them
+(``local``; :func:`~neatsoccer.vision.compiled.project_products` takes those before and
+the two after)."""
+PRODUCTS_END = CAST_AT + 3
+"""Where project_products' arguments end (``local`` and the two after it are its last)."""
+BLOBS_AT = BALL_AT + 11
+"""Where :func:`~neatsoccer.vision.compiled.blob_rows`' own arguments start among them (after
+the ball's five and the cast's last six, whose last but one is the image height)."""
+HEIGHT_AT = BLOBS_AT - 2
+"""The image height among them (numba slices and indexes a tuple by constants alone: these
+are module constants, not sums in the kernel)."""
 
 
 _NO_GENERATOR = np.zeros(0, dtype=np.int64)
-""":func:`sense`'s generator when it draws nothing."""
+""":func:`sense_tick`'s generator when it draws nothing."""
 
 
 @numba.njit(cache=True)
-def sense(trig, bodies, tick, blobs, generator, jitter, drop, edges, chance, *camera):
-    """The analytic cameras' frame of this tick from the bodies' state (World.view's
-    numbers): the noise draws from ``generator`` (:func:`neatsoccer.draws.addresses`; none
-    if it is empty) into ``edges`` and ``chance``, camera by camera, as
+def sense_tick(trial, tick):
+    """The analytic cameras' frame of ``tick`` from the bodies' state (World.view's
+    numbers): the noise draws from the trial's generator (:func:`neatsoccer.draws.addresses`;
+    none if it is empty) into ``edges`` and ``chance``, camera by camera, as
     :meth:`Prepared.draw <neatsoccer.vision.compiled.Prepared.draw>` makes them in Python;
-    the poses (:func:`_poses`); then :func:`project_rows`, whose rows go into ``blobs[tick]``
-    (N, C, 6)."""
+    the poses (:func:`_poses`); then what :func:`project_rows` does (its two parts called
+    here, one call level fewer to compile), whose rows go into ``blobs[tick]`` (N, C, 6)."""
+    generator, bodies, camera = trial.generator, trial.bodies, trial.camera
+    jitter, drop, edges, chance = trial.draws
     if generator.shape[0]:
         for n in range(edges.shape[0]):
             if jitter:
                 fill_standard_normal(generator, edges[n])
             if drop:
                 fill_uniform01(generator, chance[n])
-    _poses(trig, bodies, camera[2])
-    _put(blobs, tick, project_rows(*camera[:BALL_AT], bodies[0], bodies[1],
-                                   *camera[BALL_AT:]))
+    _poses(trial.trig, bodies, camera[2])
+    project_products(*camera[:PRODUCTS_END])
+    near, start, end, wall_colour = cast_layers(*camera[CAST_AT:BALL_AT], bodies[0], bodies[1],
+                                                *camera[BALL_AT:BLOBS_AT])
+    _put(trial.blobs, tick, blob_rows(near, start, end, wall_colour, camera[HEIGHT_AT],
+                                      *camera[BLOBS_AT:]))
 
 
 @numba.njit(cache=True)
 def sense_image(trig, bodies, tick, blobs, generator, jitters, grainy, drops, shifts, grains,
                 chance, *camera):
-    """:func:`sense` for image cameras: the draws of :meth:`ImagePrepared.draw
+    """:func:`sense_tick` for image cameras: the draws of :meth:`ImagePrepared.draw
     <neatsoccer.vision.compiled_image.ImagePrepared.draw>`, then :func:`project_image_rows
     <neatsoccer.vision.compiled_image.project_image_rows>`. Returns its painting flag."""
     if generator.shape[0]:
@@ -327,18 +349,21 @@ def _poses(trig, bodies, state) -> None:
 
 
 @numba.njit(cache=True)
-def decide(tick, bodies, counters, rows, net_functions, goalie_functions, api, scratch,
-           kinds, robot, camera, every, kick, threshold, colour_rows, edges, constants, inputs,
-           bias, response, activation, starts, source, weight, out_slots, at_colours, at_nodes,
-           at_starts, at_links, at_outputs, at_values, values, last, goalie_floats,
-           goalie_ints, hunting, actions, outputs_log, actions_log, world_functions, handles,
-           parameters, settings, wheels, kicks):
+def decide_tick(trial, tick):
     """Every controller that acts this tick, from the bodies' state and this tick's blob rows
-    ``rows`` (N, C, 6): the network controllers (:func:`neatsoccer.control.compiled.policy`,
-    packed as :func:`_pack` packs them; their latest outputs in ``last``) and the goalies
-    (:func:`neatsoccer.control.compiled.goalie`); their actions (a robot that does not act
-    stands still) into ``actions`` and the record, the outputs into theirs; then the world's
-    :func:`neatsoccer.world.compiled.command`. Returns how many kicks fire."""
+    (N, C, 6), with the trial's arguments (its ``decide`` tuple unpacked here rather than
+    passed on: one call level fewer to compile): the network controllers
+    (:func:`neatsoccer.control.compiled.policy`, packed as :func:`_pack` packs them; their
+    latest outputs in ``last``) and the goalies (:func:`neatsoccer.control.compiled.goalie`);
+    their actions (a robot that does not act stands still) into ``actions`` and the record,
+    the outputs into theirs; then the world's :func:`neatsoccer.world.compiled.command`.
+    Returns how many kicks fire."""
+    bodies, counters, rows = trial.bodies, trial.counters, trial.blobs[tick]
+    (net_functions, goalie_functions, api, scratch, kinds, robot, camera, every, kick,
+     threshold, colour_rows, edges, constants, inputs, bias, response, activation, starts,
+     source, weight, out_slots, at_colours, at_nodes, at_starts, at_links, at_outputs,
+     at_values, values, last, goalie_floats, goalie_ints, hunting, actions, outputs_log,
+     actions_log, world_functions, handles, parameters, settings, wheels, kicks) = trial.decide
     for r in range(actions.shape[0]):
         actions[r, 0], actions[r, 1], actions[r, 2] = 0.0, 0.0, 0.0
     for p in range(kinds.shape[0]):
@@ -416,9 +441,9 @@ class _TrialType(types.StructRef):
 class _Trial(structref.StructRefProxy):
     """Everything a trial's compiled calls take but the tick, in one object: a call unboxes
     each array argument anew (about 0.07 us each, some 80 arrays a tick over the three
-    calls), and this object at once. ``draws`` and ``camera`` are :func:`sense`'s (or
+    calls), and this object at once. ``draws`` and ``camera`` are :func:`sense_tick`'s (or
     :func:`sense_image`'s) arguments after the generator; ``decide`` and ``finish`` those of
-    :func:`decide` after the tick's rows and of :func:`finish` after the tick. It holds the
+    :func:`decide_tick` after the tick's rows and of :func:`finish` after the tick. It holds the
     addresses of the trial's Chipmunk bodies and of its generator's state, so it lives only
     as long as :func:`play`'s trial."""
 
@@ -435,13 +460,6 @@ def _new_trial(trig, bodies, counters, blobs, generator, draws, camera, decide_a
 
 
 @numba.njit(cache=True)
-def sense_tick(trial, tick):
-    """:func:`sense` of ``tick`` with the trial's arguments."""
-    sense(trial.trig, trial.bodies, tick, trial.blobs, trial.generator, *trial.draws,
-          *trial.camera)
-
-
-@numba.njit(cache=True)
 def sense_image_tick(trial, tick):
     """:func:`sense_image` of ``tick`` with the trial's arguments; its painting flag."""
     return sense_image(trial.trig, trial.bodies, tick, trial.blobs, trial.generator,
@@ -449,15 +467,34 @@ def sense_image_tick(trial, tick):
 
 
 @numba.njit(cache=True)
-def decide_tick(trial, tick):
-    """:func:`decide` of ``tick`` with the trial's arguments; how many kicks fire."""
-    return decide(tick, trial.bodies, trial.counters, trial.blobs[tick], *trial.decide)
-
-
-@numba.njit(cache=True)
 def finish_tick(trial, tick):
     """:func:`finish` of ``tick`` with the trial's arguments; how many robots stalled."""
     return finish(tick, *trial.finish)
+
+
+KERNEL_GROUPS = 2
+"""How many groups :func:`compile_kernels` splits the tick's kernels into."""
+
+
+def compile_kernels(trial: _Trial, image: bool) -> None:
+    """Compile (or load from numba's cache) the tick's kernels for this trial's types before
+    its first tick, where this process shares a pool's first compile
+    (:func:`neatsoccer.kernels.share_compiling`): the camera's kernel is one group, the
+    controllers' and the physics' the other, each under its group's lock, this worker's turn
+    deciding which it starts with. Without that, or once compiled, nothing to do: the first
+    calls compile. Compiling changes no result; it only decides who pays for it."""
+    shared = compiling_shared()
+    sensing = sense_image_tick if image else sense_tick
+    if shared is None or sensing.signatures:
+        return
+    locks, turn = shared
+    signature = (numba.typeof(trial), numba.int64)
+    groups = [(sensing,), (decide_tick, finish_tick)]
+    start = turn % len(groups)
+    for k in (*range(start, len(groups)), *range(start)):
+        with locks[k]:
+            for kernel in groups[k]:
+                kernel.compile(signature)
 
 
 def play(plan: Plan, ticks: int, stop_on_goal: bool, noise_rng: np.random.Generator | None,
@@ -496,6 +533,7 @@ def play(plan: Plan, ticks: int, stop_on_goal: bool, noise_rng: np.random.Genera
          tick.parameters, tick.settings, tick.wheels, tick.kicks),
         (functions, tick.space, tick.ball, world.ball_half_decay, tick.substeps, tick.dt,
          handles, tick.parameters, tick.counters, tick.wheels, bodies, poses, balls, stalled))
+    compile_kernels(trial, plan.image)
     events: list = []
     played = 0
     for t in range(ticks):
