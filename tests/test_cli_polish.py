@@ -9,6 +9,7 @@ import pytest
 
 from neatsoccer.cli import build_parser, main
 from neatsoccer.evolution.reporting import generation_summary
+from neatsoccer.evolution.stats import GenerationStats, role_statistics
 from neatsoccer.sim.report import trial_lines
 from neatsoccer.world.state import Event
 
@@ -44,17 +45,34 @@ def test_evolve_help_shows_what_the_issue_asked_for(capsys):
     assert "default: the experiment's [backend] kind" in text
 
 
+def _line() -> dict:
+    player = role_statistics({1: 4.0, 2: 1.0}, {1: {"goals": 2.0}, 2: {}}, 3, 1, 6, 3, 2, 6)
+    defender = role_statistics({5: 1.0}, {5: {}}, 1, 5, 1, 1, 1, 1)
+    defender["champion"]["rejudged"] = {"goals_for": 0, "matches": 12, "candidates": [5]}
+    return {"generation": 2, "goalie": "active", "evaluations": 6, "ticks": 60,
+            "roles": {"player": player, "defender": defender}, "timings_s": {"trials": 1.5},
+            "wall_time_s": 2.0}
+
+
 def test_progress_says_goals_in_matches():
-    line = {"generation": 2, "goalie": "active", "wall_time_s": 2.0, "roles": {
-        "player": {"fitness": {"best": 1.0, "mean": 0.5}, "species": 3,
-                   "champion": {"goals": 6, "matches": 3}},
-        "defender": {"fitness": {"best": 1.0, "mean": 0.5}, "species": 1,
-                     "champion": {"goals": 1, "matches": 1,
-                                  "rejudged": {"goals_for": 0, "matches": 12}}}}}
-    text = generation_summary(line, 30)
-    assert "player best 1.0 mean 0.5 sp 3, champion 6 goals in 3 matches" in text
+    text = generation_summary(_line(), 30)
+    assert text.startswith("gen 3/30  player best 4.0 mean 2.5 sp 3, champion 6 goals in 3 "
+                           "matches")
     assert "champion 1 goal in 1 match, rejudged 0 goals in 12 matches" in text
     assert "6/3" not in text
+    assert generation_summary(GenerationStats.from_json(_line()), 30) == text
+
+
+def test_a_statistics_line_reads_as_a_record_and_back():
+    line = {**_line(), "curriculum_advanced_to": "active", "stopped_early": True}
+    record = GenerationStats.from_json(line)
+    assert record.roles["player"].champion.goals == 6
+    assert record.roles["player"].terms["goals"].best == 2.0
+    assert record.roles["defender"].champion.rejudged.extra == {"candidates": [5]}
+    assert record.stopped_early and record.extra == {"curriculum_advanced_to": "active"}
+    assert record.to_json() == line
+    with pytest.raises(AttributeError):
+        record.roles["player"].champion.goal  # noqa: B018 -- a misspelt field fails loudly
 
 
 class _Trace:

@@ -6,6 +6,8 @@ from __future__ import annotations
 import sys
 from typing import Any, TextIO
 
+from neatsoccer.evolution.stats import GenerationStats
+
 
 def _goals_in_matches(goals: int, matches: int) -> str:
     """``6 goals in 3 matches`` (a count and a count, not a fraction)."""
@@ -13,23 +15,25 @@ def _goals_in_matches(goals: int, matches: int) -> str:
             f"match{'' if matches == 1 else 'es'}")
 
 
-def generation_summary(line: dict[str, Any], generations: int) -> str:
+def generation_summary(line: GenerationStats | dict[str, Any], generations: int) -> str:
     """``gen 3/30  player best 812.0 mean 401.2 sp 3, champion 1 goal in 3 matches
     defender ...  2.1 s``; with re-judged champions, ``..., champion 1 goal in 3 matches,
-    rejudged 7 goals in 12 matches`` (the champion's goals in its extra matches)."""
-    parts = [f"gen {line['generation'] + 1}/{generations}"]
-    for role, stats in line["roles"].items():
-        fitness, champion = stats["fitness"], stats["champion"]
-        text = (f"{role} best {fitness['best']:.1f} mean {fitness['mean']:.1f} "
-                f"sp {stats['species']}, champion "
-                f"{_goals_in_matches(champion['goals'], champion['matches'])}")
-        if "rejudged" in champion:
-            judged = champion["rejudged"]
-            text += f", rejudged {_goals_in_matches(judged['goals_for'], judged['matches'])}"
+    rejudged 7 goals in 12 matches`` (the champion's goals in its extra matches). ``line``:
+    a statistics line, as a record or as its JSON."""
+    record = line if isinstance(line, GenerationStats) else GenerationStats.from_json(line)
+    parts = [f"gen {record.generation + 1}/{generations}"]
+    for role, stats in record.roles.items():
+        fitness, champion = stats.fitness, stats.champion
+        text = (f"{role} best {fitness.best:.1f} mean {fitness.mean:.1f} "
+                f"sp {stats.species}, champion "
+                f"{_goals_in_matches(champion.goals, champion.matches)}")
+        if champion.rejudged is not None:
+            judged = champion.rejudged
+            text += f", rejudged {_goals_in_matches(judged.goals_for, judged.matches)}"
         parts.append(text)
-    parts.append(f"goalie {line['goalie']}")
-    parts.append(f"{line['wall_time_s']:.1f} s")
-    if line.get("stopped_early"):
+    parts.append(f"goalie {record.goalie}")
+    parts.append(f"{record.wall_time_s:.1f} s")
+    if record.stopped_early:
         parts.append("(plateau: stopping)")
     return "  ".join(parts)
 

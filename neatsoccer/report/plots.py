@@ -9,11 +9,13 @@ from pathlib import Path
 from typing import Any
 
 from neatsoccer.errors import NeatsoccerError
+from neatsoccer.evolution.stats import GenerationStats
 
 ROLE_COLOURS = {"player": "tab:green", "defender": "tab:grey"}
 
 
-def read_statistics(run_dir: str | Path) -> list[dict[str, Any]]:
+def read_statistics(run_dir: str | Path) -> list[GenerationStats]:
+    """A run's statistics lines, as records, in order."""
     path = Path(run_dir) / "statistics.jsonl"
     try:
         lines = path.read_text().splitlines()
@@ -21,9 +23,11 @@ def read_statistics(run_dir: str | Path) -> list[dict[str, Any]]:
         raise NeatsoccerError(f"{run_dir}: no statistics.jsonl (not a run directory, or no "
                               "generation finished yet)") from None
     try:
-        return [json.loads(line) for line in lines if line.strip()]
+        return [GenerationStats.from_json(json.loads(line)) for line in lines if line.strip()]
     except json.JSONDecodeError as exc:
         raise NeatsoccerError(f"{path}: not JSON lines ({exc})") from None
+    except (KeyError, TypeError, AttributeError) as exc:
+        raise NeatsoccerError(f"{path}: not a statistics file (a line lacks {exc})") from None
 
 
 def _pyplot():
@@ -44,17 +48,17 @@ def plot_run(run_dir: str | Path, out_dir: str | Path | None = None) -> list[Pat
     out = Path(out_dir) if out_dir else Path(run_dir) / "plots"
     out.mkdir(parents=True, exist_ok=True)
     plt = _pyplot()
-    generations = [line["generation"] for line in stats]
-    roles = list(stats[0]["roles"])
+    generations = [line.generation for line in stats]
+    roles = list(stats[0].roles)
     written = []
 
     figure, axes = plt.subplots(len(roles), 1, figsize=(8, 3.2 * len(roles)), squeeze=False)
     for axis, role in zip(axes[:, 0], roles, strict=True):
-        fitness = [line["roles"][role]["fitness"] for line in stats]
-        mean = [f["mean"] for f in fitness]
-        std = [f["std"] for f in fitness]
+        fitness = [line.roles[role].fitness for line in stats]
+        mean = [f.mean for f in fitness]
+        std = [f.std for f in fitness]
         colour = ROLE_COLOURS.get(role, "tab:blue")
-        axis.plot(generations, [f["best"] for f in fitness], color=colour, label="best")
+        axis.plot(generations, [f.best for f in fitness], color=colour, label="best")
         axis.plot(generations, mean, color=colour, linestyle="--", label="mean")
         axis.fill_between(generations, [m - s for m, s in zip(mean, std, strict=True)],
                           [m + s for m, s in zip(mean, std, strict=True)], color=colour,
@@ -66,7 +70,7 @@ def plot_run(run_dir: str | Path, out_dir: str | Path | None = None) -> list[Pat
 
     figure, axis = plt.subplots(figsize=(8, 3))
     for role in roles:
-        axis.plot(generations, [line["roles"][role]["species"] for line in stats],
+        axis.plot(generations, [line.roles[role].species for line in stats],
                   color=ROLE_COLOURS.get(role, "tab:blue"), label=role)
     axis.set_title("species")
     axis.set_xlabel("generation")
@@ -74,17 +78,23 @@ def plot_run(run_dir: str | Path, out_dir: str | Path | None = None) -> list[Pat
     written.append(_save(figure, out / "species.png", plt))
 
     for role in roles:
-        names = list(stats[-1]["roles"][role]["terms"])
+        names = list(stats[-1].roles[role].terms)
         figure, axis = plt.subplots(figsize=(8, 3.5))
         for name in names:
-            axis.plot(generations, [line["roles"][role]["terms"].get(name, {}).get("mean", 0.0)
-                                    for line in stats], label=name)
+            axis.plot(generations, [_term_mean(line, role, name) for line in stats],
+                      label=name)
         axis.set_title(f"{role} fitness terms (population mean)")
         axis.set_xlabel("generation")
         if names:
             axis.legend(fontsize=7, ncol=2)
         written.append(_save(figure, out / f"terms-{role}.png", plt))
     return written
+
+
+def _term_mean(line: GenerationStats, role: str, name: str) -> float:
+    """The population mean of a fitness term in a line (0 where the line lacks the term)."""
+    term = line.roles[role].terms.get(name)
+    return 0.0 if term is None else term.mean
 
 
 def _save(figure: Any, path: Path, plt: Any) -> Path:
