@@ -9,8 +9,13 @@ Runs ``neatsoccer evolve EXPERIMENT --generations 1 --run-dir TMP`` in a fresh p
 second run pays). Prints JSON: the wall and processor times, the run's own generation-1
 time from its statistics file (``generation_s``), how many cache files numba wrote
 (``cache_files``) and the machine. The package's own ``__pycache__`` caches are not
-touched (numba reads
-``NUMBA_CACHE_DIR`` instead of them while it is set).
+touched (numba reads ``NUMBA_CACHE_DIR`` instead of them while it is set).
+
+On a machine shared with other work the wall times stretch with the load; ``cpu_s`` (the
+processor time of the run and its workers) much less so. On an idle machine the wall time is
+about the processor time plus a second of start-up (serial), or the larger of the workers'
+shares (``--backend process``: the workers split the first compile, see
+:func:`neatsoccer.kernels.share_compiling`).
 """
 
 from __future__ import annotations

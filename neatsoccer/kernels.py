@@ -76,13 +76,17 @@ def check_kernels(kernels: str) -> Kernels:
     return kernels  # type: ignore[return-value]
 
 
+COMPILE_GROUPS = 2
+"""How many groups of kernels a worker pool's first compile is split into (the trial loop's
+camera tick, and its controllers' and physics' ticks; see :func:`share_compiling`)."""
+
 _SHARED_COMPILING: list[tuple[tuple[Any, ...], int]] = []
 """This process's part in a worker pool's first compile (see :func:`share_compiling`)."""
 
 
 def share_compiling(locks: tuple[Any, ...], turn: int) -> None:
     """Make this process (one worker of a pool) compile the trial loop's kernel groups in
-    its own order, each under its group's lock: ``locks`` (one per group, shared by the
+    its own order, each under its group's lock: ``locks`` (:data:`COMPILE_GROUPS`, shared by the
     pool's workers, e.g. ``multiprocessing`` locks) and ``turn`` (the worker's number). Two
     workers that start together then compile different groups at the same time, and each
     loads the other's from numba's cache instead of compiling it again (see

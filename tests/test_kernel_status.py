@@ -73,10 +73,3 @@ def test_the_kernels_verb_prints_every_path(capsys):
     assert [line.split()[0] for line in lines if not line.startswith(" ")] == \
         ["world", "camera", "network", "noise", "trial"]
 
-
-@pytest.mark.skipif(not kernels.numba_imports(), reason="numba is not installed")
-def test_the_pool_splits_as_many_kernel_groups_as_the_trial_loop_has():
-    from neatsoccer.evolution import backends
-    from neatsoccer.sim import compiled
-
-    assert backends.KERNEL_GROUPS == compiled.KERNEL_GROUPS

@@ -17,12 +17,7 @@ from typing import Any, Protocol
 from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evolution.evaluate import EvaluationContext, MatchResult, MatchWorker
 from neatsoccer.evolution.matches import MatchJob
-from neatsoccer.kernels import share_compiling
-
-KERNEL_GROUPS = 2
-"""The trial loop's kernel groups that a pool's workers compile side by side (as many as
-:data:`neatsoccer.sim.compiled.KERNEL_GROUPS`, which imports numba; a test checks they
-agree)."""
+from neatsoccer.kernels import COMPILE_GROUPS, share_compiling
 
 
 class Backend(Protocol):
@@ -92,7 +87,7 @@ class ProcessBackend:
         self.chunk_size = chunk_size
         # spawn: no inherited locks or threads, and the same behaviour on every platform.
         spawn = multiprocessing.get_context("spawn")
-        locks = tuple(spawn.Lock() for _ in range(KERNEL_GROUPS))
+        locks = tuple(spawn.Lock() for _ in range(COMPILE_GROUPS))
         self._pool = spawn.Pool(self.workers, initializer=_init_process,
                                 initargs=(context, locks, spawn.Value("i", 0)))
 

@@ -472,10 +472,6 @@ def finish_tick(trial, tick):
     return finish(tick, *trial.finish)
 
 
-KERNEL_GROUPS = 2
-"""How many groups :func:`compile_kernels` splits the tick's kernels into."""
-
-
 def compile_kernels(trial: _Trial, image: bool) -> None:
     """Compile (or load from numba's cache) the tick's kernels for this trial's types before
     its first tick, where this process shares a pool's first compile
@@ -489,7 +485,8 @@ def compile_kernels(trial: _Trial, image: bool) -> None:
         return
     locks, turn = shared
     signature = (numba.typeof(trial), numba.int64)
-    groups = [(sensing,), (decide_tick, finish_tick)]
+    groups = [(sensing,), (decide_tick, finish_tick)]  # COMPILE_GROUPS of them
+    assert len(groups) == len(locks)
     start = turn % len(groups)
     for k in (*range(start, len(groups)), *range(start)):
         with locks[k]:
