@@ -46,7 +46,7 @@ from neatsoccer.control.goalie import Goalie
 from neatsoccer.control.neat_controller import NetworkController
 from neatsoccer.control.protocol import Controller
 from neatsoccer.draws import addresses, fill_standard_normal, fill_uniform01
-from neatsoccer.kernels import compiling_shared, fresh_caches
+from neatsoccer.kernels import compiling_shared, fresh_caches, note_fallback
 from neatsoccer.vision.camera import Camera
 from neatsoccer.vision.compiled import blob_rows, cast_layers, project_products
 from neatsoccer.vision.compiled_image import check_painted, project_image_rows
@@ -521,6 +521,8 @@ def play(plan: Plan, ticks: int, stop_on_goal: bool, noise_rng: np.random.Genera
         generator = addresses(noise_rng)
         if generator is None:
             generator, draw = _NO_GENERATOR, plan.frame.draw
+            note_fallback("noise draws", "the generator's C functions cannot be called: "
+                          "drawn in Python before each tick")
     draws = plan.frame.kernel_draws()
     goalie_floats, goalie_ints, hunting = plan.goalies
     trial = _new_trial(

@@ -49,7 +49,7 @@ import numba
 import numpy as np
 
 from neatsoccer.ccall import matmul, numpy_blas
-from neatsoccer.kernels import fresh_caches
+from neatsoccer.kernels import fresh_caches, note_fallback
 from neatsoccer.vision.analytic import AnalyticBlobs
 from neatsoccer.vision.raycast import (
     BALL_LAYER,
@@ -192,6 +192,9 @@ class Prepared:
         this process's: they are looked up at each call, never kept) gives numpy's bits for
         this workspace's two products, so that :func:`project_rows` makes them; else numpy
         does."""
+        if not self.blas_agrees:
+            note_fallback("camera", "numpy makes a workspace's matrix products (its BLAS "
+                          "is not callable here, or gives other bits for these shapes)")
         self.head = (work.offset, work.inverse_3d, work.half_bounds, caster.depth_limit_above,
                      work.wall_colours, work.n_walls, work.trig, self.positions)
         """:func:`cast_layers`' arguments between ``local`` and the ball's."""
