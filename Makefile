@@ -15,7 +15,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 evolve: $(STAMP)
-	$(BIN)/neatsoccer evolve configs/phase2.toml --backend process --resume --export
+	$(BIN)/neatsoccer evolve phase2 --backend process --resume --export
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q

@@ -16,11 +16,11 @@ from typing import Any
 
 from neatsoccer import __version__
 from neatsoccer.errors import NeatsoccerError
+from neatsoccer.evolution.experiment_file import DEFAULT_EXPERIMENT
 
 EXIT_USAGE = 2
 DEFAULT_CONTROLLERS = {"player": "chase", "defender": "chase", "goalie": "goalie"}
 CAMERA_HELP = "the camera's mode (default: the one the player's genome file records, else analytic)"
-DEFAULT_EXPERIMENT = Path(__file__).resolve().parents[1] / "configs" / "phase2.toml"
 
 
 class _Parser(argparse.ArgumentParser):
@@ -479,8 +479,10 @@ def build_parser() -> argparse.ArgumentParser:
     snapshot.set_defaults(run=_cmd_snapshot)
 
     evolve = commands.add_parser("evolve", help="co-evolve the player (and defender) with NEAT")
-    evolve.add_argument("experiment", nargs="?", default=str(DEFAULT_EXPERIMENT),
-                        help="experiment TOML (default: configs/phase2.toml, the study's phase 2)")
+    evolve.add_argument("experiment", nargs="?", default=DEFAULT_EXPERIMENT,
+                        help="an experiment TOML file, or the name of a shipped experiment or "
+                             "one in $NEATSOCCER_PATH/configs or ./configs (default: "
+                             f"{DEFAULT_EXPERIMENT})")
     evolve.add_argument("--run-dir", help="where the run is written (default: runs/NAME-seedS)")
     evolve.add_argument("--generations", type=_positive_int)
     evolve.add_argument("--seed", type=_non_negative_int)

@@ -21,6 +21,7 @@ from neatsoccer.control.goalie import GOALIE_MODES
 from neatsoccer.control.neat_controller import OutputMap
 from neatsoccer.control.resolve import resolve_controller
 from neatsoccer.errors import NeatsoccerError, SpecError, missing
+from neatsoccer.evolution.experiment_file import find_experiment
 from neatsoccer.evolution.matches import COMBINE_TRIALS
 from neatsoccer.evolution.start import StartError, load_start
 from neatsoccer.fitness.registry import DEFAULT_MODULES, Fitness, fitness_from_config
@@ -219,7 +220,7 @@ class ChampionConfig:
 
 @dataclass(frozen=True)
 class ExperimentConfig:
-    """A whole experiment. The shipped default, ``configs/phase2.toml``, is the study's
+    """A whole experiment. The shipped default, ``phase2`` (``configs/phase2.toml``), is the study's
     phase 2: player and defender co-evolved against the scripted active goalie."""
 
     name: str
@@ -355,8 +356,10 @@ NEAT_SECTIONS = ("NEAT", "DefaultGenome", "DefaultSpeciesSet", "DefaultStagnatio
 
 def load_experiment(path: str | Path) -> Experiment:
     """Read an experiment TOML (or a run directory's ``experiment.json``) and check it
-    against its world and NEAT INIs."""
-    path = Path(path)
+    against its world and NEAT INIs. ``path`` may also be an experiment's name (``phase2``),
+    looked up in the search path (see
+    :func:`~neatsoccer.evolution.experiment_file.find_experiment`)."""
+    path = find_experiment(path)
     if path.suffix == ".json":
         try:
             data = json.loads(path.read_text())

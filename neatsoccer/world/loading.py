@@ -2,23 +2,13 @@
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
+from neatsoccer.data import find_named, named_files
 from neatsoccer.errors import SpecError, missing
 from neatsoccer.strict_toml import load_dataclass, read_toml
 from neatsoccer.world.spec import WorldSpec
-
-WORLDS_ENV = "NEATSOCCER_WORLDS"
-"""Environment variable: extra folders of world files (os.pathsep-separated), searched first."""
-
-
-def world_dirs() -> list[Path]:
-    """Folders searched for world ids: ``$NEATSOCCER_WORLDS``, then the repository's worlds/."""
-    dirs = [Path(p) for p in os.environ.get(WORLDS_ENV, "").split(os.pathsep) if p]
-    dirs.append(Path(__file__).resolve().parents[2] / "worlds")
-    return dirs
 
 
 def load_world_file(path: str | Path) -> WorldSpec:
@@ -33,16 +23,17 @@ def load_world_file(path: str | Path) -> WorldSpec:
 
 
 def find_world(world: str | Path) -> Path:
-    """The file for a world id (``phase2_v1``) or a path to a world file."""
+    """The file for a world id (``phase2_wall_v1``) or a path to a world file. Ids are looked
+    up in the search path (see :mod:`neatsoccer.data`): ``$NEATSOCCER_PATH``'s ``worlds/``
+    folders, the current directory's ``worlds/``, then the shipped worlds."""
     candidate = Path(world)
     if candidate.suffix == ".toml" or candidate.exists():
         if not candidate.is_file():
             raise SpecError(candidate, "", missing(), "no such world file")
         return candidate
-    for folder in world_dirs():
-        path = folder / f"{world}.toml"
-        if path.is_file():
-            return path
+    path = find_named("worlds", str(world))
+    if path is not None:
+        return path
     known = ", ".join(w.id for w in list_worlds()) or "none"
     raise SpecError("world", "id", str(world), f"unknown world; known worlds: {known}")
 
@@ -60,17 +51,12 @@ class WorldEntry:
 
 
 def list_worlds() -> list[WorldEntry]:
-    """Every world file in the search folders (the first folder wins on a repeated id)."""
-    seen: dict[str, WorldEntry] = {}
-    for folder in world_dirs():
-        if not folder.is_dir():
-            continue
-        for path in sorted(folder.glob("*.toml")):
-            if path.stem in seen:
-                continue
-            try:
-                description = load_world_file(path).description
-            except SpecError as exc:
-                description = f"INVALID: {exc}"
-            seen[path.stem] = WorldEntry(path.stem, path, description)
-    return sorted(seen.values(), key=lambda e: e.id)
+    """Every world file in the search path (the first folder wins on a repeated id)."""
+    entries = []
+    for world_id, path in named_files("worlds").items():
+        try:
+            description = load_world_file(path).description
+        except SpecError as exc:
+            description = f"INVALID: {exc}"
+        entries.append(WorldEntry(world_id, path, description))
+    return entries
