@@ -15,7 +15,7 @@ from neatsoccer.control.genome_file import GenomeRecord, save_genome_file
 from neatsoccer.control.resolve import resolve_controller
 from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evaluation.benchmark import (
-    DEFAULT_CONDITIONS,
+    MOUTH_CONDITIONS,
     WALL_CONDITIONS,
     Condition,
     recorded_camera,
@@ -45,7 +45,7 @@ def conditions(parser: argparse.ArgumentParser, args: argparse.Namespace
     error."""
     if args.trials < 1:
         parser.error(f"--trials {args.trials}: must be >= 1")
-    return WALL_CONDITIONS if args.wall_goals else DEFAULT_CONDITIONS
+    return WALL_CONDITIONS if args.wall_goals else MOUTH_CONDITIONS
 
 
 def check(world: str, controllers: Iterable[tuple[str, str, str]], out: str | None) -> None:

@@ -21,7 +21,7 @@ import time
 from pathlib import Path
 
 from neatsoccer.control.scripted import Striker
-from neatsoccer.evaluation.benchmark import DEFAULT_CONDITIONS, WALL_CONDITIONS, evaluate
+from neatsoccer.evaluation.benchmark import MOUTH_CONDITIONS, WALL_CONDITIONS, evaluate
 
 RULES: dict[str, tuple[float, float, float]] = {
     "Kick08": (0.8, 0.0, 0.5),
@@ -59,7 +59,7 @@ def main() -> None:
     parser.add_argument("--out", default=None,
                         help="JSON file (default: benchmarks/results/striker_ceiling[_wall].json)")
     args = parser.parse_args()
-    conditions = WALL_CONDITIONS if args.wall_goals else DEFAULT_CONDITIONS
+    conditions = WALL_CONDITIONS if args.wall_goals else MOUTH_CONDITIONS
     alone = [c for c in conditions if not c.defender]
     players = {"chase": "chase", **{name: f"striker_ceiling:{name}" for name in RULES}}
     rows = {}

@@ -25,7 +25,7 @@ import numpy as np
 
 from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evaluation.benchmark import (
-    DEFAULT_CONDITIONS,
+    MOUTH_CONDITIONS,
     WALL_CONDITIONS,
     EvaluationJob,
     held_out_trial,
@@ -48,7 +48,7 @@ def main() -> int:
         parser.error(f"--trials {args.trials}: must be >= 1")
     started = time.perf_counter()
     try:
-        for condition in (DEFAULT_CONDITIONS[-1], WALL_CONDITIONS[-1]):  # names checked first
+        for condition in (MOUTH_CONDITIONS[-1], WALL_CONDITIONS[-1]):  # names checked first
             held_out.check(condition.world, ((args.player, "player", "--player"),
                                              (args.defender, "defender", "--defender")), None)
     except NeatsoccerError as error:
@@ -59,7 +59,7 @@ def main() -> int:
         job = dataclasses.replace(job, camera=dataclasses.replace(job.camera, mode=args.camera))
     digest = hashlib.sha256()
     played = 0
-    for conditions in (DEFAULT_CONDITIONS, WALL_CONDITIONS):
+    for conditions in (MOUTH_CONDITIONS, WALL_CONDITIONS):
         for index, condition in enumerate(conditions):
             for trial in range(args.trials):
                 trace, _ = held_out_trial(job, index, condition, trial)

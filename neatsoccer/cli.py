@@ -242,7 +242,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     from neatsoccer.evaluation.benchmark import conditions_for, evaluate, results_table
 
     camera = _camera_spec(args, args.genome, args.defender)
-    conditions = conditions_for(args.world, args.wall_goals)
+    conditions = conditions_for(args.world, args.mouth_goals)
     results = evaluate(args.genome, conditions, args.trials, args.seed,
                        defender=args.defender or "chase", camera=camera, ticks=args.ticks,
                        defender_every=args.defender_every, workers=args.workers or 1)
@@ -254,17 +254,29 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
         print(json.dumps({"genome": args.genome, "defender": args.defender or "chase",
                           "seed": args.seed, "trials": args.trials, "camera": camera.mode,
                           "camera_spec": to_plain(camera),
-                          "wall_goals": args.wall_goals,
+                          "goals": _goals_name(args),
                           "noise": not args.no_noise,
                           "conditions": [r.to_json() for r in results]}, indent=1))
     else:
-        where = ", goals across the end walls" if args.wall_goals else ""
+        where = _goals_note(args)
         print(f"{args.genome} on {args.trials} held-out scenarios per condition (seed "
               f"{args.seed}, defender {args.defender or 'chase'}, {camera.mode} camera"
               f"{_camera_note(camera)}{where}):")
         for line in results_table(results):
             print(line)
     return 0
+
+
+def _goals_name(args: argparse.Namespace) -> str:
+    """Which world set the default conditions came from: ``wall`` (the default), ``mouth``
+    (``--mouth-goals``), or ``named`` (``--world``)."""
+    return "named" if args.world else "mouth" if args.mouth_goals else "wall"
+
+
+def _goals_note(args: argparse.Namespace) -> str:
+    """The header's words for the world set."""
+    return {"wall": ", goals across the end walls", "mouth": ", 1.2 m goal mouths",
+            "named": ""}[_goals_name(args)]
 
 
 def _cmd_compare(args: argparse.Namespace) -> int:
@@ -276,7 +288,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
                               f"compared with the first")
     defender = args.defender or "chase"
     cameras = [_camera_spec(args, player, args.defender) for player in args.players]
-    conditions = conditions_for(args.world, args.wall_goals)
+    conditions = conditions_for(args.world, args.mouth_goals)
     comparison = compare(args.players, conditions, args.trials, args.seed, defender=defender,
                          cameras=cameras, ticks=args.ticks, defender_every=args.defender_every,
                          workers=args.workers or 1)
@@ -287,11 +299,11 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
         print(json.dumps({"defender": defender, "seed": args.seed, "trials": args.trials,
                           "ticks": args.ticks, "defender_every": args.defender_every,
-                          "wall_goals": args.wall_goals, "noise": not args.no_noise,
+                          "goals": _goals_name(args), "noise": not args.no_noise,
                           "camera_specs": [to_plain(c) for c in cameras],
                           **comparison.to_json()}, indent=1))
         return 0
-    where = ", goals across the end walls" if args.wall_goals else ""
+    where = _goals_note(args)
     if all(c == cameras[0] for c in cameras):
         seen = f"{cameras[0].mode} camera{_camera_note(cameras[0])}"
     else:
@@ -339,7 +351,7 @@ def _cmd_replay(args: argparse.Namespace) -> int:
         check_output(Path(args.out))
     args.player = args.genome
     if args.world is None:
-        args.world = _genome_world(args.genome) or "phase2_v1"
+        args.world = _genome_world(args.genome) or "phase2_wall_v1"
     spec, controllers, cameras = _trial_setup(args)
     gif = bool(args.out) and args.out.lower().endswith(".gif")
     options = ReplayOptions(
@@ -406,7 +418,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     trial = commands.add_parser("trial", help="play one trial with named controllers and print "
                                               "its events")
-    trial.add_argument("world", nargs="?", default="phase2_v1", help="world id or file")
+    trial.add_argument("world", nargs="?", default="phase2_wall_v1",
+                       help="world id or file (default: phase2_wall_v1)")
     _controller_options(trial)
     trial.add_argument("--seed", type=_non_negative_int, default=0, help="scenario seed")
     trial.add_argument("--ticks", type=_positive_int, default=250)
@@ -448,7 +461,8 @@ def build_parser() -> argparse.ArgumentParser:
                                                 "their events")
     replay.add_argument("genome", help="the player: a genome file, chase, striker, "
                                        "or module:Class")
-    replay.add_argument("--world", help="world id or file (default: the genome's world)")
+    replay.add_argument("--world", help="world id or file (default: the genome's world; "
+                                        "phase2_wall_v1 for a scripted player)")
     for role in ("defender", "goalie"):
         replay.add_argument(f"--{role}", help="a genome file, goalie[:mode], chase, striker, "
                                               f"stop or module:Class (default: "
@@ -527,10 +541,14 @@ def _held_out_options(parser: argparse.ArgumentParser) -> None:
                                            "reference)")
     worlds = parser.add_mutually_exclusive_group()
     worlds.add_argument("--world", action="append", help="a world to evaluate in (repeat); "
-                        "default: the three goalie modes, without and with a defender")
+                        "default: the three goalie modes, without and with a defender, in "
+                        "the study's geometry (the *_wall_v1 worlds, each goal across its end "
+                        "wall)")
+    worlds.add_argument("--mouth-goals", action="store_true",
+                        help="the default conditions in the 1.2 m-mouth worlds (the *_v1 "
+                             "worlds without _wall), the harder variant")
     worlds.add_argument("--wall-goals", action="store_true",
-                        help="the default conditions in the study's geometry: the *_wall_v1 "
-                             "worlds, each goal across its end wall")
+                        help="the default already; accepted for old scripts")
     parser.add_argument("--trials", type=_positive_int, default=200)
     parser.add_argument("--seed", type=_non_negative_int, default=0)
     parser.add_argument("--ticks", type=_positive_int, default=250)

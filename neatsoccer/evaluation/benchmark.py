@@ -5,10 +5,11 @@ training scenario seed is (run seed, generation, 7, trial) (see ``evolution.matc
 two never coincide: the first entry of a held-out seed, ``HELD_OUT``, is larger than any run
 seed the CLI accepts. The same command and seed always give the same numbers.
 
-The default conditions are the study's three goalie modes, each without a defender (the
-phase-1 worlds) and with one (the phase-2 world, the goalie mode overridden). The wall
-conditions are the same in the study's geometry: the ``*_wall_v1`` worlds, whose goals span
-their end walls, as the study's coloured walls did.
+The default conditions are the study's three goalie modes, each without a defender (a phase-1
+world) and with one (the phase-2 world, the goalie mode overridden), in the study's geometry:
+the ``*_wall_v1`` worlds, whose goals span their end walls as the study's coloured walls did.
+The mouth conditions are the same in the ``*_v1`` worlds, whose goals are 1.2 m mouths, the
+harder variant.
 """
 
 from __future__ import annotations
@@ -48,7 +49,7 @@ class Condition:
         return f"{self.goalie} goalie" + (" + defender" if self.defender else "")
 
 
-DEFAULT_CONDITIONS = (
+MOUTH_CONDITIONS = (
     Condition("phase1_static_v1", "static", False),
     Condition("phase1_track_v1", "track", False),
     Condition("phase1_active_v1", "active", False),
@@ -56,6 +57,8 @@ DEFAULT_CONDITIONS = (
     Condition("phase2_v1", "track", True),
     Condition("phase2_v1", "active", True),
 )
+"""The goalie modes without and with a defender in the 1.2 m-mouth worlds (``--mouth-goals``),
+the harder variant of the study's geometry."""
 
 
 def with_wall_goals(condition: Condition) -> Condition:
@@ -68,19 +71,22 @@ def with_wall_goals(condition: Condition) -> Condition:
                      condition.defender)
 
 
-WALL_CONDITIONS = tuple(with_wall_goals(c) for c in DEFAULT_CONDITIONS)
-"""The default conditions in the wall worlds (goals across the end walls, as in the study)."""
+WALL_CONDITIONS = tuple(with_wall_goals(c) for c in MOUTH_CONDITIONS)
+"""The mouth conditions in the wall worlds (goals across the end walls, as in the study)."""
+
+DEFAULT_CONDITIONS = WALL_CONDITIONS
+"""What ``evaluate`` and ``compare`` judge in unless told otherwise: the study's geometry."""
 
 
 def conditions_for(worlds: Sequence[str] | None,
-                   wall_goals: bool = False) -> tuple[Condition, ...]:
-    """The default conditions (in the wall worlds with ``wall_goals``), or one per named world
-    (its own goalie mode, a defender if the world has one)."""
-    if worlds and wall_goals:
-        raise ValueError(f"worlds {', '.join(worlds)} named with wall_goals: name worlds or "
-                         f"ask for the wall goals, not both")
+                   mouth_goals: bool = False) -> tuple[Condition, ...]:
+    """The default conditions (the wall worlds; the 1.2 m-mouth worlds with ``mouth_goals``),
+    or one per named world (its own goalie mode, a defender if the world has one)."""
+    if worlds and mouth_goals:
+        raise ValueError(f"worlds {', '.join(worlds)} named with mouth_goals: name worlds or "
+                         f"ask for the mouth goals, not both")
     if not worlds:
-        return WALL_CONDITIONS if wall_goals else DEFAULT_CONDITIONS
+        return MOUTH_CONDITIONS if mouth_goals else DEFAULT_CONDITIONS
     chosen = []
     for world in worlds:
         spec = load_world(world)

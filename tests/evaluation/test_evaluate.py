@@ -8,6 +8,8 @@ from neatsoccer.cli import main
 from neatsoccer.evaluation.benchmark import (
     DEFAULT_CONDITIONS,
     HELD_OUT,
+    MOUTH_CONDITIONS,
+    WALL_CONDITIONS,
     Condition,
     EvaluationJob,
     conditions_for,
@@ -61,22 +63,27 @@ def test_held_out_trial_is_the_trial_evaluate_plays():
     assert len({trace.scenario_seed for trace, _ in traces}) == 5
 
 
-def test_wall_goals_play_the_default_conditions_in_the_wall_worlds(capsys):
-    walls = conditions_for(None, wall_goals=True)
-    assert [(c.goalie, c.defender) for c in walls] == \
-        [(c.goalie, c.defender) for c in DEFAULT_CONDITIONS]
-    for wall, narrow in zip(walls, DEFAULT_CONDITIONS, strict=True):
+def test_the_default_conditions_are_the_wall_worlds_and_mouth_goals_the_variant(capsys):
+    walls, mouths = conditions_for(None), conditions_for(None, mouth_goals=True)
+    assert walls == DEFAULT_CONDITIONS == WALL_CONDITIONS and mouths == MOUTH_CONDITIONS
+    assert [(c.goalie, c.defender) for c in walls] == [(c.goalie, c.defender) for c in mouths]
+    for wall, narrow in zip(walls, mouths, strict=True):
+        assert wall.world == narrow.world.removesuffix("_v1") + "_wall_v1"
         assert load_world(wall.world).goals[0].mouth_width > \
-            load_world(narrow.world).goals[0].mouth_width
+            load_world(narrow.world).goals[0].mouth_width == 1.2
     with pytest.raises(ValueError):
-        conditions_for(["phase1_static_v1"], wall_goals=True)
-    assert main(["evaluate", "chase", "--wall-goals", "--trials", "2", "--ticks", "40",
-                 "--json"]) == 0
-    report = json.loads(capsys.readouterr().out)
-    assert report["wall_goals"] is True
-    assert [c["world"] for c in report["conditions"]] == [c.world for c in walls]
-    with pytest.raises(SystemExit):  # argparse: --world and --wall-goals exclude each other
-        main(["evaluate", "chase", "--wall-goals", "--world", "phase1_static_v1"])
+        conditions_for(["phase1_static_v1"], mouth_goals=True)
+    common = ["--trials", "2", "--ticks", "40", "--json"]
+    for flags, goals, conditions in (([], "wall", walls), (["--wall-goals"], "wall", walls),
+                                     (["--mouth-goals"], "mouth", mouths)):
+        assert main(["evaluate", "chase", *flags, *common]) == 0
+        report = json.loads(capsys.readouterr().out)
+        assert report["goals"] == goals
+        assert [c["world"] for c in report["conditions"]] == [c.world for c in conditions]
+    assert main(["evaluate", "chase", "--mouth-goals", "--trials", "2", "--ticks", "40"]) == 0
+    assert "1.2 m goal mouths" in capsys.readouterr().out.splitlines()[0]
+    with pytest.raises(SystemExit):  # argparse: --world and --mouth-goals exclude each other
+        main(["evaluate", "chase", "--mouth-goals", "--world", "phase1_static_v1"])
 
 
 def test_evaluate_cli_json_and_bad_genome(tmp_path, capsys):
