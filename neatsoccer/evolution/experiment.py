@@ -1,6 +1,8 @@
 """The experiment config: one TOML file naming everything a run needs.
 
-Relative paths (the NEAT INIs) are relative to the experiment file. Unknown keys, wrong types and
+A file may extend another (``extends = "phase2"``) and list only what it changes; see
+:mod:`neatsoccer.evolution.experiment_file`. Relative paths (the NEAT INIs) are relative to the
+file that sets them. Unknown keys, wrong types and
 impossible values are SpecErrors naming the file, the key and the value. What a run actually
 used (every default written out, paths made absolute) is :meth:`ExperimentConfig.resolved`, which
 is saved in the run directory and is what ``resume`` reads back.
@@ -10,7 +12,6 @@ from __future__ import annotations
 
 import configparser
 import dataclasses
-import json
 from dataclasses import dataclass
 from dataclasses import field as dc_field
 from pathlib import Path
@@ -21,11 +22,11 @@ from neatsoccer.control.goalie import GOALIE_MODES
 from neatsoccer.control.neat_controller import OutputMap
 from neatsoccer.control.resolve import resolve_controller
 from neatsoccer.errors import NeatsoccerError, SpecError, missing
-from neatsoccer.evolution.experiment_file import find_experiment
+from neatsoccer.evolution.experiment_file import find_experiment, read_experiment
 from neatsoccer.evolution.matches import COMBINE_TRIALS
 from neatsoccer.evolution.start import StartError, load_start
 from neatsoccer.fitness.registry import DEFAULT_MODULES, Fitness, fitness_from_config
-from neatsoccer.strict_toml import FieldCheckError, load_dataclass, read_toml, to_plain
+from neatsoccer.strict_toml import FieldCheckError, load_dataclass, to_plain
 from neatsoccer.vision.spec import CameraSpec
 from neatsoccer.world.loading import load_world
 from neatsoccer.world.spec import WorldSpec
@@ -360,14 +361,11 @@ def load_experiment(path: str | Path) -> Experiment:
     looked up in the search path (see
     :func:`~neatsoccer.evolution.experiment_file.find_experiment`)."""
     path = find_experiment(path)
-    if path.suffix == ".json":
-        try:
-            data = json.loads(path.read_text())
-        except (OSError, json.JSONDecodeError) as exc:
-            raise SpecError(path, "", missing(), f"cannot read the experiment ({exc})") from None
-    else:
-        data = read_toml(path)
-    config = load_dataclass(ExperimentConfig, data, path)
+    data, origins = read_experiment(path)
+    try:
+        config = load_dataclass(ExperimentConfig, data, path)
+    except SpecError as exc:  # name the file of the chain that set the key
+        raise origins.blame(exc) from None
     world = _load_world(path, "world", config.world)
     more_worlds = tuple(_load_world(path, f"more_worlds[{i}]", name)
                         for i, name in enumerate(config.more_worlds))
