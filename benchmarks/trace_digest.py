@@ -19,22 +19,30 @@ import hashlib
 import json
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
+from neatsoccer.control.resolve import resolve_controller
 from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evaluation.benchmark import (
     MOUTH_CONDITIONS,
     WALL_CONDITIONS,
     EvaluationJob,
     held_out_trial,
+    recorded_camera,
 )
 from neatsoccer.vision.camera import Camera
 from neatsoccer.vision.spec import CameraSpec
+from neatsoccer.world.loading import load_world
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import held_out  # noqa: E402
+
+def check(world: str, player: str, defender: str) -> None:
+    """Raise NeatsoccerError unless both controllers resolve in ``world`` and their recorded
+    cameras agree."""
+    spec = load_world(world)
+    resolve_controller(player, spec, "player", "--player")
+    resolve_controller(defender, spec, "defender", "--defender")
+    recorded_camera(player, defender)
 
 
 def main() -> int:
@@ -49,8 +57,7 @@ def main() -> int:
     started = time.perf_counter()
     try:
         for condition in (MOUTH_CONDITIONS[-1], WALL_CONDITIONS[-1]):  # names checked first
-            held_out.check(condition.world, ((args.player, "player", "--player"),
-                                             (args.defender, "defender", "--defender")), None)
+            check(condition.world, args.player, args.defender)
     except NeatsoccerError as error:
         print(f"trace_digest: {error}", file=sys.stderr)
         return 2

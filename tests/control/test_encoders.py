@@ -231,7 +231,7 @@ def test_blobs_edges_met_latches_once_the_rival_is_seen(phase2):
 
 def test_the_network_controller_resets_its_encoder_each_trial(phase2):
     spec = load_world("phase2_wall_v1")
-    genome = Path(__file__).resolve().parents[2] / "genomes" / \
+    genome = Path(__file__).resolve().parents[1] / "data" / "genomes" / \
         "phase2_wall_mixed_worlds_shipped-player.json"
     controller = load_genome_file(genome).controller(spec)
     calls = []

@@ -21,7 +21,8 @@ from neatsoccer.evaluation.benchmark import (
 from neatsoccer.vision.spec import NOISE_OFF, CameraSpec
 
 ROOT = Path(__file__).resolve().parents[2]
-PLAYER = ROOT / "genomes" / "phase2_wall_refined-player.json"
+GENOMES = ROOT / "tests" / "data" / "genomes"
+PLAYER = GENOMES / "phase2_wall_refined-player.json"
 DECAY = CameraSpec(decay_ticks=3, fov_deg=70.0)
 
 
@@ -74,7 +75,7 @@ def test_held_out_play_uses_the_players_recorded_camera(tmp_path):
 def test_a_defender_recorded_with_another_camera_is_refused(tmp_path, capsys):
     player = with_camera(tmp_path, DECAY)
     other = with_camera(tmp_path, CameraSpec(decay_ticks=5), "other.json")
-    shipped = str(ROOT / "genomes" / "phase2-seed1-defender.json")  # records no camera
+    shipped = str(GENOMES / "phase2-seed1-defender.json")  # records no camera
     assert recorded_camera(player, player) == DECAY
     assert recorded_camera(player, shipped) == DECAY  # it plays through the player's camera
     for mine in (player, str(PLAYER)):  # the default camera is a camera too

@@ -1,9 +1,6 @@
-"""export_population: a checkpoint's whole population as genome files, and select_champion's
---population judging them."""
+"""export_population: a checkpoint's whole population as genome files."""
 
 import json
-import sys
-from pathlib import Path
 
 import pytest
 from test_evolve import evolve
@@ -11,8 +8,6 @@ from test_evolve import evolve
 from neatsoccer.control.genome_file import load_genome_file
 from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evolution.export import export_population
-
-BENCHMARKS = Path(__file__).resolve().parents[2] / "benchmarks"
 
 
 @pytest.fixture
@@ -43,17 +38,3 @@ def test_no_such_checkpoint_or_role(run_dir, tmp_path):
         export_population(run_dir, 9, "player", tmp_path / "population")
     with pytest.raises(NeatsoccerError, match="evolves no goalie"):
         export_population(run_dir, 1, "goalie", tmp_path / "population")
-
-
-def test_select_champion_judges_the_population(run_dir, monkeypatch, capsys):
-    sys.path.insert(0, str(BENCHMARKS))
-    import select_champion
-
-    monkeypatch.setattr(sys, "argv", ["select_champion.py", str(run_dir), "--population",
-                                      "--every", "2", "--trials", "1", "--workers", "1"])
-    select_champion.main()
-    report = json.loads(capsys.readouterr().out)
-    # Checkpoints 0 and 2 (the last): 5 genomes each.
-    assert report["population"] and len(report["candidates"]) == 10
-    assert {row["generation"] for row in report["candidates"]} == {0, 2}
-    assert Path(report["pick"]).parent == run_dir / "population"

@@ -8,7 +8,8 @@ from test_evolve import evolve, stats_of
 
 from neatsoccer.cli import main
 
-SHIPPED_DEFENDER = Path(__file__).resolve().parents[2] / "genomes" / "phase2-seed1-defender.json"
+SHIPPED_DEFENDER = Path(__file__).resolve().parents[1] / "data" / "genomes" / \
+    "phase2-seed1-defender.json"
 
 
 def player_only(writer, folder: Path, opponent: str, **kwargs) -> Path:

@@ -19,7 +19,7 @@ from neatsoccer.world.spec import GripperSpec
 
 pytestmark = pytest.mark.skipif(not numba_imports(), reason="numba is not installed")
 
-GENOMES = Path(__file__).resolve().parents[2] / "genomes"
+GENOMES = Path(__file__).resolve().parents[1] / "data" / "genomes"
 FIELDS = ("poses", "ball", "actions", "breakbeam", "stalled")
 
 
