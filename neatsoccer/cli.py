@@ -72,9 +72,13 @@ def _export(run, folder: str) -> None:
     from neatsoccer.evolution.export import export_champions
 
     evolving = sum(line["wall_time_s"] for line in run.state.stats)
-    for path in export_champions(run, folder, command=" ".join(sys.argv),
-                                 wall_time_s=evolving):
-        print(f"exported {path}")
+    for exported in export_champions(run, folder, command=" ".join(sys.argv),
+                                     wall_time_s=evolving):
+        if exported.written:
+            print(f"exported {exported.path}")
+        else:
+            print(f"unchanged {exported.path} (it holds the same champion; only its time "
+                  "stamps would differ)")
 
 
 class Terminated(KeyboardInterrupt):

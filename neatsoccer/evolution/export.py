@@ -4,23 +4,46 @@ population from one of its checkpoints."""
 from __future__ import annotations
 
 import dataclasses
+import json
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from neatsoccer.control.genome_file import load_genome_file, save_genome_file
+from neatsoccer.control.genome_file import (
+    GenomeRecord,
+    load_genome_file,
+    package_versions,
+    save_genome_file,
+)
 from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evolution.experiment import load_experiment
 from neatsoccer.evolution.loop import RUN_CONFIG, Coevolution, RunState
 from neatsoccer.evolution.storage import CheckpointError, checkpoint_paths, load_checkpoint
 
+VOLATILE_PROVENANCE = ("created", "wall_time_s", *package_versions())
+"""Provenance keys that say when, how fast and with which package versions a genome file was
+written, not what it holds: a re-export that differs from the file only in these leaves it as
+it is, so that re-running an experiment that reproduces its champions changes no file."""
+
+
+@dataclass(frozen=True)
+class ExportedFile:
+    """One exported genome file."""
+
+    path: Path
+    written: bool
+    """False: the file already held the same champion (all but :data:`VOLATILE_PROVENANCE`)
+    and was left untouched."""
+
 
 def export_champions(run: Any, folder: str | Path, command: str = "",
-                     wall_time_s: float | None = None) -> list[Path]:
+                     wall_time_s: float | None = None) -> list[ExportedFile]:
     """Copy each role's latest champion to ``folder`` as ``<experiment>-seed<S>-<role>.json``,
     adding how it was made (command, seed, generations, and the seconds the generations took,
-    summed from the statistics) to its provenance."""
+    summed from the statistics) to its provenance. A file there that holds the same champion
+    is kept as it is (see :data:`VOLATILE_PROVENANCE`)."""
     folder = Path(folder)
-    paths = []
+    exported = []
     for role in run.config.evolved:
         record = load_genome_file(run.run_dir / "champions" / f"{role}.json")
         provenance = {**record.provenance, "command": command,
@@ -28,9 +51,30 @@ def export_champions(run: Any, folder: str | Path, command: str = "",
         if wall_time_s is not None:
             provenance["wall_time_s"] = round(wall_time_s, 1)
         record = dataclasses.replace(record, provenance=provenance)
-        name = f"{run.config.name}-seed{run.config.seed}-{role}.json"
-        paths.append(save_genome_file(record, folder / name))
-    return paths
+        path = folder / f"{run.config.name}-seed{run.config.seed}-{role}.json"
+        if holds_the_same_genome(path, record):
+            exported.append(ExportedFile(path, written=False))
+        else:
+            exported.append(ExportedFile(save_genome_file(record, path), written=True))
+    return exported
+
+
+def holds_the_same_genome(path: Path, record: GenomeRecord) -> bool:
+    """Whether the genome file at ``path`` holds ``record`` but for its time stamps, wall time
+    and package versions (False if there is no readable file)."""
+    try:
+        saved = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return False
+    return _stable(saved) == _stable(json.loads(json.dumps(record.to_json())))
+
+
+def _stable(data: Any) -> Any:
+    """A genome file's contents without :data:`VOLATILE_PROVENANCE`."""
+    if not isinstance(data, dict) or not isinstance(data.get("provenance"), dict):
+        return data
+    provenance = {k: v for k, v in data["provenance"].items() if k not in VOLATILE_PROVENANCE}
+    return {**data, "provenance": provenance}
 
 
 def export_population(run_dir: str | Path, generation: int, role: str,

@@ -2,6 +2,7 @@
 
 import json
 import os
+import shutil
 from pathlib import Path
 
 import pytest
@@ -48,6 +49,30 @@ def test_tiny_run_end_to_end_through_the_cli(tiny_experiment, tmp_path, capsys):
     assert load_genome_file(tmp_path / "g" / exported[1]).provenance["generations"] == 2
     checkpoints = sorted(p.name for p in (run_dir / "checkpoints").glob("*.json"))
     assert checkpoints == ["gen-00000.json", "gen-00001.json", "gen-00002.json"]
+
+
+def test_a_rerun_that_reproduces_its_champions_changes_no_exported_file(tiny_experiment,
+                                                                         tmp_path, capsys):
+    # What `make evolve` does on a fresh clone: the same run again, exported over the
+    # shipped files. Only time stamps and wall time would differ, so the files stay.
+    exp, run_dir, folder = tiny_experiment(), tmp_path / "run", tmp_path / "g"
+    export = ("--run-dir", run_dir, "--export", "--export-dir", folder)
+    assert evolve(exp, *export) == 0
+    first = {p.name: p.read_bytes() for p in folder.iterdir()}
+    shutil.rmtree(run_dir)
+    capsys.readouterr()
+    assert evolve(exp, *export) == 0
+    out = capsys.readouterr().out
+    assert out.count("unchanged ") == 2 and "exported" not in out
+    assert {p.name: p.read_bytes() for p in folder.iterdir()} == first
+    # A file that holds another champion is replaced.
+    path = folder / "tiny-seed5-player.json"
+    data = json.loads(path.read_text())
+    data["genome"]["key"] += 1000
+    path.write_text(json.dumps(data))
+    assert evolve(exp, *export, "--resume") == 0
+    assert f"exported {path}" in capsys.readouterr().out
+    assert json.loads(path.read_text())["genome"] == json.loads(first[path.name])["genome"]
 
 
 def test_same_seed_same_run_and_another_seed_differs(tiny_experiment, tmp_path):
