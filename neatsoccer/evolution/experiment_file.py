@@ -52,6 +52,8 @@ PATH_KEYS: tuple[tuple[tuple[str, ...], str], ...] = (
     (("world",), ".toml"), (("more_worlds", "[]"), ".toml"),
     (("roles", "*", "neat_config"), ""), (("roles", "*", "start_from"), ""),
     (("opponents", "*", "controller"), ".json"),
+    (("conditions", "[]", "world"), ".toml"), (("conditions", "[]", "player"), ".json"),
+    (("conditions", "[]", "defender"), ".json"),
 )
 """Keys whose values may be paths relative to the file that sets them (``*``: any table key,
 ``[]``: every item), and the ending that makes a value a path ("": any non-empty string). An

@@ -101,3 +101,19 @@ def test_the_shipped_set_is_small_and_its_variants_say_only_what_they_change():
     for path in experiments:
         if path.stem not in roots:
             assert "seed = " not in path.read_text() and "ticks = " not in path.read_text()
+
+
+def test_inherited_paths_in_arrays_of_tables_are_made_absolute(tmp_path):
+    from neatsoccer.evolution.experiment_file import read_experiment
+
+    parent_folder = tmp_path / "parent"
+    parent_folder.mkdir()
+    write(parent_folder, "base.toml", 'world = "w.toml"\nmore_worlds = ["a.toml", "id_v1"]\n'
+          '[[conditions]]\nworld = "c.toml"\ndefender = "d.json"\nplayer = "chase"\n')
+    child = write(tmp_path, "child.toml", 'extends = "parent/base.toml"\n')
+    data, _ = read_experiment(child)
+    assert data["world"] == str(parent_folder / "w.toml")
+    assert data["more_worlds"] == [str(parent_folder / "a.toml"), "id_v1"]
+    assert data["conditions"][0] == {"world": str(parent_folder / "c.toml"),
+                                     "defender": str(parent_folder / "d.json"),
+                                     "player": "chase"}
