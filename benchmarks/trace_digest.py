@@ -19,22 +19,30 @@ import hashlib
 import json
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
+from neatsoccer.control.resolve import resolve_controller
 from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evaluation.benchmark import (
-    DEFAULT_CONDITIONS,
+    MOUTH_CONDITIONS,
     WALL_CONDITIONS,
     EvaluationJob,
     held_out_trial,
+    recorded_camera,
 )
 from neatsoccer.vision.camera import Camera
 from neatsoccer.vision.spec import CameraSpec
+from neatsoccer.world.loading import load_world
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import held_out  # noqa: E402
+
+def check(world: str, player: str, defender: str) -> None:
+    """Raise NeatsoccerError unless both controllers resolve in ``world`` and their recorded
+    cameras agree."""
+    spec = load_world(world)
+    resolve_controller(player, spec, "player", "--player")
+    resolve_controller(defender, spec, "defender", "--defender")
+    recorded_camera(player, defender)
 
 
 def main() -> int:
@@ -48,9 +56,8 @@ def main() -> int:
         parser.error(f"--trials {args.trials}: must be >= 1")
     started = time.perf_counter()
     try:
-        for condition in (DEFAULT_CONDITIONS[-1], WALL_CONDITIONS[-1]):  # names checked first
-            held_out.check(condition.world, ((args.player, "player", "--player"),
-                                             (args.defender, "defender", "--defender")), None)
+        for condition in (MOUTH_CONDITIONS[-1], WALL_CONDITIONS[-1]):  # names checked first
+            check(condition.world, args.player, args.defender)
     except NeatsoccerError as error:
         print(f"trace_digest: {error}", file=sys.stderr)
         return 2
@@ -59,7 +66,7 @@ def main() -> int:
         job = dataclasses.replace(job, camera=dataclasses.replace(job.camera, mode=args.camera))
     digest = hashlib.sha256()
     played = 0
-    for conditions in (DEFAULT_CONDITIONS, WALL_CONDITIONS):
+    for conditions in (MOUTH_CONDITIONS, WALL_CONDITIONS):
         for index, condition in enumerate(conditions):
             for trial in range(args.trials):
                 trace, _ = held_out_trial(job, index, condition, trial)

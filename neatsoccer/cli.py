@@ -16,11 +16,11 @@ from typing import Any
 
 from neatsoccer import __version__
 from neatsoccer.errors import NeatsoccerError, os_error_text
+from neatsoccer.evolution.experiment_file import DEFAULT_EXPERIMENT
 
 EXIT_USAGE = 2
 DEFAULT_CONTROLLERS = {"player": "chase", "defender": "chase", "goalie": "goalie"}
 CAMERA_HELP = "the camera's mode (default: the one the player's genome file records, else analytic)"
-DEFAULT_EXPERIMENT = Path(__file__).resolve().parents[1] / "configs" / "phase2.toml"
 
 
 class _HelpFormatter(argparse.HelpFormatter):
@@ -90,9 +90,13 @@ def _export(run, folder: str) -> None:
     from neatsoccer.evolution.export import export_champions
 
     evolving = sum(line["wall_time_s"] for line in run.state.stats)
-    for path in export_champions(run, folder, command=" ".join(sys.argv),
-                                 wall_time_s=evolving):
-        print(f"exported {path}")
+    for exported in export_champions(run, folder, command=" ".join(sys.argv),
+                                     wall_time_s=evolving):
+        if exported.written:
+            print(f"exported {exported.path}")
+        else:
+            print(f"unchanged {exported.path} (it holds the same champion; only its time "
+                  "stamps would differ)")
 
 
 class Terminated(KeyboardInterrupt):
@@ -263,7 +267,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     from neatsoccer.evaluation.benchmark import conditions_for, evaluate, results_table
 
     camera = _camera_spec(args, args.genome, args.defender)
-    conditions = conditions_for(args.world, args.wall_goals)
+    conditions = conditions_for(args.world, args.mouth_goals)
     results = evaluate(args.genome, conditions, args.trials, args.seed,
                        defender=args.defender or "chase", camera=camera, ticks=args.ticks,
                        defender_every=args.defender_every, workers=args.workers or 1)
@@ -275,11 +279,11 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
         print(json.dumps({"genome": args.genome, "defender": args.defender or "chase",
                           "seed": args.seed, "trials": args.trials, "camera": camera.mode,
                           "camera_spec": to_plain(camera),
-                          "wall_goals": args.wall_goals,
+                          "goals": _goals_name(args),
                           "noise": not args.no_noise,
                           "conditions": [r.to_json() for r in results]}, indent=1))
     else:
-        where = ", goals across the end walls" if args.wall_goals else ""
+        where = _goals_note(args)
         print(f"{args.genome} on {args.trials} held-out scenarios per condition (seed "
               f"{args.seed}, defender {args.defender or 'chase'}, {camera.mode} camera"
               f"{_camera_note(camera)}{where}):")
@@ -311,6 +315,18 @@ def _cmd_panel(args: argparse.Namespace) -> int:
     return 0
 
 
+def _goals_name(args: argparse.Namespace) -> str:
+    """Which world set the default conditions came from: ``wall`` (the default), ``mouth``
+    (``--mouth-goals``), or ``named`` (``--world``)."""
+    return "named" if args.world else "mouth" if args.mouth_goals else "wall"
+
+
+def _goals_note(args: argparse.Namespace) -> str:
+    """The header's words for the world set."""
+    return {"wall": ", goals across the end walls", "mouth": ", 1.2 m goal mouths",
+            "named": ""}[_goals_name(args)]
+
+
 def _cmd_compare(args: argparse.Namespace) -> int:
     from neatsoccer.evaluation.benchmark import conditions_for
     from neatsoccer.evaluation.compare import compare, comparison_table, letter
@@ -320,7 +336,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
                               f"compared with the first")
     defender = args.defender or "chase"
     cameras = [_camera_spec(args, player, args.defender) for player in args.players]
-    conditions = conditions_for(args.world, args.wall_goals)
+    conditions = conditions_for(args.world, args.mouth_goals)
     comparison = compare(args.players, conditions, args.trials, args.seed, defender=defender,
                          cameras=cameras, ticks=args.ticks, defender_every=args.defender_every,
                          workers=args.workers or 1)
@@ -331,11 +347,11 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
         print(json.dumps({"defender": defender, "seed": args.seed, "trials": args.trials,
                           "ticks": args.ticks, "defender_every": args.defender_every,
-                          "wall_goals": args.wall_goals, "noise": not args.no_noise,
+                          "goals": _goals_name(args), "noise": not args.no_noise,
                           "camera_specs": [to_plain(c) for c in cameras],
                           **comparison.to_json()}, indent=1))
         return 0
-    where = ", goals across the end walls" if args.wall_goals else ""
+    where = _goals_note(args)
     if all(c == cameras[0] for c in cameras):
         seen = f"{cameras[0].mode} camera{_camera_note(cameras[0])}"
     else:
@@ -383,7 +399,7 @@ def _cmd_replay(args: argparse.Namespace) -> int:
         check_output(Path(args.out))
     args.player = args.genome
     if args.world is None:
-        args.world = _genome_world(args.genome) or "phase2_v1"
+        args.world = _genome_world(args.genome) or "phase2_wall_v1"
     spec, controllers, cameras = _trial_setup(args)
     gif = bool(args.out) and args.out.lower().endswith(".gif")
     options = ReplayOptions(
@@ -498,7 +514,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     trial = commands.add_parser("trial", help="play one trial with named controllers and print "
                                               "its events")
-    trial.add_argument("world", nargs="?", default="phase2_v1", help="world id or file")
+    trial.add_argument("world", nargs="?", default="phase2_wall_v1",
+                       help="world id or file (default: phase2_wall_v1)")
     _controller_options(trial)
     trial.add_argument("--seed", type=_non_negative_int, default=0, help="scenario seed")
     trial.add_argument("--ticks", type=_tick_count, default=250, help="control ticks")
@@ -564,13 +581,15 @@ def build_parser() -> argparse.ArgumentParser:
                                                 "their events")
     replay.add_argument("genome", help="the player: a genome file, chase, striker, "
                                        "or module:Class")
-    replay.add_argument("--world", help="world id or file (default: the genome's world)")
+    replay.add_argument("--world", help="world id or file (default: the genome's world; "
+                                        "phase2_wall_v1 for a scripted player)")
     for role in ("defender", "goalie"):
         replay.add_argument(f"--{role}", help="a genome file, goalie[:mode], chase, striker, "
                                               f"stop or module:Class (default: "
                                               f"{DEFAULT_CONTROLLERS[role]})")
-    replay.add_argument("--defender-every", type=_positive_int, default=4,
-                        help="the defender acts every k-th tick (the study: 4)")
+    replay.add_argument("--defender-every", type=_positive_int, default=1,
+                        help="the defender acts every k-th tick (default: 1, every tick; "
+                             "the study's handicap: 4)")
     replay.add_argument("--camera", choices=("analytic", "image"),
                         help=CAMERA_HELP)
     _noise_options(replay)
@@ -613,8 +632,10 @@ def build_parser() -> argparse.ArgumentParser:
     kernels.set_defaults(run=_cmd_kernels)
 
     evolve = commands.add_parser("evolve", help="co-evolve the player (and defender) with NEAT")
-    evolve.add_argument("experiment", nargs="?", default=str(DEFAULT_EXPERIMENT),
-                        help="experiment TOML (default: configs/phase2.toml, the study's phase 2)")
+    evolve.add_argument("experiment", nargs="?", default=DEFAULT_EXPERIMENT,
+                        help="an experiment TOML file, or the name of a shipped experiment or "
+                             "one in $NEATSOCCER_PATH/configs or ./configs (default: "
+                             f"{DEFAULT_EXPERIMENT})")
     evolve.add_argument("--run-dir", help="where the run is written (default: runs/NAME-seedS)")
     evolve.add_argument("--generations", type=_positive_int,
                         help="generations to evolve (default: the experiment's)")
@@ -650,8 +671,9 @@ def _controller_options(parser: argparse.ArgumentParser) -> None:
                  "package.module:Class (default: {})")
     for role, default in DEFAULT_CONTROLLERS.items():
         parser.add_argument(f"--{role}", help=help_text.format(default))
-    parser.add_argument("--defender-every", type=_positive_int, default=4,
-                        help="the defender acts every k-th tick (the study: 4)")
+    parser.add_argument("--defender-every", type=_positive_int, default=1,
+                        help="the defender acts every k-th tick (default: 1, every tick; "
+                             "the study's handicap: 4)")
     parser.add_argument("--camera", choices=("analytic", "image"),
                         help=CAMERA_HELP)
     _noise_options(parser)
@@ -664,18 +686,23 @@ def _held_out_options(parser: argparse.ArgumentParser) -> None:
                                            "reference)")
     worlds = parser.add_mutually_exclusive_group()
     worlds.add_argument("--world", action="append", help="a world to evaluate in (repeat); "
-                        "default: the three goalie modes, without and with a defender")
+                        "default: the three goalie modes, without and with a defender, in "
+                        "the study's geometry (the *_wall_v1 worlds, each goal across its end "
+                        "wall)")
+    worlds.add_argument("--mouth-goals", action="store_true",
+                        help="the default conditions in the 1.2 m-mouth worlds (the *_v1 "
+                             "worlds without _wall), the harder variant")
     worlds.add_argument("--wall-goals", action="store_true",
-                        help="the default conditions in the study's geometry: the *_wall_v1 "
-                             "worlds, each goal across its end wall")
+                        help="the default already; accepted for old scripts")
     parser.add_argument("--trials", type=_positive_int, default=200,
                         help="held-out scenarios per condition")
     parser.add_argument("--seed", type=_non_negative_int, default=0,
                         help="evaluation seed: which held-out scenarios")
     parser.add_argument("--ticks", type=_tick_count, default=250,
                         help="control ticks per trial")
-    parser.add_argument("--defender-every", type=_positive_int, default=4,
-                        help="the defender acts every k-th tick (the study: 4)")
+    parser.add_argument("--defender-every", type=_positive_int, default=1,
+                        help="the defender acts every k-th tick (default: 1, every tick; "
+                             "the study's handicap: 4)")
     parser.add_argument("--camera", choices=("analytic", "image"), help=CAMERA_HELP)
     _noise_options(parser)
     parser.add_argument("--workers", type=_worker_count, default=1,
