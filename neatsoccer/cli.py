@@ -556,7 +556,8 @@ def build_parser() -> argparse.ArgumentParser:
                        help="control ticks per trial (default: 250)")
     panel.add_argument("--workers", type=_worker_count, default=1,
                        help="worker processes (default: 1)")
-    panel.add_argument("--json", metavar="FILE", help="also write the results as JSON")
+    panel.add_argument("--json", metavar="FILE",
+                       help="also write the results as JSON to FILE (default: none)")
     panel.set_defaults(run=_cmd_panel)
 
     plot = commands.add_parser("plot", help="PNG plots of a run (fitness, species, terms)")
