@@ -58,7 +58,7 @@ def test_a_shipped_parent_by_name_keeps_its_own_relative_paths(tmp_path, monkeyp
     variant = write(tmp_path, "longer.toml", 'extends = "phase2"\ngenerations = 40\n')
     experiment = load_experiment(variant)
     assert experiment.config.generations == 40 and experiment.config.name == "longer"
-    assert experiment.neat_configs["player"] == SHIPPED / "neat_player.ini"
+    assert experiment.neat_configs["player"] == SHIPPED / "neat_player_edges.ini"
     # Beside a file of the same name, the file beside it wins over the shipped one.
     write(tmp_path, "phase2.toml", (SHIPPED / "phase1_static.toml").read_text()
           .replace('"neat_player.ini"', f'"{SHIPPED}/neat_player.ini"'))
@@ -97,7 +97,7 @@ def test_the_shipped_set_is_small_and_its_variants_say_only_what_they_change():
     experiments = sorted(SHIPPED.glob("*.toml"))
     assert len(experiments) <= 12
     roots = [p.stem for p in experiments if "extends" not in p.read_text()]
-    assert roots == ["phase1_static", "phase2"]
+    assert roots == ["phase1_static", "phase2", "study"]
     for path in experiments:
         if path.stem not in roots:
             assert "seed = " not in path.read_text() and "ticks = " not in path.read_text()
