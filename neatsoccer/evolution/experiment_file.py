@@ -109,6 +109,9 @@ def read_experiment(path: Path) -> tuple[dict[str, Any], Origins]:
             data = json.loads(path.read_text())
         except (OSError, json.JSONDecodeError) as exc:
             raise SpecError(path, "", missing(), f"cannot read the experiment ({exc})") from None
+        except UnicodeDecodeError:
+            raise SpecError(path, "", missing(), "cannot read the experiment (not UTF-8 "
+                            "text)") from None
         origins = Origins(path)
         return data, origins
     origins = Origins(path)

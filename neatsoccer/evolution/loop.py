@@ -31,6 +31,7 @@ from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evolution.backends import Backend, make_backend
 from neatsoccer.evolution.evaluate import EvaluationContext, RoleSetup
 from neatsoccer.evolution.experiment import Experiment, load_experiment, relative_path
+from neatsoccer.evolution.guards import check_generations, new_run_dir, probe_writable
 from neatsoccer.evolution.matches import (
     CHAMPION_STREAM,
     VALIDATION_STREAM,
@@ -116,6 +117,8 @@ class Coevolution:
                 population.restore(state.populations[role])
         self.state = state
         self.last_line: dict[str, Any] | None = None
+        self.checkpointed: int | None = None
+        """The generation whose checkpoint is on disk as this run holds it (a resumed one's)."""
 
     # -- construction ---------------------------------------------------------------------
 
@@ -123,12 +126,19 @@ class Coevolution:
     def start(cls, experiment: Experiment, run_dir: str | Path,
               subscribers: Sequence[Any] = (), backend: dict[str, Any] | None = None
               ) -> Coevolution:
-        """A new run: the run directory gets copies of the experiment, its world and INIs."""
+        """A new run: the run directory gets copies of the experiment, its world and INIs.
+        A setup that fails (the folder cannot be made or written, the disk fills) removes
+        what it wrote and raises one NeatsoccerError naming the file."""
         run_dir = Path(run_dir)
         if (run_dir / RUN_CONFIG).exists():
             raise NeatsoccerError(f"{run_dir}: a run already exists here; resume it with "
                                   f"'neatsoccer resume {run_dir}' or choose another --run-dir")
-        run_dir.mkdir(parents=True, exist_ok=True)
+        with new_run_dir(run_dir):
+            return cls._start(experiment, run_dir, subscribers, backend)
+
+    @classmethod
+    def _start(cls, experiment: Experiment, run_dir: Path, subscribers: Sequence[Any],
+               backend: dict[str, Any] | None) -> Coevolution:
         resolved = experiment.config.resolved()
         resolved["world"] = _copy_world(experiment, experiment.config.world,
                                         experiment.world, run_dir)
@@ -178,16 +188,21 @@ class Coevolution:
         if not (run_dir / RUN_CONFIG).is_file():
             raise NeatsoccerError(f"{run_dir}: not a run directory (no {RUN_CONFIG})")
         experiment = load_experiment(run_dir / RUN_CONFIG)
+        saved = latest_checkpoint(run_dir / "checkpoints")
+        check_generations(run_dir, generations, 0 if saved is None else saved["generation"])
+        for folder in (run_dir, run_dir / "checkpoints"):
+            if folder.is_dir():
+                probe_writable(folder, "resume the run")
         if generations is not None and generations != experiment.config.generations:
             config = dataclasses.replace(experiment.config, generations=generations)
             experiment = dataclasses.replace(experiment, config=config)
             resolved = json.loads((run_dir / RUN_CONFIG).read_text())
             resolved["generations"] = generations
             atomic_write_text(run_dir / RUN_CONFIG, json.dumps(resolved, indent=1) + "\n")
-        saved = latest_checkpoint(run_dir / "checkpoints")
         state = RunState(**saved["run"]) if saved is not None else None
         run = cls(experiment, run_dir, state, subscribers, backend)
         if state is not None:
+            run.checkpointed = state.generation  # on disk already: never rewritten
             run._write_stats()
         return run
 
@@ -216,7 +231,7 @@ class Coevolution:
         self._emit("on_start")
         backend: Backend | None = None
         snapshot: bytes | None = None
-        written: int | None = None
+        written: int | None = self.checkpointed
         try:
             backend = make_backend(context=self.context(), **self.backend_options)
             while not self.finished:
@@ -263,7 +278,7 @@ class Coevolution:
             r: {} for r in self.populations}
         terms: dict[str, dict[int, dict[str, float]]] = {r: {} for r in self.populations}
         goals: dict[str, dict[int, list[int]]] = {r: {} for r in self.populations}
-        # Per role and condition: [matches, matches with a goal for the role].
+        # Per role and condition: [matches, with a goal for the role, with one against it].
         by_condition: dict[str, dict[int, list[int]]] = {r: {} for r in self.populations}
         timings: dict[str, float] = {}
         ticks = 0
@@ -276,9 +291,10 @@ class Coevolution:
                 primaries[role].setdefault(entrant.key, []).append(
                     (condition_of(job, worlds), primary))
                 if job.condition is not None:
-                    tally = by_condition[role].setdefault(job.condition, [0, 0])
+                    tally = by_condition[role].setdefault(job.condition, [0, 0, 0])
                     tally[0] += 1
                     tally[1] += result.goals[role][0] > 0
+                    tally[2] += result.goals[role][1] > 0
                 bucket = terms[role].setdefault(entrant.key, {})
                 for name, value in role_terms.items():
                     bucket[name] = bucket.get(name, 0.0) + value
@@ -323,8 +339,8 @@ class Coevolution:
             if by_condition[role]:
                 labels = self.experiment.condition_labels
                 line["roles"][role]["conditions"] = {
-                    labels[c]: {"matches": n, "scoring_rate": k / n}
-                    for c, (n, k) in sorted(by_condition[role].items())}
+                    labels[c]: {"matches": n, "scoring_rate": k / n, "conceding_rate": a / n}
+                    for c, (n, k, a) in sorted(by_condition[role].items())}
             entrant = next(e for e in entrants[role] if e.key == champion.key)
             state.champions[role] = entrant
             state.hall_of_fame[role] = (state.hall_of_fame[role] + [entrant])[
