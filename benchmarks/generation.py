@@ -84,7 +84,8 @@ def measure(experiment, backend: str, workers: int, generations: int) -> dict:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--experiment", default=str(ROOT / "configs" / "phase2.toml"))
+    parser.add_argument("--experiment", default=str(ROOT / "configs" / "study.toml"),
+                        help="the reference workload: the study's phase 2")
     parser.add_argument("--generations", type=int, default=3)
     parser.add_argument("--modes", nargs="+", default=["analytic", "image"])
     parser.add_argument("--workers", nargs="+", type=int, default=[os.cpu_count() or 1])
