@@ -37,6 +37,7 @@ from neatsoccer.evaluation.panel import (
 from neatsoccer.evolution.experiment import load_experiment, with_overrides
 from neatsoccer.evolution.loop import FINAL_FILE, RUN_CONFIG, STATS_FILE, Coevolution
 from neatsoccer.evolution.reporting import ConsoleReporter
+from neatsoccer.evolution.stats import GenerationStats
 
 
 def evolve(experiment: str, seed: int, generations: int | None, workers: int,
@@ -57,12 +58,13 @@ def evolve(experiment: str, seed: int, generations: int | None, workers: int,
 def judged_points(run_dir: Path, every: int) -> list[tuple[str, float, str, str]]:
     """(label, wall seconds so far, player file, defender file) of the judged generations and
     of the kept champions (label ``final``)."""
-    lines = [json.loads(text) for text in (run_dir / STATS_FILE).read_text().splitlines()]
+    lines = [GenerationStats.from_json(json.loads(text))
+             for text in (run_dir / STATS_FILE).read_text().splitlines()]
     champions = run_dir / "champions"
     points, wall = [], 0.0
     for line in lines:
-        wall += line["wall_time_s"]
-        generation = line["generation"]
+        wall += line.wall_time_s
+        generation = line.generation
         if (generation + 1) % every == 0 or generation == len(lines) - 1:
             points.append((f"gen {generation + 1}", wall,
                            str(champions / f"player-gen{generation:04d}.json"),
