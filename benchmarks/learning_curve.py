@@ -35,6 +35,7 @@ from neatsoccer.evaluation.panel import (
     summary,
 )
 from neatsoccer.evolution.experiment import load_experiment, with_overrides
+from neatsoccer.evolution.final_record import FinalSelection
 from neatsoccer.evolution.loop import FINAL_FILE, RUN_CONFIG, STATS_FILE, Coevolution
 from neatsoccer.evolution.reporting import ConsoleReporter
 from neatsoccer.evolution.stats import GenerationStats
@@ -71,7 +72,7 @@ def judged_points(run_dir: Path, every: int) -> list[tuple[str, float, str, str]
                            str(champions / f"defender-gen{generation:04d}.json")))
     final = run_dir / FINAL_FILE
     if final.exists():
-        wall += json.loads(final.read_text())["wall_time_s"]
+        wall += FinalSelection.from_json(json.loads(final.read_text())).wall_time_s
     points.append(("final", wall, str(champions / "player.json"),
                    str(champions / "defender.json")))
     return points

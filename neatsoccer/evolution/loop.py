@@ -31,6 +31,12 @@ from neatsoccer.errors import NeatsoccerError
 from neatsoccer.evolution.backends import Backend, make_backend
 from neatsoccer.evolution.evaluate import EvaluationContext, RoleSetup
 from neatsoccer.evolution.experiment import Experiment, load_experiment, relative_path
+from neatsoccer.evolution.final_record import (
+    ConditionTally,
+    FinalCandidate,
+    FinalRole,
+    FinalSelection,
+)
 from neatsoccer.evolution.guards import check_generations, new_run_dir, probe_writable
 from neatsoccer.evolution.matches import (
     CHAMPION_STREAM,
@@ -433,31 +439,29 @@ class Coevolution:
     def _select_final(self, backend: Backend) -> None:
         """The final selection (see :class:`~neatsoccer.evolution.experiment.
         FinalSelectionConfig`): defenders first, against the last player champion; then the
-        players, against the defender chosen. Writes ``final.json`` and each chosen genome
+        players, against the defender chosen. Writes ``final.json`` (a
+        :class:`~neatsoccer.evolution.final_record.FinalSelection`) and each chosen genome
         file as ``champions/ROLE.json``."""
         started = perf_counter()
         rule, state = self.config.final, self.state
         chosen: dict[str, Entrant] = dict(state.champions)
-        record: dict[str, Any] = {"trials_per_condition": rule.trials, "roles": {}}
+        roles: dict[str, FinalRole] = {}
         matches = 0
+        labels = self.experiment.condition_labels
         for role in sorted(self.populations, key=lambda r: r != "defender"):
             seen: dict[int, Entrant] = {}
             for entrant in state.history.get(role, []):
                 seen.pop(entrant.key, None)  # keep each genome's newest crowning
                 seen[entrant.key] = entrant
-            candidates = list(seen.values())
-            if not candidates:
+            if not seen:
                 continue
             other = "player" if role == "defender" else "defender"
             jobs = plan_candidate_matches(
-                self.experiment.conditions, {role: candidates},
+                self.experiment.conditions, {role: list(seen.values())},
                 {other: chosen[other]} if other in chosen else {}, rule.trials,
                 self.config.seed, 0, VALIDATION_STREAM, fixed_seeds=True)
-            tallies: dict[int, dict[str, Any]] = {
-                e.key: {"generation": e.generation, "matches": 0, "goals_for": 0,
-                        "goals_against": 0, "conditions": {}} for e in candidates}
-            nets: dict[int, list[tuple[Any, float]]] = {e.key: [] for e in candidates}
-            labels = self.experiment.condition_labels
+            tallies = {k: FinalCandidate(k, e.generation) for k, e in seen.items()}
+            nets: dict[int, list[tuple[Any, float]]] = {k: [] for k in seen}
             for job, result in zip(jobs, backend.evaluate(jobs), strict=True):
                 if role not in result.goals:
                     continue
@@ -465,43 +469,40 @@ class Coevolution:
                 assert entrant is not None and job.condition is not None
                 scored, conceded, _ = result.goals[role]
                 tally = tallies[entrant.key]
-                tally["matches"] += 1
-                tally["goals_for"] += scored
-                tally["goals_against"] += conceded
-                per = tally["conditions"].setdefault(labels[job.condition],
-                                                     {"matches": 0, "scored_in": 0,
-                                                      "conceded_in": 0})
-                per["matches"] += 1
-                per["scored_in"] += scored > 0
-                per["conceded_in"] += conceded > 0
+                tally.matches += 1
+                tally.goals_for += scored
+                tally.goals_against += conceded
+                per = tally.conditions.setdefault(labels[job.condition], ConditionTally())
+                per.matches += 1
+                per.scored_in += scored > 0
+                per.conceded_in += conceded > 0
                 nets[entrant.key].append((job.condition, float(scored - conceded)))
                 matches += 1
-            order = [e.key for e in candidates]
+            order = list(seen)
             best = max(order, key=lambda k: (
                 combine(nets[k], len(nets[k]), self.config.combine_trials)
                 if nets[k] else -math.inf, order.index(k)))
             chosen[role] = seen[best]
-            record["roles"][role] = {
-                "chosen": best, "generation": seen[best].generation,
-                "against": ({"role": other, "key": chosen[other].key,
-                             "generation": chosen[other].generation}
-                            if other in chosen else None),
-                "candidates": [{"key": k, **tallies[k]} for k in order]}
-            self._keep_chosen(role, seen[best], record["roles"][role])
-        record["matches"] = matches
-        record["wall_time_s"] = round(perf_counter() - started, 4)
-        atomic_write_text(self.run_dir / FINAL_FILE, json.dumps(record, indent=1) + "\n")
-        state.selected = record
+            roles[role] = FinalRole(
+                best, seen[best].generation,
+                {"role": other, "key": chosen[other].key,
+                 "generation": chosen[other].generation} if other in chosen else None,
+                tuple(tallies[k] for k in order))
+            self._keep_chosen(role, seen[best], roles[role].chosen_candidate)
+        record = FinalSelection(rule.trials, roles, matches,
+                                round(perf_counter() - started, 4))
+        atomic_write_text(self.run_dir / FINAL_FILE, json.dumps(record.to_json(), indent=1)
+                          + "\n")
+        state.selected = record.to_json()
         self._emit("on_final", record)
 
-    def _keep_chosen(self, role: str, entrant: Entrant, found: dict[str, Any]) -> None:
+    def _keep_chosen(self, role: str, entrant: Entrant, found: FinalCandidate) -> None:
         """Make the generation file of the chosen champion ``champions/ROLE.json``, with what
         the final selection found in its fitness record."""
         folder = self.run_dir / "champions"
         record = load_genome_file(folder / f"{role}-gen{entrant.generation:04d}.json")
-        mine = next(c for c in found["candidates"] if c["key"] == entrant.key)
-        fitness = {**record.fitness, "final_selection": {
-            k: v for k, v in mine.items() if k != "key"}}
+        mine = {k: v for k, v in found.to_json().items() if k != "key"}
+        fitness = {**record.fitness, "final_selection": mine}
         save_genome_file(dataclasses.replace(record, fitness=fitness), folder / f"{role}.json")
 
     def _expected_matches(self, role: str) -> int:

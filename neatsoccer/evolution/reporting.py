@@ -74,16 +74,17 @@ class ConsoleReporter:
         else:
             print(text, file=self.stream, flush=True)
 
-    def on_final(self, run: Any, record: dict[str, Any]) -> None:
+    def on_final(self, run: Any, record: Any) -> None:
+        """The final selection's choice per role (``record``: a FinalSelection)."""
         if self.quiet:
             return
-        for role, found in record["roles"].items():
-            mine = next(c for c in found["candidates"] if c["key"] == found["chosen"])
+        for role, found in record.roles.items():
+            mine = found.chosen_candidate
             what = "scored_in" if role == "player" else "conceded_in"
-            rates = ", ".join(f"{label} {c[what]}/{c['matches']}"
-                              for label, c in mine["conditions"].items())
-            print(f"final selection: {role} of generation {found['generation'] + 1} (of "
-                  f"{len(found['candidates'])} candidates); {what.replace('_', ' ')} {rates}",
+            rates = ", ".join(f"{label} {getattr(c, what)}/{c.matches}"
+                              for label, c in mine.conditions.items())
+            print(f"final selection: {role} of generation {found.generation + 1} (of "
+                  f"{len(found.candidates)} candidates); {what.replace('_', ' ')} {rates}",
                   file=self.stream, flush=True)
 
     def on_end(self, run: Any) -> None:

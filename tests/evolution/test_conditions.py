@@ -9,6 +9,7 @@ import pytest
 from neatsoccer.cli import main
 from neatsoccer.control.genome_file import load_genome_file
 from neatsoccer.control.network import NetworkSpec
+from neatsoccer.evolution.final_record import FinalSelection
 from neatsoccer.evolution.matches import (
     VALIDATION_STREAM,
     Entrant,
@@ -159,6 +160,8 @@ def test_a_run_with_conditions_and_a_final_selection(conditions_experiment, tmp_
     # 6 players: 1 static + 1 rotation + 1 chase each; 6 defenders: 1 striker each.
     assert stats[0]["evaluations"] == 6 * 3 + 6
     final = json.loads((run_dir / "final.json").read_text())
+    assert FinalSelection.from_json(final).to_json() == final  # the typed record round-trips
+    assert FinalSelection.from_json(final).roles["player"].chosen_candidate.matches == 6
     assert list(final["roles"]) == ["defender", "player"]
     for role, found in final["roles"].items():
         champions = {load_genome_file(run_dir / "champions" / f"{role}-gen{g:04d}.json")
