@@ -51,7 +51,7 @@ from neatsoccer.evolution.matches import (
 )
 from neatsoccer.evolution.population import RolePopulation
 from neatsoccer.evolution.start import save_start
-from neatsoccer.evolution.stats import role_statistics
+from neatsoccer.evolution.stats import RoleStats, role_statistics
 from neatsoccer.evolution.storage import latest_checkpoint, save_checkpoint
 from neatsoccer.vision.spec import CameraSpec
 from neatsoccer.world.spec import WorldSpec
@@ -524,10 +524,10 @@ class Coevolution:
         if not stages or state.stage >= len(stages) - 1:
             return
         stage = stages[state.stage]
-        champion = line["roles"]["player"]["champion"]
-        judged = champion.get("rejudged", {"goals_for": champion["goals"],
-                                           "matches": champion["matches"]})
-        rate = judged["goals_for"] / judged["matches"] if judged["matches"] else 0.0
+        champion = RoleStats.from_json(line["roles"]["player"]).champion
+        goals, matches = (champion.rejudged.goals_for, champion.rejudged.matches) \
+            if champion.rejudged is not None else (champion.goals, champion.matches)
+        rate = goals / matches if matches else 0.0
         played = line["generation"] + 1
         if (stage.until_generation is not None and played >= stage.until_generation) or \
                 (stage.until_scoring_rate is not None and rate >= stage.until_scoring_rate):
@@ -536,7 +536,7 @@ class Coevolution:
 
     def _check_early_stop(self, line: dict[str, Any]) -> None:
         rule, state = self.config.early_stop, self.state
-        best = line["roles"]["player"]["fitness"]["best"]
+        best = RoleStats.from_json(line["roles"]["player"]).fitness.best
         if state.best_fitness is None or \
                 best > state.best_fitness + rule.min_improvement * abs(state.best_fitness):
             state.best_fitness = best
