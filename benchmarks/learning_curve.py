@@ -81,7 +81,7 @@ def judged_points(run_dir: Path, every: int) -> list[tuple[str, float, str, str]
 def first_meeting(rows: list[dict]) -> dict[str, float | None]:
     """Per aim, the wall seconds of the first judged point that met it (None: never)."""
     found: dict[str, float | None] = {}
-    for column, (_, bound) in AIMS.items():
+    for column, bound in AIMS.items():
         found[column] = next((row["wall_time_s"] for row in rows
                               if row["rates"][column] >= bound - 1e-12), None)
     return found

@@ -19,7 +19,6 @@ differences. :func:`summary` gives the median, interquartile range and worst ove
 
 from __future__ import annotations
 
-import math
 import multiprocessing
 import statistics
 from collections.abc import Sequence
@@ -49,16 +48,17 @@ COLUMNS = ("static", "tracking", "active", "own defender", "chase",
 its own defender, with the active goalie and ``chase``; the striker against ``stop`` and the
 run's defender; the run's player against ``stop``."""
 
-AIMS: dict[str, tuple[str, float]] = {
-    "static": (">=", 0.95),
-    "tracking": (">=", 0.80),
-    "active": (">=", 0.85),
-    "own defender": (">=", 0.70),
-    "chase": (">=", 0.50),
-    "striker lowered by": (">=", 0.30),
-    "player lowered by": (">=", 0.20),
+AIMS: dict[str, float] = {
+    "static": 0.95,
+    "tracking": 0.80,
+    "active": 0.85,
+    "own defender": 0.70,
+    "chase": 0.50,
+    "striker lowered by": 0.30,
+    "player lowered by": 0.20,
 }
-"""The learning-engine issue's aims for the median run (rates as fractions)."""
+"""The learning-engine issue's aims for the median run: at least this (rates as fractions),
+one per summary column."""
 
 
 @dataclass(frozen=True)
@@ -175,7 +175,7 @@ def aims_met(found: dict[str, dict[str, float]]) -> dict[str, bool]:
     """Which aims the median meets, and whether every column's worst is within 15 points of
     its median (``worst within 15``)."""
     met = {column: found[column]["median"] >= bound - 1e-12
-           for column, (_, bound) in AIMS.items()}
+           for column, bound in AIMS.items()}
     met["worst within 15"] = all(found[c]["median"] - found[c]["worst"] <= 0.15 + 1e-12
                                  for c in SUMMARY_COLUMNS)
     return met
@@ -194,9 +194,8 @@ def panel_table(results: Sequence[PanelResult]) -> list[str]:
                        ("q3", "upper quartile"), ("worst", "worst")):
         lines.append(f"{label:<34}" + "".join(f"{100 * found[c][key]:>9.1f}"
                                                for c in SUMMARY_COLUMNS))
-    aims = "".join(f"{100 * AIMS[c][1] if c in AIMS else math.nan:>9.0f}"
-                   for c in (*COLUMNS[:5], "striker lowered by", "player lowered by"))
-    lines.append(f"{'aim (median)':<34}" + aims)
+    lines.append(f"{'aim (median)':<34}" + "".join(f"{100 * AIMS[c]:>9.0f}"
+                                                    for c in SUMMARY_COLUMNS))
     met = aims_met(found)
     lines.append("aims met: " + ", ".join(f"{k} {'yes' if v else 'no'}" for k, v in met.items()))
     return lines

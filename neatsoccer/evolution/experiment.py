@@ -300,8 +300,9 @@ class FinalSelectionConfig:
 
 @dataclass(frozen=True)
 class ExperimentConfig:
-    """A whole experiment. The shipped default, ``phase2`` (``configs/phase2.toml``), is the study's
-    phase 2: player and defender co-evolved against the scripted active goalie."""
+    """A whole experiment. The shipped default, ``phase2`` (``configs/phase2.toml``), co-evolves
+    a player and a defender in the study's geometry over ``[[conditions]]``; ``study`` is the
+    study's phase 2 as published."""
 
     name: str
     world: str
@@ -415,18 +416,6 @@ class ExperimentConfig:
             if self.trials != total:
                 raise FieldCheckError("trials", self.trials,
                                       f"must be the conditions' total trials ({total})")
-            for i, condition in enumerate(self.conditions):
-                for role in ("player", "defender"):
-                    name = getattr(condition, role)
-                    if name == "evolved" and role not in self.roles and role == "player":
-                        raise FieldCheckError(f"conditions[{i}].player", name,
-                                              "the player is always evolved")
-                    if name in OPPONENT_KINDS[1:] and getattr(
-                            condition, "defender" if role == "player" else "player") \
-                            != "evolved":
-                        raise FieldCheckError(f"conditions[{i}].{role}", name,
-                                              "a past champion is an opponent for the other "
-                                              "role's evolved genomes")
         if self.final.trials and not self.conditions:
             raise FieldCheckError("final", to_plain(self.final),
                                   "a final selection plays the [[conditions]]; list them")
@@ -585,9 +574,7 @@ def _plan_conditions(path: Path, config: ExperimentConfig, world: WorldSpec
                                 "controller (chase, striker, stop, a genome file, "
                                 "package.module:Class)")
             elif value in OPPONENT_KINDS:
-                if value != "evolved" and getattr(
-                        condition, "player" if role == "defender" else "defender") \
-                        == "evolved" and (role not in config.roles):
+                if value != "evolved" and role not in config.roles:
                     raise SpecError(path, f"{key}.{role}", value,
                                     f"the {role} is not evolved here, so it has no champions")
                 roles[role] = value

@@ -165,8 +165,6 @@ class Coevolution:
                     copy = run_dir / f"condition{i}_{role}.json"
                     shutil.copyfile(controller, copy)
                     table[role] = copy.name
-        if experiment.conditions:
-            resolved["more_worlds"] = []
         for role, controller in experiment.opponents.items():
             if controller.endswith(".json"):  # a genome file: the run keeps its own copy
                 copy = run_dir / f"opponent_{role}.json"

@@ -281,8 +281,8 @@ def plan_candidate_matches(conditions: Sequence[PlannedCondition],
     role is evolved, every candidate on the same scenarios, against the condition's scripts
     and, where the other role is evolved, against ``opponents[other role]``. Each match
     scores only its candidate. Scenario seeds as :func:`plan_condition_matches` with
-    ``stream`` (and ``fixed_seeds``); a role's conditions are numbered as in the full list,
-    so both roles' matches in one condition share scenarios."""
+    ``stream`` (and ``fixed_seeds``), the trials numbered over the role's own conditions;
+    ``job.condition`` is the condition's index in the full list."""
     jobs: list[MatchJob] = []
     for role, entrants in candidates.items():
         other = "defender" if role == "player" else "player"
