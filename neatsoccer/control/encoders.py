@@ -242,8 +242,8 @@ class MetEncoder:
     It makes context a network without hidden nodes can use: a link from ``<rival>_met``
     moves a node's bias once the rival has been seen, and the links from the ``_met`` copies
     add a second set of weights that count only from then on. So one network can play one way
-    in trials without a defender and another with one (:func:`neatsoccer.evolution.refine.
-    switched` builds one from two networks). The latch is state: ``reset`` (called by the
+    in trials without a defender and another with one (the retired ``switched`` tool built
+    one from two networks; see docs/experiments.md). The latch is state: ``reset`` (called by the
     controller at the start of each trial) clears it, and so does a tick no later than the
     last one encoded (a new trial). The base inputs come first, so a network evolved with the
     base encoder plays the same with this one when the new inputs weigh 0.
