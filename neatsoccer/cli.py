@@ -315,6 +315,54 @@ def _cmd_panel(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_ladder(args: argparse.Namespace) -> int:
+    import json
+
+    from neatsoccer.atomic import atomic_write_text
+    from neatsoccer.evaluation import ladder
+
+    settings = ladder.Settings(args.trials, args.seed, args.ticks, args.defender_every,
+                               workers=args.workers or 1)
+    header = (f"{args.trials} held-out scenarios per pairing (seed {args.seed}), goals across "
+              f"the end walls, defenders acting every {args.defender_every} tick(s); rate: "
+              "trials in which the player's side scored; score-rate: seed 000's, the mean "
+              "over trials of (for - against) / max(for, against)")
+    if args.league:
+        names = [args.player, *args.league] if args.player else list(args.league)
+        if len(names) < 2:
+            raise NeatsoccerError(f"--league {' '.join(args.league)}: give two controllers "
+                                  "or more (PLAYER, if given, joins them)")
+        ladder.check_controllers(names, "--league", ("player", "defender"))
+        league = ladder.run_league(names, settings)
+        print(f"league of {len(names)}: {header}; the active goalie with each row's player "
+              "against each column's defender")
+        for line in ladder.league_table(league):
+            print(line)
+        record = {"league": league.to_json()}
+    else:
+        if not args.player:
+            raise NeatsoccerError("give a PLAYER to climb the ladder, or --league with two "
+                                  "controllers or more")
+        ladder.check_controllers([args.player], "PLAYER", ("player",))
+        ladder.check_controllers(args.opponent or [], "--opponent", ("defender",))
+        rungs = [*ladder.LADDER, *(ladder.defender_rung(name) for name in args.opponent or ())]
+        skipped = [(r, why) for r in rungs if (why := ladder.missing_opponent(r))]
+        played = [r for r in rungs if not ladder.missing_opponent(r)]
+        results = ladder.run_ladder(args.player, settings, played)
+        print(f"ladder: {args.player} on {header}")
+        for line in ladder.ladder_table(results):
+            print(line)
+        for rung, why in skipped:
+            print(f"skipped {rung.label}: {why}")
+        record = {"player": args.player, "rows": [r.to_json() for r in results],
+                  "skipped": [{"rung": r.label, "why": why} for r, why in skipped]}
+    if args.json:
+        atomic_write_text(Path(args.json), json.dumps(
+            {"trials": args.trials, "seed": args.seed, "ticks": args.ticks,
+             "defender_every": args.defender_every, **record}, indent=1) + "\n")
+    return 0
+
+
 def _goals_name(args: argparse.Namespace) -> str:
     """Which world set the default conditions came from: ``wall`` (the default), ``mouth``
     (``--mouth-goals``), or ``named`` (``--world``)."""
@@ -559,6 +607,34 @@ def build_parser() -> argparse.ArgumentParser:
     panel.add_argument("--json", metavar="FILE",
                        help="also write the results as JSON to FILE (default: none)")
     panel.set_defaults(run=_cmd_panel)
+
+    ladder = commands.add_parser(
+        "ladder", help="a player against every opponent of the ladder (goalies alone, then "
+                       "the active goalie with each scripted and shipped defender), or "
+                       "--league: controllers against each other, on held-out scenarios")
+    ladder.add_argument("player", nargs="?", metavar="PLAYER",
+                        help="a genome file, a script name (striker, field:attack, ...) or "
+                             "package.module:Class")
+    ladder.add_argument("--league", nargs="+", metavar="CONTROLLER",
+                        help="play these controllers (and PLAYER, if given) each as the "
+                             "player against each as the defender, and print the cross table "
+                             "(default: climb the ladder instead)")
+    ladder.add_argument("--opponent", action="append", metavar="DEFENDER",
+                        help="one more rung: the active goalie and this defender (repeat; "
+                             "default: the documented ladder only)")
+    ladder.add_argument("--trials", type=_positive_int, default=200,
+                        help="held-out scenarios per rung or pairing (default: 200)")
+    ladder.add_argument("--seed", type=_non_negative_int, default=0,
+                        help="held-out scenario set (default: 0)")
+    ladder.add_argument("--defender-every", type=_positive_int, default=1,
+                        help="defenders act every k-th tick (default: 1, every tick)")
+    ladder.add_argument("--ticks", type=_tick_count, default=250,
+                        help="control ticks per trial (default: 250)")
+    ladder.add_argument("--workers", type=_worker_count, default=1,
+                        help="worker processes (default: 1; the numbers are the same)")
+    ladder.add_argument("--json", metavar="FILE",
+                        help="also write the results as JSON to FILE (default: none)")
+    ladder.set_defaults(run=_cmd_ladder)
 
     plot = commands.add_parser("plot", help="PNG plots of a run (fitness, species, terms)")
     plot.add_argument("run_dir", help="the run directory")

@@ -4,6 +4,9 @@
   ``goalie:active``: the study's scripted goalie.
 - ``stop``: stands still; ``chase``: the scripted ball chaser; ``striker``: the scripted
   striker that aims beside the goalie.
+- ``field:attack``, ``field:defend``, ``field:support``, ``field:pass``,
+  ``field:pass-forward``: seed 000's potential-field behaviours; ``field:team``: its scripted
+  team rule (see ``neatsoccer.control.field_play``).
 - a path to a genome file (``.json``): the evolved network it holds.
 - ``package.module:Class``: a user's own controller class, built with no arguments; it must
   have ``reset(rng)`` and ``act(observation)``.
@@ -14,6 +17,7 @@ from __future__ import annotations
 import importlib
 from pathlib import Path
 
+from neatsoccer.control.field_play import FIELD_CONTROLLERS
 from neatsoccer.control.genome_file import load_genome_file
 from neatsoccer.control.goalie import GOALIE_MODES, Goalie
 from neatsoccer.control.protocol import Controller, Stop
@@ -22,6 +26,7 @@ from neatsoccer.errors import NeatsoccerError, SpecError
 from neatsoccer.world.spec import WorldSpec
 
 BUILT_IN = ("goalie", *(f"goalie:{m}" for m in GOALIE_MODES), "stop", "chase", "striker")
+BUILT_IN += tuple(FIELD_CONTROLLERS)  # seed 000's potential fields
 
 
 def names_genome_file(name: str) -> bool:
@@ -50,6 +55,8 @@ def resolve_controller(name: str, spec: WorldSpec, robot: str,
         return Chaser()
     if name == "striker":
         return Striker()
+    if name in FIELD_CONTROLLERS:
+        return FIELD_CONTROLLERS[name]()
     if names_genome_file(name):
         return load_genome_file(name).controller(spec, robot)
     if ":" in name:
