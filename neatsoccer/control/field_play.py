@@ -71,10 +71,11 @@ def approach_field(view: WorldView, me: RobotState, aim: Vector, gains: FieldGai
     """Seed 000's Fig. 1: the field that brings the robot to the ball facing ``aim`` (a point).
 
     Off the line through the ball toward ``aim``, the robot is pulled to the point behind the
-    ball on that line (a bumper's ``ball_clearance`` away; moved into the field where that
-    point lies beyond a wall, the line turned to pass through it), carried round the ball by the
-    circular field, and kept off the ball by its repulsion; on the line and behind the ball
-    (within ``lined_up`` metres of it) it is pulled through the ball toward ``aim``; between
+    ball on that line, a bumper's ``ball_clearance`` away (moved into the field where that point
+    lies beyond a wall, the line turned to pass through it); the pull fades as the square of
+    the distance to the ball within ``orbit_radius``, where the circular field carries it round
+    the ball and the ball's repulsion keeps it off. On the line and behind the ball (within
+    ``lined_up`` metres of it) it is pulled through the ball toward ``aim``; between
     ``lined_up`` and ``approach`` metres the two blend linearly.
     """
     ball = view.ball
@@ -100,8 +101,12 @@ def approach_field(view: WorldView, me: RobotState, aim: Vector, gains: FieldGai
                                   / (gains.approach - gains.lined_up)))
     through_weight *= min(1.0, max(0.0, behind / contact))
     through = pull(here, (ball.x + 0.5 * direction[0], ball.y + 0.5 * direction[1]))
+    # near the ball the circular field leads and the pull to the point behind it fades, so
+    # that a robot in front of the ball goes round it instead of into it
+    nearness = min(1.0, (math.hypot(rx, ry) / gains.orbit_radius)) ** 2
     round_ball = add(
-        pull(here, (ball.x - contact * direction[0], ball.y - contact * direction[1])),
+        pull(here, (ball.x - contact * direction[0], ball.y - contact * direction[1]),
+             nearness),
         orbit(here, centre, direction, gains.orbit_gain, gains.orbit_radius),
         repulsion(here, centre, gains.ball_gain, contact),
     )
