@@ -127,9 +127,9 @@ def orbit(position: Vector, centre: Vector, aim: Vector, gain: float, radius: fl
 @dataclass(frozen=True)
 class FieldGains:
     """The gains and reaches of seed 000's fields as neatsoccer plays them. The paper gives
-    none; these defaults were set by watching trials in the phase-2 wall world (6 x 5.5 m,
-    0.44 m robots at 0.7 m/s). Metres for radii and distances, per metre for spring gains,
-    radians for angles; field magnitudes are unitless (1: full speed)."""
+    none; these defaults are first guesses, watched in trials of the phase-2 wall world
+    (6 x 5.5 m, 0.44 m robots at 0.7 m/s). Metres for radii and distances, per metre for
+    spring gains, radians for angles; field magnitudes are unitless (1: full speed)."""
 
     spring_gain: float = 1.0
     """Per metre, of each of a behaviour's two springs: equal gains put the rest point

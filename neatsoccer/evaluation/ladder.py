@@ -5,9 +5,9 @@ Seed 000 trained and judged its team up a ladder of opponents: the empty field, 
 "null" team, then scripted teams of growing strength. neatsoccer's ladder (:data:`LADDER`) is
 the same idea over the opponents this project has: the study's three goalies alone (seed 004's
 phase-1 worlds), then the active goalie with a defender in the phase-2 world: ``stop`` (the
-null team), the scripted ``chase`` and ``striker`` (a ball contester that shoots back at the
-player's goal), seed 000's potential-field defender and team, and the shipped co-evolved
-defender. Each rung is one line of the table; another system's opponent is one more line.
+null team), the scripted ``chase`` (a ball contester that pushes the ball at the player's
+goal), seed 000's potential-field defender and team, and the shipped co-evolved defender.
+Each rung is one line of the table; another system's opponent is one more line.
 
 Held-out scenarios follow ``panel``'s numbering (``PANEL_CONDITIONS``): trial ``t`` of a rung
 plays scenario seed ``(HELD_OUT, seed, n, t)`` with ``n`` its world's panel number, so every
@@ -75,7 +75,8 @@ LADDER: tuple[Rung, ...] = (
     Rung("active goalie", "phase1_active_wall_v1", "active", None, 2, "seed 004"),
     defender_rung("stop", "seed 000 (null team)"),
     defender_rung("chase", "neatsoccer"),
-    defender_rung("striker", "neatsoccer"),
+    # no striker rung: as the defender here it is chase (the defender has no kicker and the
+    # player's goal no goalie to aim beside, so both push the ball at the goal's middle)
     defender_rung("field:defend", "seed 000"),
     defender_rung("field:team", "seed 000"),
     defender_rung(SHIPPED_DEFENDER, "phase2 seed 1"),
