@@ -155,7 +155,7 @@ def behaviour_field(behaviour: str, view: WorldView, me: RobotState, gains: Fiel
             if behaviour == "pass":
                 mate = min(mates, key=lambda r: math.hypot(r.x - me.x, r.y - me.y))
             else:
-                mate = min(mates, key=lambda r: abs(r.x - aim[0]))
+                mate = min(mates, key=lambda r: math.hypot(r.x - aim[0], r.y - aim[1]))
             aim = (mate.x, mate.y)
     elif behaviour != "attack":
         raise ValueError(f"behaviour {behaviour!r}: must be one of {', '.join(BEHAVIOURS)}")

@@ -170,3 +170,13 @@ def test_unknown_behaviours_are_refused():
     with pytest.raises(ValueError, match="sprint"):
         FieldBehaviour("sprint")  # type: ignore[arg-type]
     assert set(BEHAVIOURS) == {"attack", "defend", "support", "pass", "pass-forward"}
+
+
+def test_the_two_passes_aim_at_the_nearest_mate_and_at_the_one_nearest_the_goal():
+    view = three_a_side()  # player at (1, 0); mates: defender (1.5, 1), goalie (2.5, 0)
+    robots = dict(view.robots)
+    robots["goalie"] = robots["goalie"]._replace(x=-1.5, y=0.0)  # farther, but up the field
+    view = view._replace(robots=robots)
+    me = view.robot("player")
+    assert behaviour_field("pass", view, me, GAINS)[1] == (1.5, 1.0)
+    assert behaviour_field("pass-forward", view, me, GAINS)[1] == (-1.5, 0.0)
