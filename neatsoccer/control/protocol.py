@@ -38,7 +38,9 @@ class Observation:
     ``blobs`` maps a colour name to that colour's largest blob in the robot's own camera image
     (None when the robot has no camera). ``view`` is the global, read-only state: scripted
     controllers and fitness may use it; NEAT encoders use only the robot's own senses unless
-    configured otherwise.
+    configured otherwise. ``sonar`` holds the robot's range readings, metres, one per beam in
+    its world file's ``sonar.beams`` order (None when it has no sonar; see
+    :mod:`neatsoccer.world.sonar`): walls and robots, never the ball.
     """
 
     robot: str
@@ -48,6 +50,7 @@ class Observation:
     touching_ball: bool
     stalled: bool
     view: WorldView
+    sonar: tuple[float, ...] | None = None
 
     @property
     def me(self) -> RobotState:

@@ -24,6 +24,7 @@ from neatsoccer.frozen import frozen
 from neatsoccer.kernels import note_compiled, note_fallback
 from neatsoccer.vision.camera import Camera, CameraRig
 from neatsoccer.world.scenario import draw_scenario
+from neatsoccer.world.sonar import SonarSpec, read_sonar, sonar_generator
 from neatsoccer.world.spec import WorldSpec
 from neatsoccer.world.state import STOP, Action, BallState, Event, RobotState, WorldView
 from neatsoccer.world.world import World
@@ -66,11 +67,15 @@ class TrialOptions:
                 raise ValueError(f"act_every[{name!r}] = {every}: must be >= 1")
 
 
+def _entropy(seed: int | Sequence[int]) -> list[int]:
+    return [int(seed)] if isinstance(seed, (int, np.integer)) else [int(s) for s in seed]
+
+
 def trial_streams(seed: int | Sequence[int],
                   robots: Sequence[str]) -> dict[str, np.random.Generator]:
     """The independent generators of one trial, by purpose: 'scenario', 'camera', and one per
     robot name. Derived with SeedSequence, so they never depend on any global state."""
-    entropy = [int(seed)] if isinstance(seed, (int, np.integer)) else [int(s) for s in seed]
+    entropy = _entropy(seed)
     children = np.random.SeedSequence(entropy).spawn(2 + len(robots))
     streams = {"scenario": np.random.default_rng(children[0]),
                "camera": np.random.default_rng(children[1])}
@@ -79,12 +84,24 @@ def trial_streams(seed: int | Sequence[int],
     return streams
 
 
-def observation(view: WorldView, name: str, blobs: Any = None) -> Observation:
-    """The Observation a robot gets from a world view (and its camera's blobs, if any)."""
+def observation(view: WorldView, name: str, blobs: Any = None,
+                sonar: tuple[float, ...] | None = None) -> Observation:
+    """The Observation a robot gets from a world view (and its camera's blobs and sonar
+    readings, if any)."""
     me = view.robots[name]
     return frozen(Observation, {"robot": name, "tick": view.tick, "blobs": blobs,
                                 "breakbeam": me.breakbeam, "touching_ball": me.touching_ball,
-                                "stalled": me.stalled, "view": view})
+                                "stalled": me.stalled, "view": view, "sonar": sonar})
+
+
+def sonar_sensors(spec: WorldSpec, seed: int | Sequence[int], robots: Sequence[str]
+                  ) -> dict[str, tuple[SonarSpec, np.random.Generator]]:
+    """The robots among ``robots`` whose world file gives them sonar beams, each with its
+    spec and its own noise generator for this trial (see
+    :func:`neatsoccer.world.sonar.sonar_generator`). Empty for the shipped worlds."""
+    entropy = _entropy(seed)
+    return {r.name: (r.sonar, sonar_generator(entropy, i)) for i, r in enumerate(spec.robots)
+            if r.sonar.enabled and r.name in robots}
 
 
 def run_trial(spec: WorldSpec, seed: int | Sequence[int],
@@ -126,9 +143,13 @@ def run_trial(spec: WorldSpec, seed: int | Sequence[int],
 
     clock = perf_counter if timings is not None else _no_clock
     spent = {"camera": 0.0, "controllers": 0.0, "simulation": 0.0}
+    sonars = sonar_sensors(spec, seed, list(controllers))
     plan = None
     if observer is not None:
         fallback = "an observer watches every tick (replay films with one)"
+    elif sonars:
+        fallback = (f"robot {next(iter(sonars))!r} has sonar beams, which the compiled trial "
+                    f"does not read")
     elif world.compiled_tick is None:
         fallback = "the world ticks in Python"
     else:
@@ -147,7 +168,7 @@ def run_trial(spec: WorldSpec, seed: int | Sequence[int],
                                  spent)
     else:
         recorded = _play(world, controllers, cameras, rig, colours, act_every, noise_rng,
-                         options, observer, clock, spent)
+                         options, observer, clock, spent, sonars)
     if timings is not None:
         for key, seconds in spent.items():
             timings[key] = timings.get(key, 0.0) + seconds
@@ -182,9 +203,10 @@ def _play(world: World, controllers: Mapping[str, Controller], cameras: dict[str
           rig: CameraRig | None, colours: tuple[str, ...], act_every: Mapping[str, int],
           noise_rng: np.random.Generator | None, options: TrialOptions,
           observer: Callable[[WorldView, Mapping[str, Any] | None], None] | None,
-          clock: Callable[[], float], spent: dict[str, float]) -> dict:
+          clock: Callable[[], float], spent: dict[str, float],
+          sonars: Mapping[str, tuple[SonarSpec, np.random.Generator]] | None = None) -> dict:
     """run_trial's ticks in Python; returns the record as neatsoccer.sim.compiled.play
-    does."""
+    does. ``sonars``: the robots with range sensors (read every tick, before they act)."""
     names = world.spec.robot_names
     networks = {n: c for n, c in controllers.items() if isinstance(c, NetworkController)}
     # Recorded flat, in the Trace's array order, and shaped once at the end.
@@ -218,10 +240,13 @@ def _play(world: World, controllers: Mapping[str, Controller], cameras: dict[str
         looked = clock()
         if observer is not None:
             observer(view, seen)
+        ranges = {name: read_sonar(view, name, sensor, sonar_rng)
+                  for name, (sensor, sonar_rng) in sonars.items()} if sonars else {}
         actions: dict[str, Action] = {}
         for name, controller in controllers.items():
             if tick % act_every[name] == 0:
-                actions[name] = controller.act(observation(view, name, seen.get(name)))
+                actions[name] = controller.act(observation(view, name, seen.get(name),
+                                                           ranges.get(name)))
         for name, network in networks.items():
             output_log[name].append(list(network.last_outputs))
         for name in names:

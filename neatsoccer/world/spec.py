@@ -19,6 +19,7 @@ from typing import Literal
 
 from neatsoccer.strict_toml import FieldCheckError
 from neatsoccer.world.colours import PALETTE, ROLE_COLOURS, valid_colours
+from neatsoccer.world.sonar import SonarSpec
 
 Side = Literal["left", "right"]
 Role = Literal["player", "defender", "goalie"]
@@ -297,6 +298,8 @@ class RobotSpec:
     stall: StallSpec = dc_field(default_factory=StallSpec)
     recovery: RecoverySpec = dc_field(default_factory=RecoverySpec)
     start: StartSpec = dc_field(default_factory=StartSpec)
+    sonar: SonarSpec = dc_field(default_factory=SonarSpec)
+    """Range sensors (seed 003's sonars, :mod:`neatsoccer.world.sonar`); none by default."""
 
     def __post_init__(self) -> None:
         if not self.name:
