@@ -4,6 +4,11 @@
   ``goalie:active``: the study's scripted goalie.
 - ``stop``: stands still; ``chase``: the scripted ball chaser; ``striker``: the scripted
   striker that aims beside the goalie.
+- ``bolivia``, ``bolivia:home``, ``bolivia:goalie``: seed 003's behaviour-based fielder
+  (offensive and home territory) and a goalie in its style, driven by the robot's own camera
+  and sonars (:mod:`neatsoccer.control.behaviour`).
+- ``block``, ``pressure``, ``mark``: seed 001's defensive tactics (block the lane of shooting,
+  pressurize the ball, delay by marking; :mod:`neatsoccer.control.tactics`).
 - a path to a genome file (``.json``): the evolved network it holds.
 - ``package.module:Class``: a user's own controller class, built with no arguments; it must
   have ``reset(rng)`` and ``act(observation)``.
@@ -14,14 +19,21 @@ from __future__ import annotations
 import importlib
 from pathlib import Path
 
+from neatsoccer.control.behaviour import Bolivia, BoliviaGoalie, home_player
 from neatsoccer.control.genome_file import load_genome_file
 from neatsoccer.control.goalie import GOALIE_MODES, Goalie
 from neatsoccer.control.protocol import Controller, Stop
 from neatsoccer.control.scripted import Chaser, Striker
+from neatsoccer.control.tactics import TACTICS
 from neatsoccer.errors import NeatsoccerError, SpecError
 from neatsoccer.world.spec import WorldSpec
 
-BUILT_IN = ("goalie", *(f"goalie:{m}" for m in GOALIE_MODES), "stop", "chase", "striker")
+SEED_CONTROLLERS = {"bolivia": Bolivia, "bolivia:home": home_player,
+                    "bolivia:goalie": BoliviaGoalie, **TACTICS}
+"""The source documents' scripted systems, by name (seed 003's, then seed 001's)."""
+
+BUILT_IN = ("goalie", *(f"goalie:{m}" for m in GOALIE_MODES), "stop", "chase", "striker",
+            *SEED_CONTROLLERS)
 
 
 def names_genome_file(name: str) -> bool:
@@ -50,6 +62,8 @@ def resolve_controller(name: str, spec: WorldSpec, robot: str,
         return Chaser()
     if name == "striker":
         return Striker()
+    if name in SEED_CONTROLLERS:
+        return SEED_CONTROLLERS[name]()
     if names_genome_file(name):
         return load_genome_file(name).controller(spec, robot)
     if ":" in name:
