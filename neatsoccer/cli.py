@@ -668,7 +668,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _controller_options(parser: argparse.ArgumentParser) -> None:
-    help_text = ("a genome file (.json), goalie[:static|track|active], chase, striker, stop, or "
+    help_text = ("a genome file (.json), goalie[:static|track|active], chase, striker, stop, "
+                 "bolivia[:home|:goalie] (seed 003), block, pressure, mark (seed 001), or "
                  "package.module:Class (default: {})")
     for role, default in DEFAULT_CONTROLLERS.items():
         parser.add_argument(f"--{role}", help=help_text.format(default))
@@ -683,7 +684,9 @@ def _controller_options(parser: argparse.ArgumentParser) -> None:
 def _held_out_options(parser: argparse.ArgumentParser) -> None:
     """What ``evaluate`` and ``compare`` share: the defender, the conditions, the scenarios,
     the camera and the workers."""
-    parser.add_argument("--defender", help="the defender (default: chase, the scripted "
+    parser.add_argument("--defender", help="the defender: a genome file, chase, striker, stop, "
+                                           "bolivia[:home], block, pressure, mark or "
+                                           "module:Class (default: chase, the scripted "
                                            "reference)")
     worlds = parser.add_mutually_exclusive_group()
     worlds.add_argument("--world", action="append", help="a world to evaluate in (repeat); "

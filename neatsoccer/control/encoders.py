@@ -11,6 +11,8 @@ Encoders are chosen by name in the experiment config and recorded in every saved
   defender, for the player) yet this trial, and each ``blobs_edges`` input again times that
   (see :class:`MetEncoder`), so a network without hidden nodes can play one way before it
   meets the rival and another after.
+- ``blobs_edges_sonar``: ``blobs_edges`` plus one input per sonar beam (see
+  :class:`SonarEncoder`), for robots whose world file gives them sonars.
 
 ``blobs_edges_motion`` and ``blobs_edges_met`` keep state within a trial.
 
@@ -286,6 +288,41 @@ class MetEncoder:
         return f"MetEncoder({self.name!r}, rival={self.rival!r})"
 
 
+@dataclass(frozen=True)
+class SonarEncoder:
+    """Another encoder's inputs, then one per sonar beam: ``sonar_<degrees>`` = 1 - reading /
+    range, 0 when the beam meets nothing within range, 1 when the robot touches what it meets
+    (:mod:`neatsoccer.world.sonar`; the ball is never seen). Bound to a robot with beams."""
+
+    base: Encoder
+    beams: tuple[float, ...]
+    range: float
+    name: str = "blobs_edges_sonar"
+
+    @property
+    def input_names(self) -> tuple[str, ...]:
+        return (*self.base.input_names, *(f"sonar_{beam:g}" for beam in self.beams))
+
+    def encode(self, observation: Observation) -> list[float]:
+        sonar = observation.sonar
+        if sonar is None or len(sonar) != len(self.beams):
+            raise ValueError(f"the {self.name} encoder needs {len(self.beams)} sonar readings "
+                             f"for {observation.robot!r}, got {sonar!r}")
+        return [*self.base.encode(observation), *(1.0 - r / self.range for r in sonar)]
+
+    def reset(self) -> None:
+        self.base.reset()
+
+
+def _blobs_edges_sonar(spec: WorldSpec, robot: str) -> SonarEncoder:
+    sonar = spec.robot(robot).sonar
+    if not sonar.enabled:
+        raise NeatsoccerError(f"encoder 'blobs_edges_sonar': robot {robot!r} of world "
+                              f"{spec.id} has no sonar beams (give it sonar = {{ beams = [...] "
+                              f"}} in the world file)")
+    return SonarEncoder(_blobs_edges(spec, robot), sonar.beams, sonar.range)
+
+
 def _motion(now: float | None, before: float | None) -> float:
     """:data:`MOTION_GAIN` times ``now - before``, clipped to [-1, 1]; 0 if either is None
     (the blob unseen)."""
@@ -339,7 +376,8 @@ def _blobs_edges_met(spec: WorldSpec, robot: str) -> MetEncoder:
 
 ENCODERS: dict[str, Callable[[WorldSpec, str], Encoder]] = {
     "paper7": _paper7, "blobs": _blobs, "blobs_edges": _blobs_edges,
-    "blobs_edges_motion": _blobs_edges_motion, "blobs_edges_met": _blobs_edges_met}
+    "blobs_edges_motion": _blobs_edges_motion, "blobs_edges_met": _blobs_edges_met,
+    "blobs_edges_sonar": _blobs_edges_sonar}
 
 
 def encoder_names() -> Sequence[str]:
