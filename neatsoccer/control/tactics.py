@@ -245,7 +245,11 @@ class Mark:
     """Delay by marking (seed 001, 3.2.5): stand on Line1 ``distance`` metres from the ball,
     goal side of it and of its carrier, facing the ball (so theta1 and theta2 stay within 45
     degrees: the "Proper Position"), and clear the ball once it comes within ``reach`` metres
-    of the bumper. ``lane``: see :func:`lane_target`."""
+    of the bumper. With the defaults (0.5 m from the ball's centre, 0.18 m from bumper to ball,
+    inside the 0.4 m reach) it tackles as soon as it reaches its place on the lane: a delay
+    that commits. ``Mark(distance=1.0, reach=0.25)`` waits there instead; on trial scenarios
+    (not the reported ones) waiting let the striker score more often. ``lane``: see
+    :func:`lane_target`."""
 
     def __init__(self, distance: float = 0.5, reach: float = 0.4,
                  lane: Lane = "centre") -> None:
