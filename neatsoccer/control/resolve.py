@@ -7,6 +7,11 @@
 - ``field:attack``, ``field:defend``, ``field:support``, ``field:pass``,
   ``field:pass-forward``: seed 000's potential-field behaviours; ``field:team``: its scripted
   team rule (see ``neatsoccer.control.field_play``).
+- ``bolivia``, ``bolivia:home``, ``bolivia:goalie``: seed 003's behaviour-based fielder
+  (offensive and home territory) and a goalie in its style, driven by the robot's own camera
+  and sonars (:mod:`neatsoccer.control.behaviour`).
+- ``block``, ``pressure``, ``mark``: seed 001's defensive tactics (block the lane of shooting,
+  pressurize the ball, delay by marking; :mod:`neatsoccer.control.tactics`).
 - a path to a genome file (``.json``): the evolved network it holds.
 - ``package.module:Class``: a user's own controller class, built with no arguments; it must
   have ``reset(rng)`` and ``act(observation)``.
@@ -17,16 +22,22 @@ from __future__ import annotations
 import importlib
 from pathlib import Path
 
+from neatsoccer.control.behaviour import Bolivia, BoliviaGoalie, home_player
 from neatsoccer.control.field_play import FIELD_CONTROLLERS
 from neatsoccer.control.genome_file import load_genome_file
 from neatsoccer.control.goalie import GOALIE_MODES, Goalie
 from neatsoccer.control.protocol import Controller, Stop
 from neatsoccer.control.scripted import Chaser, Striker
+from neatsoccer.control.tactics import TACTICS
 from neatsoccer.errors import NeatsoccerError, SpecError
 from neatsoccer.world.spec import WorldSpec
 
-BUILT_IN = ("goalie", *(f"goalie:{m}" for m in GOALIE_MODES), "stop", "chase", "striker")
-BUILT_IN += tuple(FIELD_CONTROLLERS)  # seed 000's potential fields
+SEED_CONTROLLERS = {"bolivia": Bolivia, "bolivia:home": home_player,
+                    "bolivia:goalie": BoliviaGoalie, **TACTICS, **FIELD_CONTROLLERS}
+"""The source documents' scripted systems, by name (seed 003's, seed 001's, seed 000's)."""
+
+BUILT_IN = ("goalie", *(f"goalie:{m}" for m in GOALIE_MODES), "stop", "chase", "striker",
+            *SEED_CONTROLLERS)
 
 
 def names_genome_file(name: str) -> bool:
@@ -55,8 +66,8 @@ def resolve_controller(name: str, spec: WorldSpec, robot: str,
         return Chaser()
     if name == "striker":
         return Striker()
-    if name in FIELD_CONTROLLERS:
-        return FIELD_CONTROLLERS[name]()
+    if name in SEED_CONTROLLERS:
+        return SEED_CONTROLLERS[name]()
     if names_genome_file(name):
         return load_genome_file(name).controller(spec, robot)
     if ":" in name:
