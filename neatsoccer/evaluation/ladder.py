@@ -79,9 +79,11 @@ LADDER: tuple[Rung, ...] = (
     # player's goal no goalie to aim beside, so both push the ball at the goal's middle)
     defender_rung("field:defend", "seed 000"),
     defender_rung("field:team", "seed 000"),
+    defender_rung("bolivia", "seed 003"),
+    defender_rung("block", "seed 001"),
+    defender_rung("pressure", "seed 001"),
+    defender_rung("mark", "seed 001"),
     defender_rung(SHIPPED_DEFENDER, "phase2 seed 1"),
-    # One line per system to come, e.g. seed 003's and seed 001's defenders:
-    # defender_rung("bolivia", "seed 003"), defender_rung("block", "seed 001"),
 )
 """The documented ladder, weakest opponents first (the order is the study's and seed 000's:
 goalies alone, then the null team, then scripted and evolved defenders)."""
