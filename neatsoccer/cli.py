@@ -226,21 +226,24 @@ def _genome_world(name: str) -> str | None:
 
 
 def _trial_setup(args: argparse.Namespace):
-    """World, controllers and cameras from the shared controller options."""
-    from neatsoccer.control.resolve import resolve_controller
+    """World, controllers and cameras from the shared controller options: ``--player``,
+    ``--defender`` and ``--goalie`` for every robot of that role, ``--robot NAME=CONTROLLER``
+    for one robot (see :mod:`neatsoccer.control.lineup`). Every robot but a goalie has a
+    camera, and so has a goalie played by a network."""
+    from neatsoccer.control.lineup import build_lineup, parse_assignment
+    from neatsoccer.control.neat_controller import NetworkController
     from neatsoccer.vision.camera import Camera
     from neatsoccer.world.loading import load_world
 
     spec = load_world(args.world)
-    controllers, cameras = {}, {}
     named = {role: getattr(args, role, None) or default
              for role, default in DEFAULT_CONTROLLERS.items()}
+    by_robot = [parse_assignment(text) for text in getattr(args, "robot", None) or ()]
     camera = _camera_spec(args, named["player"], named["defender"])
-    for robot in spec.robots:
-        controllers[robot.name] = resolve_controller(named[robot.role], spec, robot.name,
-                                                     f"--{robot.role}")
-        if robot.role != "goalie":
-            cameras[robot.name] = Camera(camera, robot.name)
+    controllers = build_lineup(spec, named, by_robot)
+    cameras = {robot.name: Camera(camera, robot.name) for robot in spec.robots
+               if robot.role != "goalie"
+               or isinstance(controllers[robot.name], NetworkController)}
     return spec, controllers, cameras
 
 
@@ -588,6 +591,7 @@ def build_parser() -> argparse.ArgumentParser:
         replay.add_argument(f"--{role}", help="a genome file, goalie[:mode], chase, striker, "
                                               f"stop or module:Class (default: "
                                               f"{DEFAULT_CONTROLLERS[role]})")
+    _robot_option(replay)
     replay.add_argument("--defender-every", type=_positive_int, default=1,
                         help="the defender acts every k-th tick (default: 1, every tick; "
                              "the study's handicap: 4)")
@@ -669,15 +673,23 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _controller_options(parser: argparse.ArgumentParser) -> None:
     help_text = ("a genome file (.json), goalie[:static|track|active], chase, striker, stop, or "
-                 "package.module:Class (default: {})")
+                 "package.module:Class, for every robot of role {} (default: {})")
     for role, default in DEFAULT_CONTROLLERS.items():
-        parser.add_argument(f"--{role}", help=help_text.format(default))
+        parser.add_argument(f"--{role}", help=help_text.format(role, default))
+    _robot_option(parser)
     parser.add_argument("--defender-every", type=_positive_int, default=1,
                         help="the defender acts every k-th tick (default: 1, every tick; "
                              "the study's handicap: 4)")
     parser.add_argument("--camera", choices=("analytic", "image"),
                         help=CAMERA_HELP)
     _noise_options(parser)
+
+
+def _robot_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--robot", action="append", metavar="NAME=CONTROLLER",
+                        help="the controller of one robot, by name (repeat; wins over its "
+                             "role's option); robots no option names play their role's "
+                             "default: a goalie the scripted goalie, any other robot chase")
 
 
 def _held_out_options(parser: argparse.ArgumentParser) -> None:

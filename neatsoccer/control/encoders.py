@@ -315,10 +315,24 @@ def _blobs(spec: WorldSpec, robot: str) -> BlobsEncoder:
     targets: list[tuple[str, str]] = [("ball", spec.ball.colour),
                                       ("goal", spec.goal(me.attacks).colour),
                                       ("own_goal", own_goal or "")]
-    present = {r.role: r.colour for r in spec.robots}
-    targets.extend((role, present.get(role, ROLE_COLOURS[role]))
-                   for role in ROLES if role != me.role)
+    targets.extend((role, role_colour(spec, robot, role)) for role in ROLES if role != me.role)
     return BlobsEncoder(targets=tuple(targets))
+
+
+def role_colour(spec: WorldSpec, robot: str, role: str) -> str:
+    """The colour an encoder of ``robot`` tracks as "the ``role``": that of the first robot of
+    that role on the other team, else the first on its own team (not itself), else the role's
+    default colour (a slot no robot of the world fills, always unseen).
+
+    In the study's worlds each role has one robot, so this is simply that robot's colour (the
+    player's "defender" and "goalie" are the other team's; the defender's "goalie" is its own
+    team's). In a team world it finds the opponent first: a player genome sees the other
+    team's defender and goalie, whatever its teammates are called."""
+    me = spec.robot(robot)
+    others = [r for r in spec.robots if r.role == role and r.name != robot]
+    found = next((r for r in others if r.attacks != me.attacks), None) or \
+        next(iter(others), None)
+    return found.colour if found is not None else ROLE_COLOURS[role]
 
 
 def _blobs_edges(spec: WorldSpec, robot: str) -> BlobsEncoder:

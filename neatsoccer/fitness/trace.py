@@ -148,6 +148,36 @@ class Trace:
         own = "left" if self.attacks[name] == "right" else "right"
         return len(self.goals_in(own))
 
+    # -- teams (a team is named by the goal it attacks) -------------------------------------
+
+    def team_of(self, name: str) -> str:
+        """Robot ``name``'s team: the side of the goal it attacks."""
+        self.index(name)  # a KeyError that lists the robots
+        return self.attacks[name]
+
+    def team(self, side: str) -> tuple[str, ...]:
+        """The robots of team ``side``, in ``robots`` order."""
+        return tuple(n for n in self.robots if self.attacks[n] == side)
+
+    def teammates(self, name: str) -> tuple[str, ...]:
+        """The other robots of robot ``name``'s team."""
+        return tuple(n for n in self.team(self.team_of(name)) if n != name)
+
+    def opponents(self, name: str) -> tuple[str, ...]:
+        """The robots of the other team."""
+        side = self.team_of(name)
+        return tuple(n for n in self.robots if self.attacks[n] != side)
+
+    def goals_by_team(self) -> dict[str, int]:
+        """Team -> goals it scored, for both teams (a team without robots scores none)."""
+        return {side: len(self.goals_in(side)) for side in ("left", "right")}
+
+    def own_goals(self, side: str) -> list[Event]:
+        """Goals team ``side`` conceded whose last touch was one of its own robots."""
+        other = "left" if side == "right" else "right"
+        return [e for e in self.goals_in(other)
+                if e.robot is not None and self.attacks.get(e.robot) == side]
+
     def first_goal_tick(self, side: str) -> int | None:
         """Control tick of the earliest goal in the ``side`` goal, or None."""
         goals = self.goals_in(side)

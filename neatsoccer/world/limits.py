@@ -16,6 +16,7 @@ Two rules are about motion per physics step, since that is what tunnels:
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, NamedTuple
 
 from neatsoccer.strict_toml import FieldCheckError
@@ -77,6 +78,12 @@ BOUNDS: dict[str, Bound] = {
 MAX_SUBSTEPS = 1000
 """Physics steps per control tick: more makes one tick cost a thousand steps."""
 
+MAX_CROWDING = 0.25
+"""The most of the field's area the robots and the ball may cover, each counted as the disc
+that holds it (a robot's: its corner radius). The shipped worlds cover at most 12% (3 vs 3 on
+a 9 x 6 m field); beyond a quarter, start poses cannot be drawn clear of each other and play
+is a jam."""
+
 
 def _values(spec: WorldSpec) -> list[tuple[str, str, float]]:
     """(bound key, the value's own dotted key, value) for every bounded value of ``spec``."""
@@ -114,6 +121,7 @@ def check_limits(spec: WorldSpec) -> None:
         raise FieldCheckError("physics.control_dt", physics.control_dt,
                               f"is {physics.substeps:,} physics steps of {physics.physics_dt} s; "
                               f"at most {MAX_SUBSTEPS:,} (each control tick would cost them all)")
+    _check_crowding(spec)
     dt = physics.physics_dt
     wall = spec.field.wall_thickness
     for i, robot in enumerate(spec.robots):
@@ -136,3 +144,16 @@ def check_limits(spec: WorldSpec) -> None:
             "ball.max_speed", spec.ball.max_speed,
             f"the ball would move {step:.3g} m per physics step ({dt} s), more than the walls' "
             f"thickness (field.wall_thickness = {wall}): it would tunnel through them")
+
+
+def _check_crowding(spec: WorldSpec) -> None:
+    """Too many robots for the field. (The palette bounds their number too: each robot needs
+    a colour of its own, so a world has at most six.)"""
+    field_area = spec.field.length * spec.field.width
+    covered = math.pi * (spec.ball.radius ** 2 + sum(r.radius ** 2 for r in spec.robots))
+    if covered > MAX_CROWDING * field_area:
+        raise FieldCheckError(
+            "robots", len(spec.robots),
+            f"too many robots for the field: with the ball they cover {covered:.3g} m^2 of "
+            f"its {field_area:.3g} m^2 ({spec.field.length} x {spec.field.width} m); at most "
+            f"{MAX_CROWDING:.0%}, or start poses cannot be drawn clear of each other")

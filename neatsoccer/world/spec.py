@@ -18,10 +18,15 @@ from dataclasses import field as dc_field
 from typing import Literal
 
 from neatsoccer.strict_toml import FieldCheckError
-from neatsoccer.world.colours import PALETTE, ROLE_COLOURS, valid_colours
+from neatsoccer.world.colours import PALETTE, ROLE_COLOURS, ROLES, valid_colours
 
 Side = Literal["left", "right"]
-Role = Literal["player", "defender", "goalie"]
+Team = Side
+"""A team is named by the goal it attacks: team ``left`` is every robot with ``attacks =
+"left"`` (it defends the right goal)."""
+Role = str
+"""A robot's role name: free-form (``striker2``); ``player``, ``defender`` and ``goalie`` keep
+the study's meaning and defaults (see :data:`~neatsoccer.world.colours.ROLE_COLOURS`)."""
 GoalieMode = Literal["static", "track", "active"]
 FaceTarget = Literal["none", "ball", "attacked_goal", "defended_goal"]
 
@@ -270,8 +275,12 @@ class RobotSpec:
     """A Pioneer-like differential-drive robot."""
 
     role: Role
+    """A role name: ``player``, ``defender``, ``goalie`` (the study's three, with default
+    colours; only a goalie has a ``goalie_mode``) or any other name of letters, digits and
+    ``_`` (``striker2``), which then needs a ``colour``. Several robots may share a role."""
     attacks: Side
-    """The goal this robot tries to score in; the goalie defends the other one."""
+    """The goal this robot tries to score in; the goalie defends the other one. It is also the
+    robot's team (:attr:`team`): robots attacking the same goal are teammates."""
     name: str = ""
     """Unique name in the world; defaults to the role."""
     colour: str = ""
@@ -299,6 +308,13 @@ class RobotSpec:
     start: StartSpec = dc_field(default_factory=StartSpec)
 
     def __post_init__(self) -> None:
+        if not self.role or not all(c.isalnum() or c == "_" for c in self.role):
+            raise FieldCheckError("role", self.role,
+                                  "must be a role name of letters, digits and '_'")
+        if not self.colour and self.role not in ROLE_COLOURS:
+            raise FieldCheckError("role", self.role,
+                                  f"must be one of {', '.join(repr(r) for r in ROLES)}, or come "
+                                  f"with a colour (only those roles have a default colour)")
         if not self.name:
             object.__setattr__(self, "name", self.role)
         if not self.colour:
@@ -317,6 +333,16 @@ class RobotSpec:
                 > self.width + 1e-9:
             raise FieldCheckError("gripper.opening", self.gripper.opening,
                                   f"paddles must fit the robot's width ({self.width})")
+
+    @property
+    def team(self) -> Team:
+        """The robot's team: the side of the goal it attacks."""
+        return self.attacks
+
+    @property
+    def defends(self) -> Side:
+        """The side of the goal its team defends."""
+        return "left" if self.attacks == "right" else "right"
 
     @property
     def radius(self) -> float:
@@ -368,6 +394,32 @@ class WorldSpec:
     @property
     def robot_names(self) -> tuple[str, ...]:
         return tuple(r.name for r in self.robots)
+
+    def team(self, side: str) -> tuple[RobotSpec, ...]:
+        """The robots of team ``side`` (those attacking the ``side`` goal), in file order."""
+        return tuple(r for r in self.robots if r.attacks == side)
+
+    @property
+    def teams(self) -> dict[str, tuple[RobotSpec, ...]]:
+        """Team name -> its robots in file order, for each team with a robot (left first)."""
+        return {side: self.team(side) for side in ("left", "right") if self.team(side)}
+
+    def teammates(self, name: str) -> tuple[RobotSpec, ...]:
+        """The other robots of robot ``name``'s team, in file order."""
+        me = self.robot(name)
+        return tuple(r for r in self.robots if r.attacks == me.attacks and r.name != name)
+
+    def opponents(self, name: str) -> tuple[RobotSpec, ...]:
+        """The robots of the other team, in file order."""
+        me = self.robot(name)
+        return tuple(r for r in self.robots if r.attacks != me.attacks)
+
+    @property
+    def is_team_world(self) -> bool:
+        """Whether a team has more than one robot besides its goalie (n vs m with n or m > 1,
+        not the study's player, defender and goalie)."""
+        return any(sum(1 for r in team if r.role != "goalie") > 1
+                   for team in self.teams.values())
 
 
 def validate_world(spec: WorldSpec) -> None:

@@ -37,7 +37,9 @@ class Event:
     - ``touch``: ``robot`` began touching the ball.
     - ``kick``: ``robot`` fired its kicker; ``hit`` says whether the ball was in the kick zone.
     - ``goal``: the ball wholly crossed the goal line of the ``goal`` side; ``robot`` is the last
-      robot to touch it (None if nobody had).
+      robot to touch it (None if nobody had). The goal counts for the team attacking that
+      goal (:attr:`scoring_team`), whoever touched the ball last: an own goal is one whose
+      ``robot`` is of the other team.
     - ``stall``: ``robot`` was commanded to move but is not moving.
     - ``collision``: ``robot`` began touching ``other`` (a robot name, or ``"wall"``).
     """
@@ -48,6 +50,12 @@ class Event:
     other: str | None = None
     goal: str | None = None
     hit: bool = False
+
+    @property
+    def scoring_team(self) -> str | None:
+        """For a goal: the team it counts for. Teams are named by the goal they attack, so
+        this is the side of the goal the ball went into. None for other events."""
+        return self.goal if self.kind == "goal" else None
 
 
 class RobotState(NamedTuple):
@@ -83,6 +91,11 @@ class RobotState(NamedTuple):
     def defends(self) -> str:
         return "left" if self.attacks == "right" else "right"
 
+    @property
+    def team(self) -> str:
+        """The robot's team: the side of the goal it attacks."""
+        return self.attacks
+
 
 class BallState(NamedTuple):
     """The ball at the end of a control tick. Metres and m/s."""
@@ -110,3 +123,17 @@ class WorldView(NamedTuple):
 
     def robot(self, name: str) -> RobotState:
         return self.robots[name]
+
+    def team(self, side: str) -> tuple[RobotState, ...]:
+        """The robots of team ``side`` (attacking the ``side`` goal), in the world's order."""
+        return tuple(r for r in self.robots.values() if r.attacks == side)
+
+    def teammates(self, name: str) -> tuple[RobotState, ...]:
+        """The other robots of robot ``name``'s team, in the world's order."""
+        side = self.robots[name].attacks
+        return tuple(r for r in self.robots.values() if r.attacks == side and r.name != name)
+
+    def opponents(self, name: str) -> tuple[RobotState, ...]:
+        """The robots of the other team, in the world's order."""
+        side = self.robots[name].attacks
+        return tuple(r for r in self.robots.values() if r.attacks != side)
