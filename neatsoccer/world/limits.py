@@ -121,7 +121,6 @@ def check_limits(spec: WorldSpec) -> None:
         raise FieldCheckError("physics.control_dt", physics.control_dt,
                               f"is {physics.substeps:,} physics steps of {physics.physics_dt} s; "
                               f"at most {MAX_SUBSTEPS:,} (each control tick would cost them all)")
-    _check_crowding(spec)
     dt = physics.physics_dt
     wall = spec.field.wall_thickness
     for i, robot in enumerate(spec.robots):
@@ -146,9 +145,11 @@ def check_limits(spec: WorldSpec) -> None:
             f"thickness (field.wall_thickness = {wall}): it would tunnel through them")
 
 
-def _check_crowding(spec: WorldSpec) -> None:
-    """Too many robots for the field. (The palette bounds their number too: each robot needs
-    a colour of its own, so a world has at most six.)"""
+def check_crowding(spec: WorldSpec) -> None:
+    """Raise FieldCheckError if the world has too many robots for its field (see
+    :data:`MAX_CROWDING`). :func:`~neatsoccer.world.spec.validate_world` calls it before it
+    checks the start regions, which a crowded field would fail less clearly. (The palette
+    bounds the robots too: each needs a colour of its own, so a world has at most six.)"""
     field_area = spec.field.length * spec.field.width
     covered = math.pi * (spec.ball.radius ** 2 + sum(r.radius ** 2 for r in spec.robots))
     if covered > MAX_CROWDING * field_area:

@@ -480,10 +480,12 @@ def validate_world(spec: WorldSpec) -> None:
             if wanted not in sides:
                 raise FieldCheckError(f"{key}.start.face", robot.start.face,
                                       f"there is no {wanted} goal to face")
-        _check_start(robot.start, f"{key}.start", min(robot.width, robot.length) / 2,
-                     half_length, half_width)
-    from neatsoccer.world.limits import check_limits  # limits reads this module's classes
+    from neatsoccer.world.limits import check_crowding, check_limits  # they read this module
 
+    check_crowding(spec)
+    for i, robot in enumerate(spec.robots):
+        _check_start(robot.start, f"robots[{i}].start", min(robot.width, robot.length) / 2,
+                     half_length, half_width)
     check_limits(spec)
 
 
