@@ -319,19 +319,28 @@ def _blobs(spec: WorldSpec, robot: str) -> BlobsEncoder:
     return BlobsEncoder(targets=tuple(targets))
 
 
+STUDY_TEAMMATES = frozenset({("defender", "goalie"), ("goalie", "defender")})
+"""(own role, other role) pairs that were teammates in the study: the defender and the goalie.
+Every other pair of the three roles were opponents."""
+
+
 def role_colour(spec: WorldSpec, robot: str, role: str) -> str:
     """The colour an encoder of ``robot`` tracks as "the ``role``": that of the first robot of
-    that role on the other team, else the first on its own team (not itself), else the role's
-    default colour (a slot no robot of the world fills, always unseen).
+    that role on the team the study had it on (the defender's and the goalie's each other's
+    teammates, every other pair opponents; for another role than the three, opponents), else
+    the first on the other team, else the role's default colour (a slot no robot of the world
+    fills, always unseen).
 
-    In the study's worlds each role has one robot, so this is simply that robot's colour (the
-    player's "defender" and "goalie" are the other team's; the defender's "goalie" is its own
-    team's). In a team world it finds the opponent first: a player genome sees the other
-    team's defender and goalie, whatever its teammates are called."""
+    In the study's worlds each role has one robot, so this is simply that robot's colour. In a
+    team world each input keeps its meaning: a player genome sees the other team's defender
+    and goalie, a defender genome the other team's player and its own goalie, whatever
+    teammates the world adds."""
     me = spec.robot(robot)
     others = [r for r in spec.robots if r.role == role and r.name != robot]
-    found = next((r for r in others if r.attacks != me.attacks), None) or \
-        next(iter(others), None)
+    own = [r for r in others if r.attacks == me.attacks]
+    theirs = [r for r in others if r.attacks != me.attacks]
+    first, second = (own, theirs) if (me.role, role) in STUDY_TEAMMATES else (theirs, own)
+    found = (first or second or [None])[0]
     return found.colour if found is not None else ROLE_COLOURS[role]
 
 

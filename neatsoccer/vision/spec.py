@@ -22,6 +22,11 @@ DEFAULT_COLOURS: tuple[str, ...] = ("red", "blue", "purple", "green", "grey", "y
 """The study's colour classes: ball red, goals blue (left) and purple (right), robots green
 (player), grey (defender) and yellow (goalie). Blob rows come in this order by default."""
 
+TEAM_COLOURS: tuple[str, ...] = (*DEFAULT_COLOURS, "cyan", "orange", "black")
+"""The study's classes and the shipped team worlds' other robot colours (docs/guide.md,
+"Teams"). With black among them the tolerance boxes stay apart only up to
+``colour_tolerance = 29``."""
+
 
 @dataclass(frozen=True)
 class NoiseSpec:

@@ -94,11 +94,16 @@ def test_encoders_track_the_other_teams_robots_first(two_a_side):
         targets = dict(make_encoder("blobs", spec, name).targets)
         assert targets["defender"] == "grey" and targets["goalie"] == "yellow"
         assert targets["goal"] == "blue" and targets["own_goal"] == "purple"
-    # The defender's "goalie" is the other team's where there is one; in phase 2, its own.
-    assert role_colour(spec, "defender", "goalie") == "orange"
+    # The defender's "goalie" is its own team's, as in phase 2; its "player" the other's.
+    assert role_colour(spec, "defender", "goalie") == "yellow"
     assert role_colour(spec, "defender2", "player") == "green"
+    # Where the study's team has none, the other team's: team left's goalie has no defender
+    # teammate, so its "defender" is team right's.
+    assert role_colour(spec, "goalie2", "defender") == "grey"
     phase2 = load_world("phase2_wall_v1")
     assert role_colour(phase2, "defender", "goalie") == "yellow"
+    assert role_colour(phase2, "goalie", "defender") == "grey"
+    assert role_colour(load_world("team_2v2_wall_v1"), "player", "goalie") == "yellow"  # unseen
     assert role_colour(load_world("phase1_static_wall_v1"), "player", "defender") == "grey"
     # A phase-2 player genome plays either team-left player.
     genome = load_genome_file(GENOMES / "phase2-seed1-player.json")
@@ -157,3 +162,17 @@ def test_the_compiled_loop_plays_a_team_world_to_the_bit(monkeypatch, world_id):
         same_trace(trace, run_trial(spec, seed, controllers(), CameraRig(CameraSpec(), field),
                                     options))
     assert any(e.kind == "touch" for t in fast for e in t.events)
+
+
+@pytest.mark.parametrize("mode", ["analytic", "image"])
+def test_a_camera_with_the_team_colours_sees_every_robot(two_a_side, mode):
+    from neatsoccer.vision.spec import TEAM_COLOURS
+
+    spec = two_a_side
+    camera = CameraSpec(mode=mode, colours=TEAM_COLOURS, colour_tolerance=29)
+    trace = run_trial(spec, 2, build_lineup(spec), CameraRig(camera, spec.robot_names),
+                      TrialOptions(ticks=40, stop_on_goal=False))
+    for robot in spec.robots:
+        seen_by = [name for name in spec.robot_names if name != robot.name
+                   and trace.blob(name, robot.colour)[:, 0].any()]
+        assert seen_by, robot.name
