@@ -38,7 +38,7 @@ def trial_summary(trace: Trace) -> str:
         first = goals[0]
         result = f"goal in the {first.goal} goal at {first.tick * trace.control_dt:.1f} s" + (
             f" (last touch {first.robot})" if first.robot else "") + \
-            f" for {scored_by(first, trace.attacks)}"
+            f" for {scored_by(first, getattr(trace, 'attacks', {}))}"
     else:
         result = f"no goal in {trace.duration:.1f} s"
     # A "kick" is the kicker hitting the ball, as the event list prints it; the kicker firing
@@ -58,7 +58,7 @@ def trial_lines(trace: Trace) -> list[str]:
     lines = [f"world {trace.world_id}, scenario seed {trace.scenario_seed}: " + ", ".join(
         f"{name} = {trace.controllers.get(name, 'stop')}" for name in trace.robots)]
     for event in trace.events:
-        text = describe_event(event, trace.control_dt, trace.attacks)
+        text = describe_event(event, trace.control_dt, getattr(trace, "attacks", {}))
         if text:
             lines.append("  " + text)
     lines.append(trial_summary(trace))
