@@ -16,6 +16,7 @@ Two rules are about motion per physics step, since that is what tunnels:
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, NamedTuple
 
 from neatsoccer.strict_toml import FieldCheckError
@@ -77,6 +78,12 @@ BOUNDS: dict[str, Bound] = {
 MAX_SUBSTEPS = 1000
 """Physics steps per control tick: more makes one tick cost a thousand steps."""
 
+MAX_CROWDING = 0.25
+"""The most of the field's area the robots and the ball may cover, each counted as the disc
+that holds it (a robot's: its corner radius). The shipped worlds cover at most 12% (3 vs 3 on
+a 9 x 6 m field); beyond a quarter, start poses cannot be drawn clear of each other and play
+is a jam."""
+
 
 def _values(spec: WorldSpec) -> list[tuple[str, str, float]]:
     """(bound key, the value's own dotted key, value) for every bounded value of ``spec``."""
@@ -136,3 +143,18 @@ def check_limits(spec: WorldSpec) -> None:
             "ball.max_speed", spec.ball.max_speed,
             f"the ball would move {step:.3g} m per physics step ({dt} s), more than the walls' "
             f"thickness (field.wall_thickness = {wall}): it would tunnel through them")
+
+
+def check_crowding(spec: WorldSpec) -> None:
+    """Raise FieldCheckError if the world has too many robots for its field (see
+    :data:`MAX_CROWDING`). :func:`~neatsoccer.world.spec.validate_world` calls it before it
+    checks the start regions, which a crowded field would fail less clearly. (The palette
+    bounds the robots too: each needs a colour of its own, so a world has at most six.)"""
+    field_area = spec.field.length * spec.field.width
+    covered = math.pi * (spec.ball.radius ** 2 + sum(r.radius ** 2 for r in spec.robots))
+    if covered > MAX_CROWDING * field_area:
+        raise FieldCheckError(
+            "robots", len(spec.robots),
+            f"too many robots for the field: with the ball they cover {covered:.3g} m^2 of "
+            f"its {field_area:.3g} m^2 ({spec.field.length} x {spec.field.width} m); at most "
+            f"{MAX_CROWDING:.0%}, or start poses cannot be drawn clear of each other")
