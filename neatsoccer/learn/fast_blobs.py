@@ -1,0 +1,50 @@
+"""A row-reading twin of the ``blobs`` and ``blobs_edges`` encoders, for the environment faces.
+
+:meth:`BlobsEncoder.encode <neatsoccer.control.encoders.BlobsEncoder.encode>` reads one
+:class:`~neatsoccer.vision.blobs.Blob` record per target, which costs more than the rest of an
+environment step. This reads the camera's rows once and computes the same inputs from the same
+floats, so the result is identical (tested on every tick of trials); the encoders with state
+(``blobs_edges_motion``, ``blobs_edges_met``) and ``paper7`` keep their own ``encode``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+from neatsoccer.control.encoders import BlobsEncoder, Encoder
+from neatsoccer.control.protocol import Observation
+
+RowsEncoder = Callable[[Observation], list[float]]
+
+
+def rows_encoder(encoder: Encoder, colours: tuple[str, ...]) -> RowsEncoder | None:
+    """The twin of ``encoder`` for a camera of ``colours``, or None where there is none (then
+    call ``encoder.encode``)."""
+    if type(encoder) is not BlobsEncoder:
+        return None
+    index = {name: i for i, name in enumerate(colours)}
+    plan = tuple((index.get(colour), prefix in encoder.edges) for prefix, colour in
+                 encoder.targets)
+    sqrt = math.sqrt
+
+    def encode(observation: Observation) -> list[float]:
+        blobs = observation.blobs
+        if blobs is None:
+            raise ValueError(f"the {encoder.name} encoder needs a camera on "
+                             f"{observation.robot!r}")
+        rows = blobs.rows.tolist()
+        inputs: list[float] = []
+        for row, edges in plan:
+            if row is not None and rows[row][0]:
+                seen, x, _, width, _, area = rows[row]
+                inputs += (x, sqrt(area), 1.0)
+                if edges:
+                    inputs += (x - width, x + width)
+            else:
+                inputs += (0.0, 0.0, 0.0, 0.0, 0.0) if edges else (0.0, 0.0, 0.0)
+        inputs.append(1.0 if observation.breakbeam else 0.0)
+        inputs.append(1.0 if observation.stalled else 0.0)
+        return inputs
+
+    return encode
