@@ -90,7 +90,7 @@ class Episode:
             self.bounds = {a: encoder_bounds(e) for a, e in self.encoders.items()}
         """Agent -> (low, high) float32 arrays of its observation."""
         self.rewards = TickRewards(fitness_for_agents(fitness, spec, self.agents, SOURCE)
-                                   if rewards else {})
+                                   if rewards else {}, self.trial)
         self.seed: int | tuple[int, ...] | None = None
         """The trial seed of the current episode."""
         self._base: int | None = None
@@ -161,7 +161,7 @@ class Episode:
         chosen = {a: to_action(actions[a], a) for a in self.agents}
         trial = self.trial
         trial.step(chosen)
-        rewards = self.rewards.step(trial.trace()) if self.rewards.fitness else \
+        rewards = self.rewards.step() if self.rewards.fitness else \
             dict.fromkeys(self.agents, 0.0)
         ended_by_goal = trial.goal and trial.options.stop_on_goal
         return self.observations(), rewards, ended_by_goal, not ended_by_goal and trial.over

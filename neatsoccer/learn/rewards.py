@@ -13,7 +13,9 @@ figure), which is what evolution selects on. For a module whose terms are counts
 on it; for one that averages over the trial (``shaped``'s progress estimators) or judges a kick
 by where the ball went afterwards, it is the change in that judgement, and the reward lands on
 the tick the module's value changes. Every tick rescores the trial so far, so the cost grows
-with the tick (``benchmarks/env_overhead.py`` measures it).
+with the tick; for the two composite modules an incremental twin gives the same values at a
+fixed cost per tick (:mod:`neatsoccer.learn.composite_ticks`; ``benchmarks/env_overhead.py``
+measures both).
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ from collections.abc import Mapping
 
 from neatsoccer.errors import SpecError
 from neatsoccer.fitness.registry import DEFAULT_MODULES, Fitness, make_fitness
-from neatsoccer.fitness.trace import Trace
+from neatsoccer.learn.live import LiveTrial
 from neatsoccer.world.spec import WorldSpec
 
 FitnessChoice = str | Fitness | Mapping[str, str | Fitness] | None
@@ -66,29 +68,38 @@ def fitness_for_agents(choice: FitnessChoice, spec: WorldSpec, agents: tuple[str
 
 
 class TickRewards:
-    """Each agent's reward per tick: the change in its Fitness's primary value on the trial
-    so far (see the module docstring)."""
+    """Each agent's reward per tick: the change in its Fitness's primary value on ``trial``
+    so far (see the module docstring). The composite modules keep their counts up tick by
+    tick (:mod:`neatsoccer.learn.composite_ticks`, the same values bit for bit); any other
+    module rescores the trial every tick."""
 
-    def __init__(self, fitness: Mapping[str, Fitness]) -> None:
+    def __init__(self, fitness: Mapping[str, Fitness], trial: LiveTrial) -> None:
+        from neatsoccer.learn.composite_ticks import composite_counts
+
         self.fitness = dict(fitness)
+        self.trial = trial
+        self.counts = {agent: composite_counts(f, trial, agent)
+                       for agent, f in self.fitness.items()}
+        """Agent -> its incremental twin, or None where its module is rescored."""
         self.value: dict[str, float] = dict.fromkeys(self.fitness, 0.0)
         """Agent -> its module's primary value on the trial so far: exact, where the sum of
         the rewards is exact only to rounding."""
 
     def reset(self) -> None:
-        """Start a trial: before its first tick every value is 0, so the rewards of a trial
-        add up to the module's value on its whole Trace."""
+        """Start a trial (after the LiveTrial's reset): before its first tick every value is
+        0, so the rewards of a trial add up to the module's value on its whole Trace."""
         self.value = dict.fromkeys(self.fitness, 0.0)
+        for counts in self.counts.values():
+            if counts is not None:
+                counts.reset()
 
-    def step(self, trace: Trace) -> dict[str, float]:
-        """The rewards for the tick that made ``trace`` one tick longer."""
+    def step(self) -> dict[str, float]:
+        """The rewards for the tick the trial just played."""
         rewards = {}
         for agent, fitness in self.fitness.items():
-            now = self._score(fitness, trace, agent)
+            counts = self.counts[agent]
+            now = counts.update() if counts is not None else \
+                fitness.evaluate(self.trial.trace(), agent).primary
             rewards[agent] = now - self.value[agent]
             self.value[agent] = now
         return rewards
-
-    @staticmethod
-    def _score(fitness: Fitness, trace: Trace, agent: str) -> float:
-        return fitness.evaluate(trace, agent).primary
