@@ -83,9 +83,9 @@ class CompositeCounts:
         Trace's ``np.hypot`` on the same floats."""
         bx, by, _, _ = self.trial.ball_state(state)
         x, y, _, _ = self.trial.robot_state(state, self.index)
-        hypot, gx, gy = np.hypot, self.goal_x, self.goal_y
-        return float(hypot(bx - x, by - y)), float(hypot(bx - gx, by - gy)), \
-            float(hypot(x - gx, y - gy))
+        gx, gy = self.goal_x, self.goal_y
+        # one ufunc call over the three; element by element it is the Trace's hypot
+        return tuple(np.hypot((bx - x, bx - gx, x - gx), (by - y, by - gy, y - gy)).tolist())
 
     def update(self) -> float:
         """Count the tick just played; the module's value on the trial so far."""

@@ -185,7 +185,7 @@ def to_action(value: Any, agent: str) -> Action:
             raise SpecError(SOURCE, f"actions[{agent!r}]", value,
                             f"must have shape (3,) (left, right, kick), not {numbers.shape}")
     left, right, kick = numbers.tolist()
-    if not (_finite(left) and _finite(right) and _finite(kick)):
+    if not _finite(left + right + kick) and not all(map(_finite, (left, right, kick))):
         raise SpecError(SOURCE, f"actions[{agent!r}]", value, "must be finite numbers")
     return Action(left=min(1.0, max(-1.0, left)), right=min(1.0, max(-1.0, right)),
                   kick=kick > KICK_THRESHOLD)

@@ -103,6 +103,8 @@ class LiveTrial:
                                 "only a scripted robot acts every k-th tick; an agent acts "
                                 "every tick")
         self.spec = spec
+        self.robot_names = names
+        """Every robot of the world, in its order (the Trace's)."""
         self.agents = agents
         self.scripts = {n: scripts[n] for n in names if n in scripts}
         """Scripted robot -> its controller's name, in the world's robot order."""
@@ -128,7 +130,7 @@ class LiveTrial:
         """Start a trial from ``seed`` (an int or a tuple, as run_trial's): a fresh world, the
         scripted controllers and cameras reset from the trial's streams, and the first look."""
         self.seed = int(seed) if isinstance(seed, (int, np.integer)) else tuple(map(int, seed))
-        names = self.spec.robot_names
+        names = self.robot_names
         streams = trial_streams(self.seed, names)
         self.world = World(self.spec, draw_scenario(self.spec, streams["scenario"]))
         for name, controller in self.controllers.items():
@@ -192,7 +194,7 @@ class LiveTrial:
         for name, network in self._networks.items():
             self._outputs[name].append(list(network.last_outputs))
         log = self._actions
-        for name in self.spec.robot_names:
+        for name in self.robot_names:
             action = chosen.get(name, STOP)
             log += (action.left, action.right, 1.0 if action.kick else 0.0)
         events = self.world.step(chosen)
@@ -211,7 +213,7 @@ class LiveTrial:
         self._trace = None
 
     def _record_state(self) -> None:
-        robots = list(map(self._view.robots.__getitem__, self.spec.robot_names))
+        robots = list(map(self._view.robots.__getitem__, self.robot_names))
         for robot in robots:
             self._poses.extend(_POSE(robot))
         self._ball.extend(_BALL(self._view.ball))
@@ -272,7 +274,7 @@ class LiveTrial:
 
     def robot_state(self, state: int, robot: int) -> tuple[float, float, float, bool]:
         """Robot number ``robot``'s x, y (m), heading (rad) and breakbeam at state ``state``."""
-        at = (state * len(self.spec.robot_names) + robot)
+        at = (state * len(self.robot_names) + robot)
         return (*self._poses[3 * at:3 * at + 3], self._beams[at])  # type: ignore[return-value]
 
     def blob_row(self, robot: str, tick: int) -> np.ndarray:
