@@ -99,3 +99,21 @@ def test_without_the_libraries_the_error_names_the_extra():
                          check=True).stdout
     assert out.startswith("NeatsoccerError")
     assert "pip install 'neatsoccer[env]'" in out and "pettingzoo" in out
+
+
+def test_the_guides_example_runs_as_written(tmp_path):
+    import re
+    from pathlib import Path
+
+    guide = Path(__file__).resolve().parents[2] / "docs" / "guide.md"
+    blocks = [code for code in re.findall(r"```python\n(.*?)```", guide.read_text("utf-8"),
+                                          re.DOTALL) if code.startswith("# learn_example.py")]
+    assert len(blocks) == 1
+    (tmp_path / "learn_example.py").write_text(blocks[0], encoding="utf-8")
+    done = subprocess.run([sys.executable, "learn_example.py"], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    assert len(lines) == 3
+    assert all(re.match(r"episode \d: \d+ ticks, returns \{'player': -?[\d.]+, 'defender': ",
+                        line) for line in lines), lines
