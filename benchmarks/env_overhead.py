@@ -13,9 +13,11 @@ in one run:
 - ``env_no_rewards``: the same with ``rewards=False``: observations, actions and the record,
   without the per-tick rescoring.
 
-Each way's ticks are checked to be the own loop's (the env plays the same trial). Reported:
-microseconds per tick (total time / total ticks, the median of ``--repeats`` passes), ticks per
-second, and each env's ratio to the own loop: ``added_cost`` = ratio - 1. The issue's aim is
+Each way's ticks are checked to be the own loop's (the env plays the same trial). Times are the
+process's CPU time (``time.process_time``), so waits on a machine shared with other work do not
+count, and each trial's time is its fastest of ``--repeats`` plays. Reported: microseconds per
+tick (summed trial times / ticks), ticks per second, and each env's ratio to the own loop:
+``added_cost`` = ratio - 1. The issue's aim is
 an added cost of at most 0.2. Run: ``python benchmarks/env_overhead.py``.
 """
 
@@ -24,7 +26,6 @@ from __future__ import annotations
 import argparse
 import json
 import platform
-import statistics
 import time
 
 import numpy as np
@@ -88,22 +89,20 @@ def main() -> None:
     seeds = list(range(args.trials))
     for play in ways.values():  # warm up: numba's cache, first imports
         play(seeds[0])
-    passes: dict[str, list[float]] = {name: [] for name in ways}
-    ticks: dict[str, int] = {}
-    for _ in range(args.repeats):
-        spent = dict.fromkeys(ways, 0.0)
-        played = dict.fromkeys(ways, 0)
-        for seed in seeds:  # the ways in turns, so a busy machine slows each alike
+    best: dict[tuple[str, int], float] = {}
+    ticks = dict.fromkeys(ways, 0)
+    for repeat in range(args.repeats):
+        for seed in seeds:  # the ways in turns, trial by trial, so a busy spell hits all
             for name, play in ways.items():
-                started = time.perf_counter()
-                played[name] += play(seed)
-                spent[name] += time.perf_counter() - started
-        for name in ways:
-            passes[name].append(spent[name] * 1e6 / played[name])
-        ticks = played
+                started = time.process_time()
+                played = play(seed)
+                spent = time.process_time() - started
+                best[name, seed] = min(spent, best.get((name, seed), spent))
+                if repeat == 0:
+                    ticks[name] += played
     if len(set(ticks.values())) != 1:
         raise SystemExit(f"the ways played different trials: ticks {ticks}")
-    us = {name: statistics.median(values) for name, values in passes.items()}
+    us = {name: sum(best[name, seed] for seed in seeds) * 1e6 / ticks[name] for name in ways}
     base = us["own_loop"]
     print(json.dumps({
         "benchmark": "env_overhead",
@@ -113,6 +112,7 @@ def main() -> None:
         "trials": args.trials,
         "ticks_played": ticks["own_loop"],
         "repeats": args.repeats,
+        "clock": "process CPU time, each trial's fastest of the repeats",
         "kernels": default_kernels(),
         "camera_mode": camera.mode,
         "us_per_tick": {name: round(value, 1) for name, value in us.items()},

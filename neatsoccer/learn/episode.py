@@ -23,6 +23,7 @@ import numpy as np
 
 from neatsoccer.control.encoders import Encoder, encoder_names, make_encoder
 from neatsoccer.errors import SpecError
+from neatsoccer.layout import BLOB_FIELDS
 from neatsoccer.learn.bounds import BLOB_TABLE, blob_table_bounds, encoder_bounds
 from neatsoccer.learn.fast_blobs import rows_encoder
 from neatsoccer.learn.live import SOURCE, LiveTrial
@@ -102,8 +103,6 @@ class Episode:
         blob table, ``colour.field`` per entry, row by row."""
         if self.encoders:
             return {a: tuple(e.input_names) for a, e in self.encoders.items()}
-        from neatsoccer.layout import BLOB_FIELDS
-
         names = tuple(f"{c}.{f}" for c in self.trial.colours for f in BLOB_FIELDS)
         return dict.fromkeys(self.agents, names)
 

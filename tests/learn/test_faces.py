@@ -70,8 +70,22 @@ def test_a_goal_terminates_every_agent():
         _, rewards, terminations, truncations, infos = env.step(
             {"player": [action.left, action.right, 1.0 if action.kick else 0.0]})
     assert terminations == {"player": True} and truncations == {"player": False}
-    assert infos["player"]["fitness"] == pytest.approx(
-        env.episode.rewards.fitness["player"].evaluate(env.trace(), "player").primary)
+    # the actions went in as arrays; the trial is run_trial's all the same
+    from neatsoccer.sim.trial import TrialOptions, run_trial
+    from neatsoccer.vision.camera import CameraRig
+    from neatsoccer.vision.spec import CameraSpec
+
+    spec = env.episode.spec
+    controllers = {n: resolve_controller(s, spec, n) for n, s in
+                   (("player", "striker"), ("defender", "stop"), ("goalie", "goalie"))}
+    expected = run_trial(spec, 1, controllers, CameraRig(CameraSpec(), ("player",)),
+                         TrialOptions(ticks=250))
+    trace = env.trace()
+    assert trace.events == expected.events and trace.ticks == expected.ticks < 250
+    for field in ("poses", "ball", "actions", "breakbeam", "stalled"):
+        assert np.array_equal(getattr(trace, field), getattr(expected, field)), field
+    assert infos["player"]["fitness"] == \
+        env.episode.rewards.fitness["player"].evaluate(expected, "player").primary
 
 
 def test_gym_env_rewards_add_up_to_the_fitness():
