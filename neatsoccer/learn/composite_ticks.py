@@ -60,6 +60,9 @@ class CompositeCounts:
         params = fitness.params
         self.params = params
         self.weights = tuple(fitness.module.weights)
+        self._weight_values = [params[name] for name in self.weights]
+        self._half = params["middle_half_width"]
+        self._progress = params["min_progress"]
         spec = trial.spec
         me = spec.robot(agent)
         self.attacks = me.attacks
@@ -93,7 +96,7 @@ class CompositeCounts:
         tick = trial.tick - 1
         rows = trial.blob_row(self.agent, tick)
         ball, goal = rows[self.ball_row], rows[self.goal_row]
-        half = params["middle_half_width"]
+        half = self._half
         if ball[SEEN] > 0.5:
             x = float(ball[X])
             if abs(x) <= half:
@@ -106,7 +109,7 @@ class CompositeCounts:
             counts["ball_in_gripper"] += 1.0
         now = self._distances(tick + 1)
         last, self.last = self.last, now
-        progress = params["min_progress"]
+        progress = self._progress
         if now[0] < last[0] - progress:
             counts["closer_to_ball"] += 1.0
         if now[1] < last[1] - progress:
@@ -146,4 +149,5 @@ class CompositeCounts:
             if now[2] < last[2] - progress:
                 counts["closer_to_goal"] += 1.0
         # the module's arithmetic: weighted terms, their fsum, -0.0 made 0.0
-        return math.fsum(params[name] * counts[name] for name in self.weights) + 0.0
+        return math.fsum([w * c for w, c in zip(self._weight_values, counts.values(),
+                                                strict=True)]) + 0.0

@@ -23,6 +23,7 @@ import numpy as np
 
 from neatsoccer.control.encoders import Encoder, encoder_names, make_encoder
 from neatsoccer.errors import SpecError
+from neatsoccer.frozen import frozen
 from neatsoccer.layout import BLOB_FIELDS
 from neatsoccer.learn.bounds import BLOB_TABLE, blob_table_bounds, encoder_bounds
 from neatsoccer.learn.fast_blobs import rows_encoder
@@ -92,6 +93,7 @@ class Episode:
         """Agent -> (low, high) float32 arrays of its observation."""
         self.rewards = TickRewards(fitness_for_agents(fitness, spec, self.agents, SOURCE)
                                    if rewards else {}, self.trial)
+        self._agent_set = frozenset(self.agents)
         self.seed: int | tuple[int, ...] | None = None
         """The trial seed of the current episode."""
         self._base: int | None = None
@@ -149,7 +151,7 @@ class Episode:
         """Play one tick with each agent's action (three numbers: left and right wheel
         commands in [-1, 1], kick above :data:`KICK_THRESHOLD`). Returns the observations, the
         rewards, whether a goal ended the episode and whether its ticks ran out."""
-        if len(actions) != len(self.agents) or any(a not in actions for a in self.agents):
+        if actions.keys() != self._agent_set:
             unknown = [a for a in actions if a not in self.agents]
             if unknown:
                 raise SpecError(SOURCE, "actions", unknown[0],
@@ -186,5 +188,6 @@ def to_action(value: Any, agent: str) -> Action:
     left, right, kick = numbers.tolist()
     if not _finite(left + right + kick) and not all(map(_finite, (left, right, kick))):
         raise SpecError(SOURCE, f"actions[{agent!r}]", value, "must be finite numbers")
-    return Action(left=min(1.0, max(-1.0, left)), right=min(1.0, max(-1.0, right)),
-                  kick=kick > KICK_THRESHOLD)
+    return frozen(Action, {"left": -1.0 if left < -1.0 else 1.0 if left > 1.0 else left,
+                           "right": -1.0 if right < -1.0 else 1.0 if right > 1.0 else right,
+                           "kick": kick > KICK_THRESHOLD})
