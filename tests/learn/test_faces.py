@@ -1,12 +1,17 @@
 """The PettingZoo and Gymnasium faces pass their libraries' own checks, keep the seed's
 promise, and say which extra to install when the libraries are missing."""
 
+import importlib.util
+import os
 import subprocess
 import sys
 
 import numpy as np
 import pytest
 
+if os.environ.get("CI") and not all(importlib.util.find_spec(m) for m in
+                                    ("pettingzoo", "gymnasium")):
+    pytest.fail("CI must test the environment faces: install neatsoccer[env]", pytrace=False)
 pettingzoo = pytest.importorskip("pettingzoo")
 gymnasium = pytest.importorskip("gymnasium")
 
