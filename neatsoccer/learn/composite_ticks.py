@@ -95,10 +95,10 @@ class CompositeCounts:
         trial, counts, params = self.trial, self.counts, self.params
         tick = trial.tick - 1
         rows = trial.blob_row(self.agent, tick)
-        ball, goal = rows[self.ball_row], rows[self.goal_row]
+        ball, goal = rows[self.ball_row].tolist(), rows[self.goal_row].tolist()
         half = self._half
         if ball[SEEN] > 0.5:
-            x = float(ball[X])
+            x = ball[X]
             if abs(x) <= half:
                 counts["ball_middle"] += 1.0
             elif x < -half:
@@ -114,7 +114,7 @@ class CompositeCounts:
             counts["closer_to_ball"] += 1.0
         if now[1] < last[1] - progress:
             counts["ball_closer_to_goal"] += 1.0
-        events = trial.events[self.events_read:]
+        events = trial.events[self.events_read:] if len(trial.events) > self.events_read else ()
         self.events_read = len(trial.events)
         kicked = False
         for event in events:
@@ -131,7 +131,7 @@ class CompositeCounts:
                 self.first_to_ball = event.robot or ""
         if now[1] > last[1] + progress and not self.goal_seen:
             counts["ball_farther_from_goal"] -= 1.0  # only before the trial's first goal
-        area = float(goal[AREA]) if goal[SEEN] > 0.5 else 0.0
+        area = goal[AREA] if goal[SEEN] > 0.5 else 0.0
         if self.player:
             if area > params["goal_area_large_threshold"]:
                 counts["goal_area_large"] += 1.0
