@@ -69,6 +69,20 @@ def defender_rung(name: str, source: str = "named") -> Rung:
     return Rung(f"active goalie + {shown}", PHASE2, "active", name, WITH_DEFENDER, source)
 
 
+TEAM_WORLDS = {"team_2v2_wall_v1": ("2 vs 2", 20),
+               "team_2v2_goalies_wall_v1": ("2 vs 2, goalies", 21)}
+"""The team worlds the ladder plays, with their labels and held-out scenario numbers (past the
+panel's, so they share no scenario seed with a one-player rung)."""
+
+
+def team_rung(name: str, source: str = "named", world: str = "team_2v2_wall_v1") -> Rung:
+    """A rung in a team world: the player plays every robot of role ``player`` (team left),
+    ``name`` every robot of role ``defender`` (team right), goalies their active script."""
+    label, number = TEAM_WORLDS[world]
+    shown = Path(name).name if names_genome_file(name) else name
+    return Rung(f"{label}: {shown} team", world, "active", name, number, source)
+
+
 LADDER: tuple[Rung, ...] = (
     Rung("static goalie", "phase1_static_wall_v1", "static", None, 0, "seed 004"),
     Rung("tracking goalie", "phase1_track_wall_v1", "track", None, 1, "seed 004"),
@@ -84,9 +98,16 @@ LADDER: tuple[Rung, ...] = (
     defender_rung("pressure", "seed 001"),
     defender_rung("mark", "seed 001"),
     defender_rung(SHIPPED_DEFENDER, "phase2 seed 1"),
+    team_rung("stop", "seed 000 (null team)"),
+    team_rung("chase", "neatsoccer"),
+    team_rung("field:team", "seed 000"),
+    team_rung("bolivia", "seed 003"),
+    team_rung("chase", "neatsoccer", "team_2v2_goalies_wall_v1"),
+    team_rung("field:team", "seed 000", "team_2v2_goalies_wall_v1"),
 )
 """The documented ladder, weakest opponents first (the order is the study's and seed 000's:
-goalies alone, then the null team, then scripted and evolved defenders)."""
+goalies alone, then the null team, then scripted and evolved defenders), then the same kinds
+of opponent as whole teams in the 2 vs 2 worlds."""
 
 
 @dataclass(frozen=True)

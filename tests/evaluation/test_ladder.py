@@ -10,6 +10,7 @@ from neatsoccer.errors import SpecError
 from neatsoccer.evaluation.ladder import (
     LADDER,
     SHIPPED_DEFENDER,
+    TEAM_WORLDS,
     Settings,
     check_controllers,
     defender_rung,
@@ -17,6 +18,7 @@ from neatsoccer.evaluation.ladder import (
     missing_opponent,
     run_ladder,
     run_league,
+    team_rung,
 )
 from neatsoccer.evaluation.panel import PANEL_CONDITIONS, run_pairs
 from neatsoccer.evaluation.score_rate import mean_score_rate, score_rate
@@ -53,6 +55,9 @@ def test_wilson_holds_its_rate_at_none_and_all(trials):
 
 def test_the_ladder_is_one_table_numbered_as_the_panel():
     for rung in LADDER:
+        if rung.world in TEAM_WORLDS:  # numbered past the panel's, one number a world
+            assert rung.scenarios == TEAM_WORLDS[rung.world][1] >= len(PANEL_CONDITIONS)
+            continue
         numbered = PANEL_CONDITIONS[rung.scenarios]
         assert (numbered.world, numbered.goalie) == (rung.world, rung.goalie)
         assert numbered.defender == (rung.defender is not None)
@@ -60,6 +65,7 @@ def test_the_ladder_is_one_table_numbered_as_the_panel():
     defenders = [r.defender for r in LADDER]
     assert defenders[:3] == [None, None, None] and "stop" in defenders
     assert {"field:defend", "field:team", SHIPPED_DEFENDER} <= set(defenders)
+    assert {r.world for r in LADDER} >= set(TEAM_WORLDS)
 
 
 def test_the_ladder_plays_the_panels_scenarios():
@@ -160,3 +166,15 @@ def test_ladder_verb_bad_values_are_one_line_and_exit_2(argv, expect, capsys):
     assert status == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and expect in err
+
+
+def test_a_team_rung_plays_the_player_for_every_robot_of_its_team():
+    """In a 2 vs 2 world the ladder's player plays both of team left's robots, the rung's
+    opponent both of team right's, and the tally counts the team's goals."""
+    rung = team_rung("stop")
+    assert rung.world in TEAM_WORLDS and rung.label == "2 vs 2: stop team"
+    settings = Settings(trials=3, seed=11, ticks=150)
+    attack = run_ladder("chase", settings, [rung])[0].tally
+    assert (attack.scored, attack.conceded, attack.score_rate) == (3, 0, 1.0)
+    defend = run_ladder("stop", settings, [team_rung("chase")])[0].tally
+    assert (defend.scored, defend.conceded, defend.score_rate) == (0, 3, -1.0)
