@@ -12,6 +12,9 @@
   and sonars (:mod:`neatsoccer.control.behaviour`).
 - ``block``, ``pressure``, ``mark``: seed 001's defensive tactics (block the lane of shooting,
   pressurize the ball, delay by marking; :mod:`neatsoccer.control.tactics`).
+- a controller family another package registers in the ``neatsoccer.controllers`` entry-point
+  group (``family`` or ``family:argument``): neatsoccer's own ``uct``, ``uct:200``,
+  ``uct:50ms`` (seed 002's planner, in the learn room, which this room must not import).
 - a path to a genome file (``.json``): the evolved network it holds.
 - ``package.module:Class``: a user's own controller class, built with no arguments; it must
   have ``reset(rng)`` and ``act(observation)``.
@@ -20,6 +23,8 @@
 from __future__ import annotations
 
 import importlib
+from functools import cache
+from importlib.metadata import EntryPoint, entry_points
 from pathlib import Path
 
 from neatsoccer.control.behaviour import Bolivia, BoliviaGoalie, home_player
@@ -38,6 +43,19 @@ SEED_CONTROLLERS = {"bolivia": Bolivia, "bolivia:home": home_player,
 
 BUILT_IN = ("goalie", *(f"goalie:{m}" for m in GOALIE_MODES), "stop", "chase", "striker",
             *SEED_CONTROLLERS)
+
+
+CONTROLLER_PLUGINS = "neatsoccer.controllers"
+"""The entry-point group of controller families from rooms above this one or other packages:
+each entry point's name is the family (``uct``), its object a factory called as
+``factory(name, spec, robot, key)``. Through it this room resolves a higher room's
+controller without importing it."""
+
+
+@cache
+def controller_plugins() -> dict[str, EntryPoint]:
+    """The registered controller families, by name (read once per process)."""
+    return {point.name: point for point in entry_points(group=CONTROLLER_PLUGINS)}
 
 
 def names_genome_file(name: str) -> bool:
@@ -68,12 +86,16 @@ def resolve_controller(name: str, spec: WorldSpec, robot: str,
         return Striker()
     if name in SEED_CONTROLLERS:
         return SEED_CONTROLLERS[name]()
+    plugin = controller_plugins().get(name.partition(":")[0])
+    if plugin is not None:
+        return plugin.load()(name, spec, robot, key)
     if names_genome_file(name):
         return load_genome_file(name).controller(spec, robot)
     if ":" in name:
         return _user_controller(name, key)
     raise SpecError("command line", key, name,
-                    f"not a controller; give one of {', '.join(BUILT_IN)}, a genome file "
+                    f"not a controller; give one of {', '.join((*BUILT_IN, *controller_plugins()))}, "
+                    f"a genome file "
                     f"(.json) or package.module:Class")
 
 
