@@ -93,10 +93,10 @@ def resolve_controller(name: str, spec: WorldSpec, robot: str,
         return load_genome_file(name).controller(spec, robot)
     if ":" in name:
         return _user_controller(name, key)
+    known = ", ".join((*BUILT_IN, *controller_plugins()))
     raise SpecError("command line", key, name,
-                    f"not a controller; give one of {', '.join((*BUILT_IN, *controller_plugins()))}, "
-                    f"a genome file "
-                    f"(.json) or package.module:Class")
+                    f"not a controller; give one of {known}, a genome file (.json) or "
+                    f"package.module:Class")
 
 
 def _user_controller(name: str, key: str) -> Controller:
