@@ -41,10 +41,11 @@ def play(job: tuple[str, str, str, int, int, int]) -> dict:
     started = perf_counter()
     trace = run_trial(spec, (seed, index), controllers, options=TrialOptions(ticks=ticks))
     goals = [e for e in trace.events if e.kind == "goal"]
-    decision_ms = [ms for c in controllers.values() for _, _, ms in getattr(c, "decisions", ())]
+    decisions = [d for c in controllers.values() for d in getattr(c, "decisions", ())]
     return {"scored": bool(goals) and goals[0].scoring_team == team,
             "conceded": bool(goals) and goals[0].scoring_team != team,
-            "decision_ms": decision_ms, "seconds": perf_counter() - started}
+            "decision_ms": [d[2] for d in decisions], "decision_cpu_ms": [d[3] for d in decisions],
+            "seconds": perf_counter() - started, "job": list(job)}
 
 
 def main() -> None:
@@ -57,18 +58,25 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=2002)
     parser.add_argument("--ticks", type=int, default=250)
     parser.add_argument("--workers", type=int, default=1)
+    parser.add_argument("--log", help="append each trial's result to this JSON-lines file")
     args = parser.parse_args()
     players = ["striker", *(f"uct:{b}" for b in args.budgets)]
     cells = [(w, p, o) for w in args.worlds for o in args.opponents for p in players]
     jobs = [(w, p, o, args.seed, i, args.ticks) for w, p, o in cells for i in range(args.trials)]
+    results = []
     with Pool(args.workers) as pool:
-        results = pool.map(play, jobs, chunksize=1)
+        for result in pool.imap(play, jobs, chunksize=1):
+            results.append(result)
+            if args.log:
+                with open(args.log, "a", encoding="utf-8") as log:
+                    log.write(json.dumps(result) + "\n")
     rows = []
     for k, (world_id, player, opponent) in enumerate(cells):
         part = results[k * args.trials:(k + 1) * args.trials]
         scored = sum(r["scored"] for r in part)
         low, high = wilson_interval(scored, len(part))
         costs = [ms for r in part for ms in r["decision_ms"]]
+        cpu = [ms for r in part for ms in r["decision_cpu_ms"]]
         rows.append({
             "world": world_id, "player": player, "opponent": opponent, "trials": len(part),
             "scored": scored, "conceded": sum(r["conceded"] for r in part),
@@ -76,6 +84,7 @@ def main() -> None:
             "ms_per_decision_mean": statistics.fmean(costs) if costs else None,
             "ms_per_decision_p95": sorted(costs)[int(0.95 * (len(costs) - 1))] if costs
             else None,
+            "cpu_ms_per_decision_mean": statistics.fmean(cpu) if cpu else None,
             "decisions": len(costs),
             "seconds_per_trial": statistics.fmean(r["seconds"] for r in part)})
     json.dump({"benchmark": "uct_goal_ratio", "seed": args.seed, "ticks": args.ticks,

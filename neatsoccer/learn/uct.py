@@ -54,7 +54,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from time import perf_counter
+from time import perf_counter, process_time
 
 import numpy as np
 
@@ -280,8 +280,9 @@ class UCTPlanner:
     ``spec``: the world file's spec (the model is rebuilt from it); ``robot``: the robot it
     plays. ``rollouts`` or ``milliseconds``: the budget per decision (rollouts by default:
     deterministic). ``macro_ticks``, ``horizon``, ``depth``, ``exploration``: see the module
-    constants. ``last_ms`` and ``decisions`` record the planning cost (milliseconds of the
-    latest decision, and each decision's macro and milliseconds this trial).
+    constants. ``last_ms`` and ``decisions`` record the planning cost: wall milliseconds of the
+    latest decision, and each decision of this trial as (tick, macro, wall ms, CPU ms of
+    this process; on a busy machine the CPU figure is the one to compare).
     """
 
     def __init__(self, spec: WorldSpec, robot: str, rollouts: int | None = None,
@@ -315,7 +316,7 @@ class UCTPlanner:
         self._left = 0
         self._rng = np.random.default_rng(0)
         self.last_ms = 0.0
-        self.decisions: list[tuple[int, str, float]] = []
+        self.decisions: list[tuple[int, str, float, float]] = []
 
     def reset(self, rng: np.random.Generator) -> None:
         self._rng = rng
@@ -371,10 +372,11 @@ class UCTPlanner:
 
     def act(self, obs: Observation) -> Action:
         if self._left == 0 or self._macro is None:
-            started = perf_counter()
+            started, cpu = perf_counter(), process_time()
             name = self.decide(obs.view)
             self.last_ms = (perf_counter() - started) * 1000.0
-            self.decisions.append((obs.tick, name, self.last_ms))
+            self.decisions.append((obs.tick, name, self.last_ms,
+                                   (process_time() - cpu) * 1000.0))
             self._macro = Macro(name)
             self._macro.start()
             self._left = self.macro_ticks

@@ -188,7 +188,7 @@ def _decisions(world_id, seed, name, ticks):
     spec = load_world(world_id)
     planner = resolve_controller(name, spec, "player")
     run_trial(spec, seed, {"player": planner}, options=TrialOptions(ticks=ticks, noise=False))
-    return [(tick, macro) for tick, macro, _ in planner.decisions]
+    return [(tick, macro) for tick, macro, _, _ in planner.decisions]
 
 
 def test_same_seed_and_rollout_budget_give_the_same_decisions():
@@ -221,7 +221,7 @@ def test_a_short_trial_in_phase2_wall():
                       options=TrialOptions(ticks=20, noise=False))
     assert trace.controllers["player"] == "uct:8"
     assert len(planner.decisions) == 4
-    assert all(ms > 0 for _, _, ms in planner.decisions)
+    assert all(wall > 0 and cpu >= 0 for _, _, wall, cpu in planner.decisions)
     assert np.abs(trace.actions[:, spec.robot_names.index("player"), :2]).sum() > 0
 
 
@@ -232,4 +232,4 @@ def test_a_short_trial_in_team_2v1_with_two_planners():
                       options=TrialOptions(ticks=15, noise=False))
     assert trace.actions.shape[0] == 15
     for planner in planners.values():
-        assert [t for t, _, _ in planner.decisions] == [0, 5, 10]
+        assert [t for t, *_ in planner.decisions] == [0, 5, 10]
