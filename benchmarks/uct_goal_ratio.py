@@ -7,7 +7,7 @@ trial counts as scored when the players' team scores its first goal within ``--t
 (trials end at the first goal, as in the study). Trial i's seed is (``--seed``, i), the same
 scenarios for every controller. Wilson 95% intervals.
 
-    python benchmarks/uct_goal_ratio.py --trials 50 --budgets 2 6 50ms --workers 2
+    python benchmarks/uct_goal_ratio.py --trials 50 --trials 20 --budgets 2 6 12 --workers 2
 """
 
 from __future__ import annotations
@@ -51,7 +51,7 @@ def play(job: tuple[str, str, str, int, int, int]) -> dict:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--trials", type=int, default=50)
-    parser.add_argument("--budgets", nargs="+", default=["2", "6", "50ms"],
+    parser.add_argument("--budgets", nargs="+", default=["2", "6", "12"],
                         help="one uct:B per value: B rollouts, or Bms milliseconds, a decision")
     parser.add_argument("--worlds", nargs="+", default=list(WORLDS))
     parser.add_argument("--opponents", nargs="+", default=list(OPPONENTS))

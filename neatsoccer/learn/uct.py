@@ -74,8 +74,9 @@ EXPLORATION = 1.0
 of 2; c = 1 is Auer's sqrt(2) scaled to that range by 1/sqrt(2), a milder exploration that
 suits the few dozen rollouts a decision affords."""
 
-DEFAULT_ROLLOUTS = 32
-"""Rollouts per decision when the name gives none (``uct``)."""
+DEFAULT_ROLLOUTS = 6
+"""Rollouts per decision when the name gives none (``uct``): about 25 ms of CPU a decision,
+where the measured goal ratio stops rising (docs/baselines.md)."""
 
 MACRO_TICKS = 5
 """Control ticks a macro runs before the next decision (0.5 s at the shipped 0.1 s tick)."""

@@ -203,7 +203,7 @@ def test_names_resolve_to_budgets():
     assert "uct" in controller_plugins()
     default, rollouts, timed = (resolve_controller(n, spec, "player")
                                 for n in ("uct", "uct:200", "uct:40ms"))
-    assert isinstance(default, UCTPlanner) and repr(default) == "uct:32"
+    assert isinstance(default, UCTPlanner) and repr(default) == "uct:6"
     assert rollouts.rollouts == 200 and repr(rollouts) == "uct:200"
     assert timed.milliseconds == 40.0 and timed.rollouts is None and repr(timed) == "uct:40ms"
     assert "pass" in default.macros  # a teammate to pass to
