@@ -34,6 +34,8 @@ class RoleSetup:
     """What a worker needs to drive and score one evolved role."""
 
     robot: str
+    """The role's first robot in the main world (the one a genome file names). The genome
+    plays every robot of its role, each with its own encoder and network instance."""
     encoder: str
     outputs: OutputMap
     act_every: int
@@ -67,7 +69,9 @@ class EvaluationContext:
 
 @dataclass(frozen=True)
 class MatchResult:
-    """One match's outcome: fitness (primary, terms) and goals per scored role."""
+    """One match's outcome: fitness (primary, terms) and goals per scored role. A role with
+    several robots (a team) gets the mean of its robots' fitness, primary and terms alike;
+    its goals are its team's (every robot of a team shares them)."""
 
     index: int
     fitness: dict[str, tuple[float, dict[str, float]]]
@@ -78,19 +82,23 @@ class MatchResult:
 
 
 class _WorldSetup:
-    """What a worker keeps per world of its context: each present role's robot and encoder,
-    the goalie's robot and its controllers by name, and the fixed opponents."""
+    """What a worker keeps per world of its context: each present role's robots and their
+    encoders, the goalie's robot and its controllers by name, and the fixed opponents."""
 
     def __init__(self, spec: WorldSpec, roles: dict[str, RoleSetup], main: bool,
                  opponents: dict[str, tuple[str, int]]) -> None:
         self.spec = spec
-        self.robots: dict[str, str] = {}
+        self.robots: dict[str, tuple[str, ...]] = {}
+        """Role -> every robot of that role, in world-file order (a team of one or more)."""
         for role, setup in roles.items():
-            found = [r.name for r in spec.robots if r.role == role]
-            if main or found:  # the main world names the role's robot itself
-                self.robots[role] = setup.robot if main else found[0]
-        self.encoders = {role: make_encoder(roles[role].encoder, spec, robot)
-                         for role, robot in self.robots.items()}
+            found = tuple(r.name for r in spec.robots if r.role == role)
+            if main:  # the main world's first robot of the role is the role's own
+                found = (setup.robot, *(name for name in found if name != setup.robot))
+            if found:
+                self.robots[role] = found
+        self.encoders = {robot: make_encoder(roles[role].encoder, spec, robot)
+                         for role, robots in self.robots.items() for robot in robots}
+        """Robot -> its encoder (each robot of a role has its own)."""
         goalies = [r.name for r in spec.robots if r.role == "goalie"]
         self.goalie_robot = goalies[0] if goalies else None
         self.goalies: dict[str, Controller] = {}
@@ -100,6 +108,10 @@ class _WorldSetup:
             for robot in spec.robots if robot.role in opponents}
         """Robot -> (its fixed opponent's controller, act_every)."""
         self._scripts: dict[tuple[str, str], Controller] = {}
+
+    def of_role(self, role: str) -> tuple[str, ...]:
+        """Every robot of ``role`` in the world, in world-file order."""
+        return tuple(r.name for r in self.spec.robots if r.role == role)
 
     def script(self, name: str, robot: str, role: str) -> Controller:
         """The controller ``name`` for ``robot`` (built once; reset at every trial)."""
@@ -121,10 +133,12 @@ class MatchWorker:
         self.fitness: dict[str, Fitness] = {
             role: fitness_from_config(setup.fitness, None, f"roles.{role}.fitness")
             for role, setup in context.roles.items()}
-        self._networks: OrderedDict[tuple[str, int], CompiledNetwork] = OrderedDict()
+        self._networks: OrderedDict[tuple[str, int, int], CompiledNetwork] = OrderedDict()
 
-    def _network(self, entrant: Entrant) -> CompiledNetwork:
-        key = (entrant.role, entrant.key)
+    def _network(self, entrant: Entrant, copy: int = 0) -> CompiledNetwork:
+        """The entrant's compiled network; ``copy`` > 0: another instance of it for a
+        teammate (a recurrent network keeps its node values, so teammates must not share)."""
+        key = (entrant.role, entrant.key, copy)
         compiled = self._networks.get(key)
         if compiled is None or compiled.spec != entrant.network:
             compiled = entrant.network.compile()
@@ -163,18 +177,19 @@ class MatchWorker:
             return MatchResult(job.index, {}, {}, 0, timings)
         robots = {role: world.robots[role] for role in playing}
         controllers: dict[str, Controller] = {
-            robots[role]: NetworkController(self._network(entrant), world.encoders[role],
-                                            context.roles[role].outputs,
-                                            label=f"{role}:{entrant.key}")
-            for role, entrant in playing.items()}
+            robot: NetworkController(self._network(entrant, i), world.encoders[robot],
+                                     context.roles[role].outputs,
+                                     label=f"{role}:{entrant.key}")
+            for role, entrant in playing.items() for i, robot in enumerate(robots[role])}
         if world.goalie_robot is not None:
             controllers[world.goalie_robot] = self._goalie(world, job.goalie_mode)
-        act_every = {robots[r]: context.roles[r].act_every for r in playing}
+        act_every = {robot: context.roles[r].act_every for r in playing for robot in robots[r]}
         fixed = dict(world.opponents)
         for role, name, every in job.scripted:  # a condition's script for an evolved role
-            robot = world.robots.get(role)
-            if robot is not None and role not in playing:
-                fixed[robot] = (world.script(name, robot, role), every)
+            if role not in playing:  # every robot of the role plays the script, whether
+                # the role is evolved here or not
+                for robot in world.robots.get(role, world.of_role(role)):
+                    fixed[robot] = (world.script(name, robot, role), every)
         for robot, (controller, every) in fixed.items():
             controllers[robot] = controller
             act_every[robot] = every
@@ -182,15 +197,28 @@ class MatchWorker:
                                act_every=act_every)
         # Opponents see through cameras too, after the evolved robots (as in `evaluate`).
         trace = run_trial(world.spec, job.seed, controllers,
-                          self._rig((*robots.values(), *fixed)), options, timings)
+                          self._rig((*(r for team in robots.values() for r in team), *fixed)),
+                          options, timings)
         started = perf_counter()
         fitness = {}
         for role in score:
-            result = self.fitness[role].evaluate(trace, robots[role])
-            fitness[role] = (result.primary, dict(result.terms))
+            fitness[role] = team_fitness(self.fitness[role], trace, robots[role])
         timings["fitness"] = perf_counter() - started
         goals = {}
-        for role in playing:
-            record = goal_record(trace, robots[role])
+        for role in playing:  # teammates share their goals: the first robot's are the team's
+            record = goal_record(trace, robots[role][0])
             goals[role] = (record.goals_for, record.goals_against, record.first_goal_tick)
         return MatchResult(job.index, fitness, goals, trace.ticks, timings)
+
+
+def team_fitness(fitness: Fitness, trace: Any, robots: tuple[str, ...]
+                 ) -> tuple[float, dict[str, float]]:
+    """The role's fitness over its robots: the mean of each robot's primary value and of each
+    term (one robot: its own, unchanged). A mean, not a sum, keeps a team's fitness on one
+    robot's scale, and a goal (which every robot of the team is paid for) counts once."""
+    results = [fitness.evaluate(trace, robot) for robot in robots]
+    if len(results) == 1:
+        return results[0].primary, dict(results[0].terms)
+    n = len(results)
+    terms = {name: sum(r.terms[name] for r in results) / n for name in results[0].terms}
+    return sum(r.primary for r in results) / n, terms

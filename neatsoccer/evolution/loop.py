@@ -107,7 +107,10 @@ class Coevolution:
                                 "chunk_size": self.config.backend.chunk_size, **(backend or {})}
         self.populations = {role: RolePopulation(role, experiment.neat_configs[role])
                             for role in self.config.evolved}
-        robots = {r.role: r.name for r in experiment.world.robots}
+        # A role's first robot names it (its genome file's robot); its genome plays them all.
+        robots: dict[str, str] = {}
+        for robot in experiment.world.robots:
+            robots.setdefault(robot.role, robot.name)
         self.robots = {role: robots[role] for role in self.config.evolved}
         self.goalie = self.config.goalie.removeprefix("goalie:") if self.config.goalie != \
             "goalie" else experiment.world.goalie_mode
