@@ -52,8 +52,8 @@ def test_the_docs_stay_short_and_name_every_shipped_experiment():
     shipped = {p.stem for p in shipped_folder("configs").glob("*.toml")}
     for page in (README, docs / "guide.md"):
         rows = [line for line in page.read_text(encoding="utf-8").splitlines()
-                if re.match(r"\| `(phase\d\w*|study)`( \||,)", line)]
+                if re.match(r"\| `(phase\d\w*|study|team\d\w*)`( \||,)", line)]
         named = {name for row in rows
-                 for name in re.findall(r"`(phase\w+|study)`", row.split("|")[1])
+                 for name in re.findall(r"`(phase\w+|study|team\d\w*)`", row.split("|")[1])
                  if not name.endswith("_v1")}  # world ids
         assert named == shipped, page.name

@@ -95,9 +95,10 @@ def test_a_bad_key_is_blamed_on_the_file_that_set_it(tmp_path):
 
 def test_the_shipped_set_is_small_and_its_variants_say_only_what_they_change():
     experiments = sorted(SHIPPED.glob("*.toml"))
-    assert len(experiments) <= 12
+    assert len(experiments) <= 13
     roots = [p.stem for p in experiments if "extends" not in p.read_text()]
-    assert roots == ["phase1_static", "phase2", "study"]
+    # team2v2 is a root: it evolves one role only, which no other experiment's roles give.
+    assert roots == ["phase1_static", "phase2", "study", "team2v2"]
     for path in experiments:
         if path.stem not in roots:
             assert "seed = " not in path.read_text() and "ticks = " not in path.read_text()
