@@ -126,4 +126,5 @@ def test_a_bad_opponent_team_names_the_file_the_key_and_the_value(tmp_path, caps
     assert main(["evolve", str(exp), "--run-dir", str(tmp_path / "run"), "--quiet"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1
-    assert err[0].startswith(f"neatsoccer evolve: {exp}: conditions[0].defender = 'field:teem': "), err
+    assert err[0].startswith(
+        f"neatsoccer evolve: {exp}: conditions[0].defender = 'field:teem': "), err
