@@ -221,7 +221,10 @@ def _genome_world(name: str) -> str | None:
     if not name.endswith(".json"):
         return None
     from neatsoccer.control.genome_file import load_genome_file
+    from neatsoccer.control.qpolicy import load_policy_file, policy_kind
 
+    if policy_kind(name) is not None:
+        return load_policy_file(name).world
     return load_genome_file(name).world
 
 
@@ -479,6 +482,68 @@ def _cmd_snapshot(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_learn_qlambda(args: argparse.Namespace) -> int:
+    from neatsoccer.control.qpolicy import save_policy_file
+    from neatsoccer.learn.qlambda import QLambdaSettings
+    from neatsoccer.learn.qlambda_run import RunSettings, train
+
+    settings = None
+    if args.world is not None or not args.resume:
+        if args.world is None:
+            raise NeatsoccerError("--world: required for a new run (give --resume to continue "
+                                  "one)")
+        spec = _learn_world(args.world)
+        _learn_opponent(args.opponent or "stop", spec)
+        if args.team not in spec.teams:
+            raise NeatsoccerError(f"--team {args.team}: world {spec.id} has no such team; "
+                                  f"teams: {', '.join(spec.teams)}")
+        settings = RunSettings(world=args.world, opponent=args.opponent or "stop",
+                               team=args.team, seed=args.seed,
+                               learner=QLambdaSettings(ticks=args.ticks,
+                                                       decision_ticks=args.decision_ticks))
+    if args.export and not args.export.lower().endswith(".json"):
+        raise NeatsoccerError(f"--export {args.export}: give a .json file name")
+    policy = train(args.run_dir, args.episodes, settings, resume=args.resume,
+                   checkpoint_every=args.checkpoint_every,
+                   progress=None if args.quiet else print)
+    print(f"wrote {Path(args.run_dir) / 'policy.json'} ({policy.episodes} episodes)")
+    if args.export:
+        print(f"wrote {save_policy_file(policy, args.export)}")
+    return 0
+
+
+def _cmd_learn_score(args: argparse.Namespace) -> int:
+    from neatsoccer.learn.qlambda_run import play_games
+
+    spec = _learn_world(args.world)
+    _learn_opponent(args.opponent, spec)
+    result = play_games(args.player, spec.id, args.opponent, args.games, args.seed,
+                        args.team, args.ticks)
+    low, high = result.win_interval
+    print(f"{args.player} for team {args.team} in {spec.id} against {args.opponent}: "
+          f"{result.games} held-out games (seed {args.seed}), won {result.won}, lost "
+          f"{result.lost}, score-rate {result.score_rate:+.3f}, won {result.won / result.games:.1%}"
+          f" (Wilson 95% {low:.1%}-{high:.1%})")
+    return 0
+
+
+def _learn_world(name: str):
+    from neatsoccer.errors import SpecError
+    from neatsoccer.world.loading import load_world
+
+    try:
+        return load_world(name)
+    except SpecError as exc:
+        raise NeatsoccerError(f"--world {name}: {exc}") from None
+
+
+def _learn_opponent(name: str, spec) -> None:
+    from neatsoccer.control.resolve import resolve_controller
+
+    robot = next((r.name for r in spec.robots if r.role != "goalie"), spec.robot_names[0])
+    resolve_controller(name, spec, robot, "--opponent")
+
+
 def _cmd_kernels(args: argparse.Namespace) -> int:
     from neatsoccer.kernels import status
 
@@ -698,6 +763,50 @@ def build_parser() -> argparse.ArgumentParser:
                           help="the camera's mode")
     snapshot.add_argument("--no-noise", action="store_true", help="turn the camera noise off")
     snapshot.set_defaults(run=_cmd_snapshot)
+
+    learn = commands.add_parser("learn", help="train a learner that is not NEAT (seed 000's "
+                                              "Q(lambda)), or score what it learned")
+    learners = learn.add_subparsers(dest="learner", metavar="LEARNER", parser_class=_Parser)
+    learners.required = True
+    qlambda = learners.add_parser(
+        "qlambda", help="seed 000's Q(lambda) behaviour selection: train in a run directory, "
+                        "checkpoint, resume, write a policy file")
+    qlambda.add_argument("--world", help="the world to train in (a world id or file; required "
+                                         "for a new run)")
+    qlambda.add_argument("--episodes", type=_positive_int, required=True,
+                         help="train up to this many episodes in all")
+    qlambda.add_argument("--seed", type=_non_negative_int, default=0, help="the run's seed")
+    qlambda.add_argument("--run-dir", required=True, help="the run directory")
+    qlambda.add_argument("--resume", action="store_true",
+                         help="continue the run in --run-dir (with its own settings)")
+    qlambda.add_argument("--export", metavar="FILE",
+                         help="also write the policy file here (.json)")
+    qlambda.add_argument("--opponent", help="the other team's field players (any controller "
+                                            "name; default: stop, the null team)")
+    qlambda.add_argument("--team", choices=("left", "right"), default="left",
+                         help="the team that learns")
+    qlambda.add_argument("--ticks", type=_tick_count, default=250,
+                         help="control ticks an episode (a goal ends it sooner)")
+    qlambda.add_argument("--decision-ticks", type=_positive_int, default=5,
+                         help="control ticks between two choices of behaviour")
+    qlambda.add_argument("--checkpoint-every", type=_positive_int, default=10,
+                         help="episodes between checkpoints")
+    qlambda.add_argument("--quiet", action="store_true", help="no progress output")
+    qlambda.set_defaults(run=_cmd_learn_qlambda)
+    score = learners.add_parser("score", help="held-out games of a policy file (or any "
+                                              "controller) for a team: score-rate and Wilson "
+                                              "interval")
+    score.add_argument("player", help="a policy file, genome file or controller name, for "
+                                      "every field player of --team")
+    score.add_argument("--world", required=True, help="the world")
+    score.add_argument("--opponent", default="stop", help="the other team's field players")
+    score.add_argument("--team", choices=("left", "right"), default="left",
+                       help="the team the player plays")
+    score.add_argument("--games", type=_positive_int, default=200, help="held-out games")
+    score.add_argument("--seed", type=_non_negative_int, default=0,
+                       help="evaluation seed: which held-out scenarios")
+    score.add_argument("--ticks", type=_tick_count, default=250, help="control ticks a game")
+    score.set_defaults(run=_cmd_learn_score)
 
     kernels = commands.add_parser("kernels", help="say which compiled (numba) paths are used "
                                                   "here, and why not")

@@ -12,7 +12,9 @@
   and sonars (:mod:`neatsoccer.control.behaviour`).
 - ``block``, ``pressure``, ``mark``: seed 001's defensive tactics (block the lane of shooting,
   pressurize the ball, delay by marking; :mod:`neatsoccer.control.tactics`).
-- a path to a genome file (``.json``): the evolved network it holds.
+- a path to a genome file (``.json``): the evolved network it holds; or to a policy file of
+  another learner (``kind`` ``qlambda``: seed 000's Q table, :mod:`neatsoccer.control.qpolicy`),
+  played greedily.
 - ``package.module:Class``: a user's own controller class, built with no arguments; it must
   have ``reset(rng)`` and ``act(observation)``.
 """
@@ -27,6 +29,7 @@ from neatsoccer.control.field_play import FIELD_CONTROLLERS
 from neatsoccer.control.genome_file import load_genome_file
 from neatsoccer.control.goalie import GOALIE_MODES, Goalie
 from neatsoccer.control.protocol import Controller, Stop
+from neatsoccer.control.qpolicy import load_policy_file, policy_kind
 from neatsoccer.control.scripted import Chaser, Striker
 from neatsoccer.control.tactics import TACTICS
 from neatsoccer.errors import NeatsoccerError, SpecError
@@ -69,6 +72,8 @@ def resolve_controller(name: str, spec: WorldSpec, robot: str,
     if name in SEED_CONTROLLERS:
         return SEED_CONTROLLERS[name]()
     if names_genome_file(name):
+        if policy_kind(name) == "qlambda":
+            return load_policy_file(name).controller(spec, robot)
         return load_genome_file(name).controller(spec, robot)
     if ":" in name:
         return _user_controller(name, key)

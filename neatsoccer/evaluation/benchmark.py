@@ -22,6 +22,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from neatsoccer.control.genome_file import load_genome_file
+from neatsoccer.control.qpolicy import policy_kind
 from neatsoccer.control.resolve import names_genome_file, resolve_controller
 from neatsoccer.errors import SpecError, missing
 from neatsoccer.evaluation.wilson import wilson_interval
@@ -143,7 +144,9 @@ def recorded_camera(player: str, defender: str | None = None) -> CameraSpec:
 
 def _recorded(name: str) -> CameraSpec | None:
     """The camera a genome file records (None for scripted controllers and files without)."""
-    return load_genome_file(name).camera if names_genome_file(name) else None
+    if not names_genome_file(name) or policy_kind(name) is not None:
+        return None  # a policy file plays from the global view: no camera of its own
+    return load_genome_file(name).camera
 
 
 @dataclass(frozen=True)
