@@ -3,6 +3,8 @@
 - :class:`SoccerParallelEnv` (``parallel``): a PettingZoo ``ParallelEnv`` over any world, one
   agent per robot a learner plays; :func:`parallel_env` builds one.
 - :class:`SoccerEnv` (``gym``): a Gymnasium ``Env`` for one learner, the other robots scripted.
+- :class:`QLambdaTrainer`, :class:`QLambdaSettings` (``qlambda``): seed 000's Q(lambda)
+  behaviour selection; ``qlambda_run`` keeps a training run on disk (``neatsoccer learn``).
 - :class:`Episode` (``episode``), :class:`LiveTrial` (``live``), :class:`TickRewards`
   (``rewards``): what both faces run on, with no reinforcement-learning library.
 
@@ -26,10 +28,12 @@ _EXPORTS = {
     "LiveTrial": "neatsoccer.learn.live",
     "TickRewards": "neatsoccer.learn.rewards",
     "BLOB_TABLE": "neatsoccer.learn.bounds",
+    "QLambdaTrainer": "neatsoccer.learn.qlambda",
+    "QLambdaSettings": "neatsoccer.learn.qlambda",
 }
 
-__all__ = ["BLOB_TABLE", "Episode", "KICK_THRESHOLD", "LiveTrial", "SoccerEnv",
-           "SoccerParallelEnv", "TickRewards", "parallel_env"]
+__all__ = ["BLOB_TABLE", "Episode", "KICK_THRESHOLD", "LiveTrial", "QLambdaSettings",
+           "QLambdaTrainer", "SoccerEnv", "SoccerParallelEnv", "TickRewards", "parallel_env"]
 """The names above (exactly ``_EXPORTS``'s keys)."""
 
 
@@ -52,4 +56,5 @@ if TYPE_CHECKING:
     from neatsoccer.learn.gym import SoccerEnv
     from neatsoccer.learn.live import LiveTrial
     from neatsoccer.learn.parallel import SoccerParallelEnv, parallel_env
+    from neatsoccer.learn.qlambda import QLambdaSettings, QLambdaTrainer
     from neatsoccer.learn.rewards import TickRewards

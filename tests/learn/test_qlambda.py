@@ -227,6 +227,10 @@ def test_cli_trains_resumes_exports_and_plays(tmp_path, capsys):
     assert main(["learn", "score", str(tmp_path / "out.json"), "--world", "team_2v2_wall_v1",
                  "--games", "2", "--ticks", "20"]) == 0
     assert "2 held-out games" in capsys.readouterr().out
+    # the study's held-out conditions take it as the player, as they take a genome file
+    assert main(["evaluate", str(tmp_path / "out.json"), "--trials", "1", "--ticks", "10"]) \
+        == 0
+    assert "active goalie + defender" in capsys.readouterr().out
 
 
 @pytest.mark.parametrize("argv, needle", [
