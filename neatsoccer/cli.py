@@ -766,7 +766,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     learn = commands.add_parser("learn", help="train a learner that is not NEAT (seed 000's "
                                               "Q(lambda)), or score what it learned")
-    learners = learn.add_subparsers(dest="learner", metavar="LEARNER", parser_class=_Parser)
+    learners = learn.add_subparsers(dest="learner", metavar="LEARNER", parser_class=_Parser,
+                                    help="qlambda: train seed 000's learner; score: play "
+                                         "held-out games")
     learners.required = True
     qlambda = learners.add_parser(
         "qlambda", help="seed 000's Q(lambda) behaviour selection: train in a run directory, "
