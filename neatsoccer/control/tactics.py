@@ -201,9 +201,9 @@ class Block:
 
     def act(self, observation: Observation) -> Action:
         view, me = observation.view, observation.me
-        features = defence_features(view, observation.robot, self.lane)
-        if features.goal_side and _near_ball(me, view, features, self.reach):
-            return _clear(me, view, view.geometry.goal(me.defends))
+        features, clearing = _features_or_clear(observation, self.lane, self.reach)
+        if clearing is not None:
+            return clearing
         distance = features.ball_goal_distance
         depth = self.depths[0] if distance > self.far else \
             self.depths[1] if distance > self.near else self.depths[2]
@@ -260,14 +260,25 @@ class Mark:
 
     def act(self, observation: Observation) -> Action:
         view, me = observation.view, observation.me
-        features = defence_features(view, observation.robot, self.lane)
-        if features.goal_side and _near_ball(me, view, features, self.reach):
-            return _clear(me, view, view.geometry.goal(me.defends))
+        features, clearing = _features_or_clear(observation, self.lane, self.reach)
+        if clearing is not None:
+            return clearing
         depth = max(0.3, features.ball_goal_distance - self.distance)
         return _stand_on_lane(me, view, lane_target(view, observation.robot, self.lane), depth)
 
     def __repr__(self) -> str:
         return "mark"
+
+
+def _features_or_clear(observation: Observation, lane: Lane, reach: float
+                       ) -> tuple[DefenceFeatures, Action | None]:
+    """The lane tactics' first step: the defender's features, and the clearing kick it makes
+    instead of standing on its lane when it is goal-side of the ball and within ``reach``."""
+    view, me = observation.view, observation.me
+    features = defence_features(view, observation.robot, lane)
+    if features.goal_side and _near_ball(me, view, features, reach):
+        return features, _clear(me, view, view.geometry.goal(me.defends))
+    return features, None
 
 
 def _near_ball(me: RobotState, view: WorldView, features: DefenceFeatures,

@@ -25,7 +25,7 @@ from neatsoccer.control.genome_file import load_genome_file
 from neatsoccer.control.qpolicy import policy_kind
 from neatsoccer.control.resolve import names_genome_file, resolve_controller
 from neatsoccer.errors import SpecError, missing
-from neatsoccer.evaluation.wilson import wilson_interval
+from neatsoccer.evaluation.wilson import ScoringRate
 from neatsoccer.fitness.goals import goal_record
 from neatsoccer.fitness.trace import Trace
 from neatsoccer.sim.trial import TrialOptions, run_trial
@@ -97,7 +97,7 @@ def conditions_for(worlds: Sequence[str] | None,
 
 
 @dataclass(frozen=True)
-class ConditionResult:
+class ConditionResult(ScoringRate):
     condition: Condition
     trials: int
     scored: int
@@ -106,14 +106,6 @@ class ConditionResult:
     """Goals in the player's own goal."""
     mean_time_to_goal_s: float | None
     """Mean seconds to the first goal, over the scoring trials."""
-
-    @property
-    def rate(self) -> float:
-        return self.scored / self.trials
-
-    @property
-    def interval(self) -> tuple[float, float]:
-        return wilson_interval(self.scored, self.trials)
 
     def to_json(self) -> dict[str, Any]:
         low, high = self.interval

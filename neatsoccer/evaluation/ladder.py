@@ -33,7 +33,7 @@ from neatsoccer.evaluation.benchmark import Condition, EvaluationJob, play_held_
 from neatsoccer.evaluation.benchmark import _setup as held_out_setup
 from neatsoccer.evaluation.panel import PANEL_CONDITIONS, WITH_DEFENDER
 from neatsoccer.evaluation.score_rate import score_rate
-from neatsoccer.evaluation.wilson import wilson_interval
+from neatsoccer.evaluation.wilson import ScoringRate
 from neatsoccer.vision.spec import CameraSpec
 from neatsoccer.world.loading import load_world
 
@@ -111,7 +111,7 @@ of opponent as whole teams in the 2 vs 2 worlds."""
 
 
 @dataclass(frozen=True)
-class Tally:
+class Tally(ScoringRate):
     """A pairing's outcome over its trials."""
 
     trials: int
@@ -121,14 +121,6 @@ class Tally:
     """Trials in which it conceded (in the goal it defends)."""
     score_rate: float
     """Seed 000's score-rate, the mean over trials."""
-
-    @property
-    def rate(self) -> float:
-        return self.scored / self.trials
-
-    @property
-    def interval(self) -> tuple[float, float]:
-        return wilson_interval(self.scored, self.trials)
 
     def to_json(self) -> dict[str, Any]:
         return {"trials": self.trials, "goals": self.scored, "scoring_rate": self.rate,

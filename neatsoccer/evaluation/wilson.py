@@ -28,3 +28,19 @@ def wilson_interval(successes: int, trials: int, z: float = Z95) -> tuple[float,
     low = 0.0 if successes == 0 else max(0.0, centre - half)
     high = 1.0 if successes == trials else min(1.0, centre + half)
     return low, high
+
+
+class ScoringRate:
+    """The rate and Wilson interval of a record with ``scored`` successes in ``trials`` (a
+    mixin for the benchmark's and the ladder's frozen dataclasses)."""
+
+    scored: int
+    trials: int
+
+    @property
+    def rate(self) -> float:
+        return self.scored / self.trials
+
+    @property
+    def interval(self) -> tuple[float, float]:
+        return wilson_interval(self.scored, self.trials)
