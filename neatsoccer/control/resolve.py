@@ -61,6 +61,11 @@ def controller_plugins() -> dict[str, EntryPoint]:
     return {point.name: point for point in entry_points(group=CONTROLLER_PLUGINS)}
 
 
+_FAMILIES = {n.partition(":")[0] for n in BUILT_IN if ":" in n}
+"""Built-in names of the form ``family:member`` (``field``, ``goalie``, ``bolivia``): a
+mistyped member is an unknown member, not a module to import."""
+
+
 def names_genome_file(name: str) -> bool:
     """Whether :func:`resolve_controller` reads ``name`` as a genome file: not a built-in
     name, and ending in ``.json`` or naming a file."""
@@ -96,6 +101,11 @@ def resolve_controller(name: str, spec: WorldSpec, robot: str,
         if policy_kind(name) == "qlambda":
             return load_policy_file(name).controller(spec, robot)
         return load_genome_file(name).controller(spec, robot)
+    family = name.partition(":")[0]
+    if ":" in name and family in _FAMILIES:
+        members = [n for n in BUILT_IN if n.partition(":")[0] == family]
+        raise SpecError("command line", key, name,
+                        f"unknown {family} controller; valid: {', '.join(members)}")
     if ":" in name:
         return _user_controller(name, key)
     known = ", ".join((*BUILT_IN, *controller_plugins()))

@@ -159,7 +159,7 @@ class EvaluationJob:
 
 
 @functools.lru_cache(maxsize=16)
-def _setup(job: EvaluationJob, condition: Condition) -> tuple[Any, dict, dict, dict, str]:
+def setup_condition(job: EvaluationJob, condition: Condition) -> tuple[Any, dict, dict, dict, str]:
     """World, controllers, cameras and handicaps for a condition, built once per process
     (controllers and cameras are reset at the start of every trial)."""
     spec = load_world(condition.world)
@@ -185,7 +185,7 @@ def held_out_trial(job: EvaluationJob, index: int, condition: Condition, trial: 
                    ) -> tuple[Trace, str]:
     """Trial ``trial`` of condition number ``index``, exactly as ``evaluate`` plays it: its
     Trace and the player's robot name."""
-    spec, controllers, cameras, act_every, player = _setup(job, condition)
+    spec, controllers, cameras, act_every, player = setup_condition(job, condition)
     trace = run_trial(spec, (HELD_OUT, job.seed, index, trial), controllers, cameras,
                       TrialOptions(ticks=job.ticks, act_every=act_every))
     return trace, player
@@ -214,7 +214,7 @@ def _outcomes(job: EvaluationJob, conditions: Sequence[Condition], trials: int,
         raise ValueError(f"played = {chosen}: condition numbers must be distinct, from 0 to "
                          f"{len(conditions) - 1}")
     for i in chosen:  # fail early, in this process, on a bad name or file
-        _setup(job, conditions[i])
+        setup_condition(job, conditions[i])
     tasks = [(job, i, conditions[i], t) for i in chosen for t in range(trials)]
     if workers > 1:
         with multiprocessing.get_context("spawn").Pool(workers) as pool:
@@ -266,7 +266,7 @@ def scored_jobs(jobs: Sequence[EvaluationJob], conditions: Sequence[Condition], 
              for i, condition in enumerate(conditions) for t in range(trials)]
     for job in jobs:  # fail early, in this process, on a bad name or file
         for condition in conditions:
-            _setup(job, condition)
+            setup_condition(job, condition)
     outcomes = pool.map(_play_numbered, tasks, chunksize=max(1, len(tasks) // 32)) \
         if pool is not None else [_play_numbered(task) for task in tasks]
     scored: list[list[list[bool]]] = [[[] for _ in conditions] for _ in jobs]

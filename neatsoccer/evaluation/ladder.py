@@ -29,8 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from neatsoccer.control.resolve import names_genome_file, resolve_controller
-from neatsoccer.evaluation.benchmark import Condition, EvaluationJob, play_held_out
-from neatsoccer.evaluation.benchmark import _setup as held_out_setup
+from neatsoccer.evaluation.benchmark import Condition, EvaluationJob, play_held_out, setup_condition
 from neatsoccer.evaluation.panel import PANEL_CONDITIONS, WITH_DEFENDER
 from neatsoccer.evaluation.score_rate import score_rate
 from neatsoccer.evaluation.wilson import ScoringRate
@@ -186,7 +185,7 @@ def _play(pairings: Sequence[tuple[str, str, Condition, int]], settings: Setting
     for k, (player, defender, condition, number) in enumerate(pairings):
         job = EvaluationJob.of(player, defender, settings.camera, settings.ticks,
                                settings.defender_every, settings.seed)
-        held_out_setup(job, condition)  # fail early, in this process, on a bad name or file
+        setup_condition(job, condition)  # fail early, in this process, on a bad name or file
         for trial in range(settings.trials):
             tasks.append((job, number, condition, trial))
             owners.append(k)
