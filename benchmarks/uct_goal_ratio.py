@@ -7,7 +7,7 @@ trial counts as scored when the players' team scores its first goal within ``--t
 (trials end at the first goal, as in the study). Trial i's seed is (``--seed``, i), the same
 scenarios for every controller. Wilson 95% intervals.
 
-    python benchmarks/uct_goal_ratio.py --trials 50 --trials 20 --budgets 2 6 12 --workers 2
+    python benchmarks/uct_goal_ratio.py --trials 20 --budgets 2 6 12 --workers 2
 """
 
 from __future__ import annotations

@@ -45,6 +45,7 @@ from neatsoccer.control.fields import (
     wall_repulsion,
 )
 from neatsoccer.control.protocol import Observation
+from neatsoccer.control.steering import to_local, wrap_angle
 from neatsoccer.world.state import Action, RobotState, WorldView
 
 Behaviour = Literal["attack", "defend", "support", "pass", "pass-forward"]
@@ -116,16 +117,13 @@ def approach_field(view: WorldView, me: RobotState, aim: Vector, gains: FieldGai
 def at_kicker(me: RobotState, view: WorldView) -> bool:
     """Whether the ball is just ahead of the robot's front, within its width."""
     ball = view.ball
-    dx, dy = ball.x - me.x, ball.y - me.y
-    ahead = dx * math.cos(me.heading) + dy * math.sin(me.heading)
-    across = -dx * math.sin(me.heading) + dy * math.cos(me.heading)
+    ahead, across = to_local(me, ball.x, ball.y)
     return 0.0 < ahead < me.length / 2 + ball.radius + 0.1 and abs(across) < me.width / 2
 
 
 def facing(me: RobotState, point: Vector, angle: float) -> bool:
     """Whether ``point`` lies within ``angle`` radians of the robot's heading."""
-    bearing = math.atan2(point[1] - me.y, point[0] - me.x) - me.heading
-    return abs((bearing + math.pi) % (2 * math.pi) - math.pi) <= angle
+    return abs(wrap_angle(math.atan2(point[1] - me.y, point[0] - me.x) - me.heading)) <= angle
 
 
 def goal_point(view: WorldView, side: str, depth: float = 0.0) -> Vector:

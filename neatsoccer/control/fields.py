@@ -100,7 +100,7 @@ def wall_repulsion(position: Vector, walls: Iterable[WallSegment], gain: float,
         centre = nearest_on_segment(wall, position)
         # measured from the centre line, with the reach extended by half the wall
         pushes.append(repulsion(position, centre, gain, radius + wall.thickness / 2))
-    return add(*pushes) if pushes else ZERO
+    return add(*pushes)
 
 
 def orbit(position: Vector, centre: Vector, aim: Vector, gain: float, radius: float) -> Vector:

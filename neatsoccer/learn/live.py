@@ -19,7 +19,6 @@ that draws camera noise after every recorded tick and changes nothing recorded.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from operator import itemgetter
 
 import numpy as np
 
@@ -28,22 +27,25 @@ from neatsoccer.control.protocol import Controller, Observation
 from neatsoccer.control.resolve import BUILT_IN, resolve_controller
 from neatsoccer.errors import SpecError
 from neatsoccer.fitness.trace import Trace
-from neatsoccer.sim.trial import TrialOptions, observation, trial_streams
+from neatsoccer.sim.trial import (  # what a Trace records
+    _BALL,
+    _BEAM,
+    _POSE,
+    _STALLED,
+    TrialOptions,
+    observation,
+    trial_streams,
+)
 from neatsoccer.vision.blobs import Blobs
 from neatsoccer.vision.camera import CameraRig
 from neatsoccer.vision.spec import CameraSpec
 from neatsoccer.world.scenario import draw_scenario
 from neatsoccer.world.spec import WorldSpec
-from neatsoccer.world.state import STOP, Action, BallState, Event, RobotState, WorldView
+from neatsoccer.world.state import STOP, Action, Event, WorldView
 from neatsoccer.world.world import World
 
 SOURCE = "learn environment"
 """What errors about the environment's arguments name as their source."""
-
-_POSE = itemgetter(*(RobotState._fields.index(f) for f in ("x", "y", "heading")))
-_BEAM = itemgetter(RobotState._fields.index("breakbeam"))
-_STALLED = itemgetter(RobotState._fields.index("stalled"))
-_BALL = itemgetter(*(BallState._fields.index(f) for f in ("x", "y", "vx", "vy")))
 
 
 def default_scripts(spec: WorldSpec, agents: Sequence[str]) -> dict[str, str]:

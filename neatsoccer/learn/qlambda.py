@@ -57,6 +57,7 @@ from neatsoccer.control.field_play import behaviour_action, goal_point
 from neatsoccer.control.fields import FieldGains
 from neatsoccer.control.qpolicy import Grid, QPolicy, encode_state, greedy, team_actions
 from neatsoccer.errors import SpecError
+from neatsoccer.evaluation.score_rate import score_rate
 from neatsoccer.learn.episode import Episode
 from neatsoccer.world.spec import WorldSpec
 
@@ -212,8 +213,7 @@ class EpisodeResult:
 
     @property
     def score_rate(self) -> float:
-        own, opp = self.goals_for, self.goals_against
-        return 0.0 if own == opp else (own - opp) / max(own, opp)
+        return score_rate(self.goals_for, self.goals_against)
 
 
 class QLambdaTrainer:
