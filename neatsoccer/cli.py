@@ -352,8 +352,9 @@ def _cmd_ladder(args: argparse.Namespace) -> int:
         ladder.check_controllers([args.player], "PLAYER", ("player",))
         ladder.check_controllers(args.opponent or [], "--opponent", ("defender",))
         rungs = [*ladder.LADDER, *(ladder.defender_rung(name) for name in args.opponent or ())]
-        skipped = [(r, why) for r in rungs if (why := ladder.missing_opponent(r))]
-        played = [r for r in rungs if not ladder.missing_opponent(r)]
+        why_not = [(r, ladder.missing_opponent(r)) for r in rungs]
+        skipped = [(r, why) for r, why in why_not if why]
+        played = [r for r, why in why_not if not why]
         results = ladder.run_ladder(args.player, settings, played)
         print(f"ladder: {args.player} on {header}")
         for line in ladder.ladder_table(results):

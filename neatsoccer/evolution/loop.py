@@ -492,9 +492,9 @@ class Coevolution:
             self._keep_chosen(role, seen[best], roles[role].chosen_candidate)
         record = FinalSelection(rule.trials, roles, matches,
                                 round(perf_counter() - started, 4))
-        atomic_write_text(self.run_dir / FINAL_FILE, json.dumps(record.to_json(), indent=1)
-                          + "\n")
         state.selected = record.to_json()
+        atomic_write_text(self.run_dir / FINAL_FILE, json.dumps(state.selected, indent=1)
+                          + "\n")
         self._emit("on_final", record)
 
     def _keep_chosen(self, role: str, entrant: Entrant, found: FinalCandidate) -> None:
