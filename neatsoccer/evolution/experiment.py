@@ -340,7 +340,10 @@ class ExperimentConfig:
     ``trials`` times the lowest condition mean; re-judging crowns the most net goals per match
     in the candidate's worst condition. A player good against every goalie then outranks one
     that is better on average but fails one; with no mix there is one condition, and the two
-    agree."""
+    agree. ``condition_rank``: per condition (a ``[[conditions]]`` entry, or a pair as
+    above), the genomes are ranked by their mean fitness there, and a genome's fitness is
+    ``trials`` times its mean standing, weighted by its matches per condition
+    (:func:`~neatsoccer.evolution.matches.rank_by_condition`); re-judging crowns as ``sum``."""
     opponents: dict[str, OpponentConfig] = dc_field(default_factory=dict)
     """Fixed controllers for robot roles not evolved here (``[opponents.defender]``). A robot
     with neither an evolved role nor an opponent stands still (the goalie has ``goalie``)."""

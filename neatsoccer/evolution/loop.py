@@ -48,6 +48,7 @@ from neatsoccer.evolution.matches import (
     plan_condition_matches,
     plan_matches,
     plan_rejudging,
+    rank_by_condition,
 )
 from neatsoccer.evolution.population import RolePopulation
 from neatsoccer.evolution.start import save_start
@@ -331,6 +332,10 @@ class Coevolution:
                 fitness[role][key] = combine(played, expected, config.combine_trials)
                 scale = expected / len(played)
                 terms[role][key] = {n: v * scale for n, v in terms[role][key].items()}
+            if config.combine_trials == "condition_rank":
+                fitness[role] = rank_by_condition(
+                    {key: primaries[role][key] for key in population.genomes},
+                    self._expected_matches(role))
             population.set_fitness(fitness[role])
 
         crowned, rejudged = self._crown(backend, generation, entrants, goalie_modes)

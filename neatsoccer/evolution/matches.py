@@ -7,9 +7,10 @@ scheme decides the opponent of each match; a match that pairs two current genome
 
 from __future__ import annotations
 
+import bisect
 import dataclasses
 import math
-from collections.abc import Hashable, Sequence
+from collections.abc import Hashable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -57,7 +58,7 @@ class MatchJob:
     in this match instead of a genome (a condition's ``player``/``defender`` script)."""
 
 
-COMBINE_TRIALS = ("sum", "worst_condition")
+COMBINE_TRIALS = ("sum", "worst_condition", "condition_rank")
 """The ways a genome's matches make its fitness (``combine_trials``; see :func:`combine`)."""
 
 
@@ -74,10 +75,11 @@ def combine(played: Sequence[tuple[Hashable, float]], trials: int, rule: str) ->
     """A genome's fitness from its matches' (condition, fitness) pairs, on the scale of
     ``trials`` matches. ``sum``: the sum, rescaled to ``trials`` matches where a pairing gave
     the genome more or fewer. ``worst_condition``: ``trials`` times the lowest of the
-    conditions' mean fitness."""
+    conditions' mean fitness. ``condition_rank`` ranks a genome against the rest of its
+    population (:func:`rank_by_condition`); alone, as here, it is ``sum``."""
     if not played:
         raise ValueError("no matches to combine")
-    if rule == "sum":
+    if rule in ("sum", "condition_rank"):
         scale = trials / len(played)
         return math.fsum(value for _, value in played) * scale
     if rule != "worst_condition":
@@ -86,6 +88,40 @@ def combine(played: Sequence[tuple[Hashable, float]], trials: int, rule: str) ->
     for condition, value in played:
         groups.setdefault(condition, []).append(value)
     return trials * min(math.fsum(values) / len(values) for values in groups.values())
+
+
+def rank_by_condition(played: Mapping[Hashable, Sequence[tuple[Hashable, float]]],
+                      trials: int) -> dict[Hashable, float]:
+    """Each genome's fitness as its standing in the conditions it played (``condition_rank``).
+
+    Per condition, the genomes' mean fitness there is ranked: a genome's standing is the
+    share of the other genomes that did worse, ties counting half (0: the worst, 1: the best;
+    1 for a genome alone). Its fitness is ``trials`` times the mean of its standings,
+    each weighted by its matches in the condition. Every condition then counts by its
+    trials, whatever the scale of its fitness: a goal where goals are rare lifts a genome as
+    much as the whole range of an easy condition."""
+    means: dict[Hashable, dict[Hashable, tuple[float, int]]] = {}
+    for key, matches in played.items():
+        if not matches:
+            raise ValueError(f"genome {key} played no match")
+        groups: dict[Hashable, list[float]] = {}
+        for condition, value in matches:
+            groups.setdefault(condition, []).append(value)
+        means[key] = {c: (math.fsum(v) / len(v), len(v)) for c, v in groups.items()}
+    standing: dict[tuple[Hashable, Hashable], float] = {}
+    for condition in {c for per_key in means.values() for c in per_key}:
+        values = sorted(per_key[condition][0] for per_key in means.values()
+                        if condition in per_key)
+        others = len(values) - 1
+        for key, per_key in means.items():
+            if condition in per_key:
+                mean = per_key[condition][0]
+                below = bisect.bisect_left(values, mean)
+                ties = bisect.bisect_right(values, mean) - below - 1
+                standing[key, condition] = (below + 0.5 * ties) / others if others else 1.0
+    return {key: trials * math.fsum(n * standing[key, c] for c, (_, n) in per_key.items())
+            / sum(n for _, n in per_key.values())
+            for key, per_key in means.items()}
 
 
 def scenario_seed(run_seed: int, generation: int, trial: int,

@@ -38,7 +38,7 @@ CASES = [
      'trials = 2\ngoalie_modes = ["static", "track", "active"]',
      "goalie_modes = ['static', 'track', 'active']: more modes than trials (2)"),
     ("unknown way to combine trials", "trials = 2", 'trials = 2\ncombine_trials = "median"',
-     "combine_trials = 'median': must be one of sum, worst_condition"),
+     "combine_trials = 'median': must be one of sum, worst_condition, condition_rank"),
     ("candidates without re-judging", 'kind = "serial"',
      'kind = "serial"\n[champion]\ncandidates = 3', "champion.candidates = 3: needs trials > 0"),
     ("no champion candidates", 'kind = "serial"', 'kind = "serial"\n[champion]\ncandidates = 0',

@@ -210,6 +210,9 @@ def test_worst_condition_fitness(tiny_experiment, tmp_path):
     worst = run("mix_worst", '["static", "track"]', "worst_condition")[0]
     # Generation 0 is the same population on the same scenarios under either rule.
     assert worst["best"] <= summed["best"] and worst["mean"] < summed["mean"]
+    ranked = run("mix_rank", '["static", "track"]', "condition_rank")[0]
+    # Standings: between 0 and `trials`, one genome at least at the top of a condition.
+    assert 0 <= ranked["mean"] < ranked["best"] <= 4 and ranked["best"] >= 2
 
 
 def test_combine():
