@@ -540,9 +540,16 @@ def _learn_world(name: str):
 
 def _learn_opponent(name: str, spec) -> None:
     from neatsoccer.control.resolve import resolve_controller
+    from neatsoccer.errors import SpecError
+    from neatsoccer.learn.qlambda import training_opponents
 
     robot = next((r.name for r in spec.robots if r.role != "goalie"), spec.robot_names[0])
-    resolve_controller(name, spec, robot, "--opponent")
+    try:
+        names = training_opponents(name)
+    except SpecError as exc:
+        raise NeatsoccerError(f"--opponent {name}: {exc}") from None
+    for one in names:
+        resolve_controller(one, spec, robot, "--opponent")
 
 
 def _cmd_kernels(args: argparse.Namespace) -> int:
@@ -785,7 +792,9 @@ def build_parser() -> argparse.ArgumentParser:
     qlambda.add_argument("--export", metavar="FILE",
                          help="also write the policy file here (.json)")
     qlambda.add_argument("--opponent", help="the other team's field players (any controller "
-                                            "name; default: stop, the null team)")
+                                            "name, or several separated by commas, which take "
+                                            "turns by episode: stop,chase; default: stop, "
+                                            "the null team)")
     qlambda.add_argument("--team", choices=("left", "right"), default="left",
                          help="the team that learns")
     qlambda.add_argument("--ticks", type=_tick_count, default=250,

@@ -103,8 +103,13 @@ def approach_field(view: WorldView, me: RobotState, aim: Vector, gains: FieldGai
     through_weight *= min(1.0, max(0.0, behind / contact))
     through = pull(here, (ball.x + 0.5 * direction[0], ball.y + 0.5 * direction[1]))
     # near the ball the circular field leads and the pull to the point behind it fades, so
-    # that a robot in front of the ball goes round it instead of into it
-    nearness = min(1.0, (math.hypot(rx, ry) / gains.orbit_radius)) ** 2
+    # that a robot in front of the ball goes round it instead of into it; a robot already on
+    # the ball's far side from the aim keeps the pull (as the cosine of its angle off the
+    # "behind" direction), so it does not crawl the last metre while an opponent runs in
+    distance = math.hypot(rx, ry)
+    nearness = min(1.0, distance / gains.orbit_radius) ** 2
+    if gains.keep_pull_behind and distance > 0.0:
+        nearness = max(nearness, min(1.0, behind / distance))
     round_ball = add(
         pull(here, (ball.x - contact * direction[0], ball.y - contact * direction[1]),
              nearness),
@@ -112,6 +117,27 @@ def approach_field(view: WorldView, me: RobotState, aim: Vector, gains: FieldGai
         repulsion(here, centre, gains.ball_gain, contact),
     )
     return add(scale(through, through_weight), scale(round_ball, 1.0 - through_weight))
+
+
+def goal_side_field(view: WorldView, me: RobotState, home: Vector, gains: FieldGains
+                    ) -> Vector:
+    """What keeps a defender from pushing the ball toward its own goal: the circular field
+    round the ball toward the side of ``home`` (vanishing there), and the ball's repulsion
+    within a bumper's ``ball_clearance``, as strong as the robot is on the ball's far side
+    from ``home`` (none on the home side, where it may block the ball)."""
+    ball = view.ball
+    here, centre = (me.x, me.y), (ball.x, ball.y)
+    away = unit((ball.x - home[0], ball.y - home[1]))
+    if away == ZERO:
+        return ZERO
+    rx, ry = me.x - ball.x, me.y - ball.y
+    distance = math.hypot(rx, ry)
+    if distance == 0.0:
+        return ZERO
+    beyond = max(0.0, (rx * away[0] + ry * away[1]) / distance)  # cos off the far side
+    contact = me.length / 2 + ball.radius + gains.ball_clearance
+    return add(orbit(here, centre, away, gains.orbit_gain, gains.orbit_radius),
+               scale(repulsion(here, centre, gains.ball_gain, contact), beyond))
 
 
 def at_kicker(me: RobotState, view: WorldView) -> bool:
@@ -124,6 +150,17 @@ def at_kicker(me: RobotState, view: WorldView) -> bool:
 def facing(me: RobotState, point: Vector, angle: float) -> bool:
     """Whether ``point`` lies within ``angle`` radians of the robot's heading."""
     return abs(wrap_angle(math.atan2(point[1] - me.y, point[0] - me.x) - me.heading)) <= angle
+
+
+def shot_on_goal(me: RobotState, view: WorldView, side: str, margin: float) -> bool:
+    """Whether the robot's heading line crosses ``side``'s goal line ahead of it, within the
+    mouth and ``margin`` metres inside each post."""
+    goal = view.geometry.goal(side)
+    ahead_x = math.cos(me.heading)
+    if ahead_x * goal.inward >= 0.0:  # facing away from the goal line, or along it
+        return False
+    along = (goal.line_x - me.x) / ahead_x
+    return abs(me.y + along * math.sin(me.heading)) <= goal.mouth_half_width - margin
 
 
 def goal_point(view: WorldView, side: str, depth: float = 0.0) -> Vector:
@@ -139,7 +176,11 @@ def behaviour_field(behaviour: str, view: WorldView, me: RobotState, gains: Fiel
     here, ball = (me.x, me.y), (view.ball.x, view.ball.y)
     if behaviour == "defend":
         home = goal_point(view, me.defends, gains.defend_depth)
-        field = add(spring(here, ball, gains.spring_gain), spring(here, home, gains.spring_gain))
+        share = gains.defend_ball_share
+        field = add(spring(here, ball, 2.0 * share * gains.spring_gain),
+                    spring(here, home, 2.0 * (1.0 - share) * gains.spring_gain))
+        if gains.defend_goal_side:
+            field = add(field, goal_side_field(view, me, home, gains))
         return add(field, obstacles(view, me, gains)), None
     if behaviour == "support":
         ahead = goal_point(view, me.attacks, gains.support_depth)
@@ -166,8 +207,12 @@ def behaviour_action(behaviour: str, observation: Observation, gains: FieldGains
     me, view = observation.me, observation.view
     field, aim = behaviour_field(behaviour, view, me, gains)
     left, right = braitenberg_wheels(me, field, gains.full_speed_field, gains.turn_gain)
-    kick = (aim is not None and me.kick_ready and at_kicker(me, view)
-            and facing(me, aim, gains.kick_angle))
+    kick = aim is not None and me.kick_ready and at_kicker(me, view)
+    if kick:
+        if behaviour == "attack" and gains.shot_margin is not None:
+            kick = shot_on_goal(me, view, me.attacks, gains.shot_margin)
+        else:
+            kick = facing(me, aim, gains.kick_angle)
     return Action(left, right, kick)
 
 

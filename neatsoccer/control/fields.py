@@ -155,12 +155,12 @@ class FieldGains:
     ball_gain: float = 1.0
     """Repulsion of the ball at contact while the robot is not behind it (it goes round the
     ball rather than pushing it the wrong way)."""
-    ball_clearance: float = 0.15
+    ball_clearance: float = 0.06
     """Metres between the robot's bumper and the ball at which the ball stops repelling."""
-    lined_up: float = 0.08
+    lined_up: float = 0.2
     """Metres off the line through the ball toward the aim point within which a robot behind
     the ball drives through it."""
-    approach: float = 0.3
+    approach: float = 0.4
     """Metres off that line beyond which it only goes round (between the two it blends)."""
     kick_angle: float = 0.25
     """Radians: the robot kicks once the point it aims at is within this angle of its
@@ -173,6 +173,21 @@ class FieldGains:
     """The ball's repulsion of a supporter at contact."""
     defend_depth: float = 0.5
     """Metres into the field from the home goal line of the point a defender is drawn to."""
+    defend_ball_share: float = 0.8
+    """The ball's spring's share of a defender's two springs (their gains sum to twice
+    ``spring_gain``): it rests this fraction of the way from the home point to the ball."""
+    keep_pull_behind: bool = True
+    """Whether a robot on the ball's far side from its aim keeps the pull to the point behind
+    the ball near the ball (weighted by the cosine of its angle off the "behind" direction);
+    False fades the pull within ``orbit_radius`` wherever the robot is."""
+    shot_margin: float | None = 0.3
+    """Metres inside each post: an attack kicks once its heading line crosses the goal mouth
+    this far inside the posts, ahead of the robot, with the ball at its kicker (None: only
+    once the goal's middle is within ``kick_angle``, as a pass does its teammate)."""
+    defend_goal_side: bool = True
+    """Whether a defender on the wrong side of the ball (between it and the opponent goal)
+    goes round the ball to its own goal's side, as an attacker goes round to the far side,
+    instead of springing through the ball toward its own goal."""
 
     def __post_init__(self) -> None:
         for name in ("spring_gain", "full_speed_field", "robot_radius", "wall_radius",
@@ -184,6 +199,8 @@ class FieldGains:
                      "defend_depth"):
             if not getattr(self, name) >= 0.0:
                 raise ValueError(f"{name} = {getattr(self, name)}: must be >= 0")
+        if self.shot_margin is not None and not self.shot_margin >= 0.0:
+            raise ValueError(f"shot_margin = {self.shot_margin}: must be >= 0 (or None)")
         if not 0.0 <= self.lined_up < self.approach:
             raise ValueError(f"lined_up = {self.lined_up}, approach = {self.approach}: need "
                              "0 <= lined_up < approach")

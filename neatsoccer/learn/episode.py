@@ -48,17 +48,19 @@ class Episode:
     ``world``: a world id, a world file or a WorldSpec. ``agents``: the robots a learner plays
     (default: every robot that is not a goalie); ``scripted``: robot -> controller name for
     the others (default: a goalie plays ``goalie``, any other robot ``stop``). ``encoder``: an
-    encoder name (``blobs``, ``blobs_edges``, ...) or ``"blob_table"`` for the camera's rows as
-    they are. ``fitness``: a module name, a Fitness, or agent -> either (default: the role's
-    module). ``rewards``: False turns the rewards off (every one 0, no module scored each tick)
-    for a learner that computes its own from ``trial.observation`` or the trace, as seed 000's
-    does. ``ticks``: control ticks per episode (0.1 s each in the shipped worlds).
+    encoder name (``blobs``, ``blobs_edges``, ...), ``"blob_table"`` for the camera's rows as
+    they are, or None for no camera on the agents and empty observations (a learner that
+    reads only ``trial.observation``'s global view, as seed 000's does). ``fitness``: a module
+    name, a Fitness, or agent -> either (default: the role's module). ``rewards``: False
+    turns the rewards off (every one 0, no module scored each tick) for a learner that
+    computes its own from ``trial.observation`` or the trace, as seed 000's does.
+    ``ticks``: control ticks per episode (0.1 s each in the shipped worlds).
     ``stop_on_goal``: a goal ends the episode. ``camera``: the cameras' spec (default: the
     experiments' camera, noise on). ``act_every``: scripted robot -> k, to act every k-th tick.
     """
 
     def __init__(self, world: str | Path | WorldSpec, agents: Sequence[str] | None = None,
-                 scripted: Mapping[str, str] | None = None, encoder: str = "blobs",
+                 scripted: Mapping[str, str] | None = None, encoder: str | None = "blobs",
                  fitness: FitnessChoice = None, rewards: bool = True,
                  ticks: int = DEFAULT_TICKS,
                  stop_on_goal: bool = True, camera: CameraSpec | None = None,
@@ -72,20 +74,28 @@ class Episode:
             raise SpecError(SOURCE, "ticks", ticks, "must be a whole number of control ticks "
                                                     ">= 1")
         valid = (*encoder_names(), BLOB_TABLE)
-        if encoder not in valid:
+        if encoder is not None and encoder not in valid:
             raise SpecError(SOURCE, "encoder", encoder,
                             f"unknown encoder; valid: {', '.join(valid)}")
+        if encoder is None and rewards:
+            raise SpecError(SOURCE, "encoder", encoder, "no camera on the agents: the fitness "
+                            "modules that reward a tick read their blobs; give rewards=False "
+                            "or an encoder")
         options = TrialOptions(ticks=ticks, stop_on_goal=stop_on_goal,
                                act_every=dict(act_every or {}))
-        self.trial = LiveTrial(spec, agents, scripted, camera, options)
+        self.trial = LiveTrial(spec, agents, scripted, camera, options,
+                               agent_cameras=encoder is not None)
         self.spec = spec
         self.agents: tuple[str, ...] = self.trial.agents
         self.encoder_name = encoder
-        self.encoders: dict[str, Encoder] = {} if encoder == BLOB_TABLE else {
+        self.encoders: dict[str, Encoder] = {} if encoder in (BLOB_TABLE, None) else {
             agent: make_encoder(encoder, spec, agent) for agent in self.agents}
         self._encode = {a: rows_encoder(e, self.trial.colours) or e.encode
                         for a, e in self.encoders.items()}
-        if encoder == BLOB_TABLE:
+        if encoder is None:
+            empty = np.zeros(0, dtype=np.float32)
+            self.bounds = dict.fromkeys(self.agents, (empty, empty))
+        elif encoder == BLOB_TABLE:
             bounds = blob_table_bounds(self.trial.colours)
             self.bounds = dict.fromkeys(self.agents, bounds)
         else:
@@ -105,6 +115,8 @@ class Episode:
         blob table, ``colour.field`` per entry, row by row."""
         if self.encoders:
             return {a: tuple(e.input_names) for a, e in self.encoders.items()}
+        if self.encoder_name is None:
+            return dict.fromkeys(self.agents, ())
         names = tuple(f"{c}.{f}" for c in self.trial.colours for f in BLOB_FIELDS)
         return dict.fromkeys(self.agents, names)
 
@@ -132,6 +144,8 @@ class Episode:
     def observations(self) -> dict[str, np.ndarray]:
         """Each agent's observation now, a float32 array within its bounds."""
         trial = self.trial
+        if self.encoder_name is None:
+            return {a: np.zeros(0, dtype=np.float32) for a in self.agents}
         if not self.encoders:
             return {a: trial.blobs(a).as_array(trial.colours).astype(np.float32)
                     for a in self.agents}

@@ -72,12 +72,13 @@ class LiveTrial:
     carry one, then each scripted robot whose script :func:`sees_through_camera`, in that order
     (the order decides the noise draws). ``options``: ticks (control ticks per trial), whether a
     goal ends it, camera noise, and ``act_every`` for scripted robots (an agent acts every
-    tick).
+    tick). ``agent_cameras``: False gives the agents no camera (a learner that reads only the
+    global view; what the world does is unchanged, as no camera draw touches it).
     """
 
     def __init__(self, spec: WorldSpec, agents: Sequence[str],
                  scripted: Mapping[str, str] | None = None, camera: CameraSpec | None = None,
-                 options: TrialOptions | None = None) -> None:
+                 options: TrialOptions | None = None, agent_cameras: bool = True) -> None:
         options = options or TrialOptions()
         names = spec.robot_names
         agents = tuple(agents)
@@ -113,9 +114,13 @@ class LiveTrial:
         self.controllers: dict[str, Controller] = {
             n: resolve_controller(s, spec, n, f"scripted[{n!r}]") for n, s in self.scripts.items()}
         self.options = options
-        seeing = (*agents, *(n for n, s in self.scripts.items() if sees_through_camera(s)))
-        self.rig = CameraRig(camera or CameraSpec(), seeing)
-        self.colours = self.rig.colours
+        seeing = (*(agents if agent_cameras else ()),
+                  *(n for n, s in self.scripts.items() if sees_through_camera(s)))
+        self.rig = CameraRig(camera or CameraSpec(), seeing) if seeing else None
+        """The cameras, or None where no robot carries one."""
+        self.colours = (camera or CameraSpec()).colours
+        self.seeing: tuple[str, ...] = tuple(seeing)
+        """The robots that carry a camera, in the rig's order."""
         self._act_every = {n: options.act_every.get(n, 1) for n in self.controllers}
         self._networks = {n: c for n, c in self.controllers.items()
                           if isinstance(c, NetworkController)}
@@ -137,7 +142,8 @@ class LiveTrial:
         self.world = World(self.spec, draw_scenario(self.spec, streams["scenario"]))
         for name, controller in self.controllers.items():
             controller.reset(streams[name])
-        self.rig.reset()
+        if self.rig is not None:
+            self.rig.reset()
         self._noise = streams["camera"] if self.options.noise else None
         self.tick = 0
         self.goal = False
@@ -147,7 +153,7 @@ class LiveTrial:
         self._beams: list[bool] = []
         self._stalls: list[bool] = []
         self._actions: list[float] = []
-        self._blobs: dict[str, list[np.ndarray]] = {n: [] for n in self.rig.robots}
+        self._blobs: dict[str, list[np.ndarray]] = {n: [] for n in self.seeing}
         self._outputs: dict[str, list[list[float]]] = {n: [] for n in self._networks}
         self._events: list[Event] = []
         self._trace: Trace | None = None
@@ -210,7 +216,7 @@ class LiveTrial:
         return events
 
     def _look(self) -> None:
-        self._seen = self.rig.observe(self._view, self._noise)
+        self._seen = {} if self.rig is None else self.rig.observe(self._view, self._noise)
         self._observations = {}
         self._trace = None
 

@@ -216,10 +216,22 @@ class EpisodeResult:
         return score_rate(self.goals_for, self.goals_against)
 
 
+def training_opponents(opponent: str) -> tuple[str, ...]:
+    """The opponents of a training run: ``opponent`` names one controller, or several separated
+    by commas (``stop,chase``), which take turns by episode: episode e plays the (e mod n)-th."""
+    names = tuple(name.strip() for name in opponent.split(","))
+    if not opponent.strip() or any(not name for name in names):
+        raise SpecError(SOURCE, "opponent", opponent,
+                        "name a controller, or several separated by commas (stop,chase)")
+    return names
+
+
 class QLambdaTrainer:
     """Trains seed 000's learner in ``world`` for ``team`` against ``opponent`` (a controller
-    name), through the environment face (:class:`~neatsoccer.learn.episode.Episode`, rewards
-    off: the learner computes its own from the global view)."""
+    name, or several separated by commas that take turns by episode: see
+    :func:`training_opponents`), through the environment face
+    (:class:`~neatsoccer.learn.episode.Episode`, rewards off and no camera: the learner
+    computes its state and rewards from the global view)."""
 
     def __init__(self, spec: WorldSpec, opponent: str = "stop", team: str = "left",
                  seed: int = 0, settings: QLambdaSettings | None = None,
@@ -233,16 +245,19 @@ class QLambdaTrainer:
         self.actions = team_actions(spec, team)
         self.grid = self.settings.grid
         self.learner = QLambda(self.grid.states, len(self.actions), self.settings, table)
-        self.env = Episode(spec, agents=self.agents,
-                           scripted=opponents_playing(spec, team, opponent),
-                           encoder="blob_table", rewards=False, ticks=self.settings.ticks,
-                           stop_on_goal=True)
+        self.opponents = training_opponents(opponent)
+        self.envs = [Episode(spec, agents=self.agents,
+                             scripted=opponents_playing(spec, team, name),
+                             encoder=None, rewards=False, ticks=self.settings.ticks,
+                             stop_on_goal=True) for name in self.opponents]
+        """One environment an opponent, in turn by episode."""
         self.gains = FieldGains()
 
     def play_episode(self, episode: int) -> EpisodeResult:
         """Train on episode ``episode`` (its scenario and draws depend on the seed and this
         index only)."""
-        s, learner, env = self.settings, self.learner, self.env
+        s, learner = self.settings, self.learner
+        env = self.envs[episode % len(self.envs)]
         epsilon = s.epsilon_at(episode)
         rng = np.random.default_rng(np.random.SeedSequence([LEARN, self.seed, episode]))
         env.reset(seed=training_seed(self.seed, episode))

@@ -65,13 +65,43 @@ def test_attack_kicks_only_when_lined_up_at_the_ball():
 def test_defend_rests_between_the_ball_and_its_own_goal():
     # the defender defends the left goal (it attacks the right one)
     ball, home = (1.0, 0.6), (-3.0 + GAINS.defend_depth, 0.0)
-    rest = ((ball[0] + home[0]) / 2, (ball[1] + home[1]) / 2)
+    share = GAINS.defend_ball_share
+    rest = (home[0] + share * (ball[0] - home[0]), home[1] + share * (ball[1] - home[1]))
     view = scene(ball, {"defender": (*rest, 0.0)})
     field, aim = behaviour_field("defend", view, view.robot("defender"), GAINS)
     assert aim is None and norm(field) < 1e-9
-    view = scene(ball, {"defender": (rest[0] + 1.0, rest[1], 0.0)})
+    view = scene(ball, {"defender": (rest[0] - 1.0, rest[1], 0.0)})
     field, _ = behaviour_field("defend", view, view.robot("defender"), GAINS)
-    assert unit(field)[0] < -0.99  # back toward the rest point
+    assert unit(field)[0] > 0.99  # up toward the rest point
+
+
+def test_defend_goes_round_a_ball_between_it_and_its_own_goal():
+    # the defender (defending the left goal) stands on the far side of the ball: springing
+    # straight to its rest point would push the ball at its own goal; it goes round instead
+    ball = (0.0, 0.0)
+    view = scene(ball, {"defender": (0.5, 0.0, math.pi)})
+    field, _ = behaviour_field("defend", view, view.robot("defender"), GAINS)
+    assert abs(unit(field)[1]) > 0.3 and unit(field)[0] > -0.9  # partly sideways, round it
+    plain = FieldGains(defend_goal_side=False)
+    straight, _ = behaviour_field("defend", view, view.robot("defender"), plain)
+    assert unit(straight)[0] < -0.99  # through the ball, toward its own goal
+
+
+def test_attack_shoots_once_its_heading_crosses_the_mouth_inside_the_posts():
+    # phase2_wall_v1's left mouth spans y in (-2.55, 2.55); the ball at the kicker
+    ball = (0.0, 1.5)
+    for heading, shoots in ((math.pi, True), (math.pi - 0.2, True), (math.pi - 0.5, False),
+                            (0.0, False)):
+        me = (ball[0] - 0.33 * math.cos(heading), ball[1] - 0.33 * math.sin(heading), heading)
+        view = scene(ball, {"player": me})
+        action = behaviour_action("attack", observation(view, "player"), GAINS)
+        assert action.kick == shoots, heading
+    # without a margin, the angle rule: the goal's middle within kick_angle
+    view = scene(ball, {"player": (0.33, 1.5, math.pi)})
+    angled = FieldGains(shot_margin=None)
+    assert not behaviour_action("attack", observation(view, "player"), angled).kick
+    with pytest.raises(ValueError, match="shot_margin"):
+        FieldGains(shot_margin=-0.1)
 
 
 def test_support_keeps_away_from_the_ball_and_heads_up_the_field():

@@ -57,3 +57,29 @@ def test_other_modules_and_scaled_camera_terms_are_rescored():
     while not episode.trial.over:
         total += episode.step({a: rng.uniform(-1, 1, 3) for a in episode.agents})[1]["player"]
     assert total == pytest.approx(scaled.evaluate(episode.trial.trace(), "player").primary)
+
+
+def test_default_weights_sum_to_the_trial_total_without_judging_kicks():
+    # the default player module weighs no kick term, so a kick that hits builds no Trace;
+    # the value is still the module's, bit for bit, and the rewards add up to it
+    spec = load_world("phase2_wall_v1")
+    episode = Episode(spec, ticks=150)
+    twins = episode.rewards.counts
+    assert not twins["player"]._judge_kicks
+    scripts = {"player": "chase", "defender": "striker"}
+    streams = trial_streams(9, spec.robot_names)
+    acting = {a: resolve_controller(s, spec, a) for a, s in scripts.items()}
+    episode.reset(9)
+    for agent, controller in acting.items():
+        controller.reset(streams[agent])
+    totals = dict.fromkeys(acting, 0.0)
+    while not episode.trial.over:
+        rewards = episode.step({a: c.act(episode.trial.observation(a))
+                                for a, c in acting.items()})[1]
+        totals = {a: totals[a] + rewards[a] for a in totals}
+    trace = episode.trial.trace()
+    assert any(e.kind == "kick" and e.hit and e.robot == "player" for e in trace.events)
+    for agent, module in (("player", "player_composite"), ("defender", "defender_composite")):
+        value = make_fitness(module).evaluate(trace, agent).primary
+        assert episode.rewards.value[agent] == value
+        assert totals[agent] == pytest.approx(value, abs=1e-9)

@@ -229,3 +229,21 @@ def test_the_row_encoder_gives_the_encoders_inputs_every_tick(wall2, name):
             checked += sum(seen.blobs[c].seen for c in seen.blobs)
         episode.step({a: rng.uniform(-1, 1, 3) for a in episode.agents})
     assert checked > 60  # blobs were seen, not only the all-unseen case
+
+
+def test_without_an_encoder_the_agents_carry_no_camera_and_play_the_same_trial(wall2):
+    scripts = {"player": "striker", "defender": "chase"}
+    seeing = Episode(wall2, agents=("player", "defender"), ticks=60)
+    blind = Episode(wall2, agents=("player", "defender"), encoder=None, rewards=False,
+                    ticks=60)
+    with pytest.raises(SpecError, match="encoder"):
+        Episode(wall2, encoder=None)  # the composite rewards read the agents' cameras
+    assert blind.trial.rig is None and blind.input_names == {"player": (), "defender": ()}
+    assert all(low.shape == (0,) for low, _ in blind.bounds.values())
+    play_scripted(seeing, 5, scripts)
+    play_scripted(blind, 5, scripts)
+    assert all(o.shape == (0,) for o in blind.observations().values())
+    for field in FIELDS:
+        assert np.array_equal(getattr(seeing.trial.trace(), field),
+                              getattr(blind.trial.trace(), field)), field
+    assert blind.trial.trace().blobs == {}

@@ -23,7 +23,12 @@ from neatsoccer.control.qpolicy import (
 )
 from neatsoccer.control.resolve import resolve_controller
 from neatsoccer.errors import SpecError
-from neatsoccer.learn.qlambda import QLambda, QLambdaSettings, QLambdaTrainer
+from neatsoccer.learn.qlambda import (
+    QLambda,
+    QLambdaSettings,
+    QLambdaTrainer,
+    training_opponents,
+)
 from neatsoccer.learn.qlambda_run import RunSettings, play_games, train
 from neatsoccer.sim.trial import TrialOptions, run_trial
 from neatsoccer.world.loading import load_world
@@ -259,3 +264,25 @@ def test_cli_resume_without_a_run(tmp_path, capsys):
     assert main(["learn", "qlambda", "--episodes", "2", "--run-dir", str(tmp_path),
                  "--resume"]) == 2
     assert "holds no Q(lambda) run" in capsys.readouterr().err
+
+
+def test_several_opponents_take_turns_by_episode(two_v_two):
+    assert training_opponents("stop, chase") == ("stop", "chase")
+    with pytest.raises(SpecError, match="opponent"):
+        training_opponents("stop,,chase")
+    mixed = QLambdaTrainer(two_v_two, "stop,chase", seed=3, settings=SHORT)
+    assert [e.trial.scripts["defender"] for e in mixed.envs] == ["stop", "chase"]
+    alone = {name: QLambdaTrainer(two_v_two, name, seed=3, settings=SHORT)
+             for name in ("stop", "chase")}
+    # episode 1 of the mix is episode 1 against chase, from the table episode 0 left
+    first = mixed.play_episode(0)
+    assert first == alone["stop"].play_episode(0)
+    alone["chase"].learner.table[:] = mixed.learner.table
+    assert mixed.play_episode(1) == alone["chase"].play_episode(1)
+    assert mixed.learner.table.tobytes() == alone["chase"].learner.table.tobytes()
+
+
+def test_training_carries_no_camera(two_v_two):
+    trainer = QLambdaTrainer(two_v_two, "chase", seed=3, settings=SHORT)
+    trial = trainer.envs[0].trial
+    assert trial.rig is None and trial.seeing == ()
