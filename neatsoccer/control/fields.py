@@ -127,9 +127,12 @@ def orbit(position: Vector, centre: Vector, aim: Vector, gain: float, radius: fl
 @dataclass(frozen=True)
 class FieldGains:
     """The gains and reaches of seed 000's fields as neatsoccer plays them. The paper gives
-    none; these defaults are first guesses, watched in trials of the phase-2 wall world
-    (6 x 5.5 m, 0.44 m robots at 0.7 m/s). Metres for radii and distances, per metre for
-    spring gains, radians for angles; field magnitudes are unitless (1: full speed)."""
+    none; these defaults were first guesses, watched in trials of the phase-2 wall world
+    (6 x 5.5 m, 0.44 m robots at 0.7 m/s), then the approach, the shot and the defence were
+    set against `chase` in 2 vs 2 on tuning games only (held-out scenario seed 77; see
+    docs/baselines.md, "Seed 000's Q(lambda) learner in 2 vs 2"). Metres for radii and
+    distances, per metre for spring gains, radians for angles; field magnitudes are unitless
+    (1: full speed)."""
 
     spring_gain: float = 1.0
     """Per metre, of each of a behaviour's two springs: equal gains put the rest point
