@@ -4,8 +4,9 @@ estimators read.
 
 - ``block`` (3.2.3, "Blocking the Lanes of Shooting"): stand on Line1, the lane from the ball
   to the goal, facing the ball, deep or shallow by how far the ball is ("Proper Positions").
-- ``pressure`` (3.2.6, "Pressurize"): the first defender challenges the ball, pushing it away
-  from its goal and toward the nearer flank ("pressurize towards Zone 1 (Flank side)").
+- ``pressure`` (3.2.6, "Pressurize"): the first defender challenges the ball from goal side,
+  standing in the ball carrier's lane of shooting and pushing the ball back out along it,
+  optionally toward the nearer flank ("pressurize towards Zone 1 (Flank side)").
 - ``mark`` (3.2.5, "Delay", with its Marking skill): the first defender stands on Line1 at a
   short distance from the ball, goal side of the ball carrier, with ball and carrier within
   45 degrees of its heading, and clears the ball once it comes within reach.
@@ -36,7 +37,7 @@ control")."""
 POSITION_ANGLE = math.radians(45)
 """The paper's bound on theta1 and theta2 for a first defender in position (45 degrees)."""
 
-Lane = Literal["gap", "centre"]
+Lane = Literal["shot", "near", "gap", "centre"]
 
 
 @dataclass(frozen=True)
@@ -103,15 +104,31 @@ def lane_target(view: WorldView, robot: str, lane: Lane = "centre") -> tuple[flo
     ``centre`` (the default): the middle of the mouth (the paper's Line1, drawn to the goal's
     centre). ``gap``: the middle of the wider gap that a goalie of this robot's team leaves in
     the mouth (the centre when it has none), where a striker aims; on trial scenarios (not the
-    reported ones) it defended worse than the centre in ``phase2_wall_v1``.
+    reported ones) it defended worse than the centre in ``phase2_wall_v1``. ``near``: the
+    point of the mouth nearest the ball (straight down the field where a goal spans its end
+    wall). ``shot``: where the ball would cross the goal line if driven on along the line
+    from the opponent nearest it through the ball, the lane its shot would take (clamped to
+    the mouth; ``near`` when that line leads away from the goal).
     """
     me = view.robots[robot]
     goal = view.geometry.goal(me.defends)
     keeper = next((r for name, r in view.robots.items() if name != robot and r.role == "goalie"
                    and r.attacks == me.attacks), None)
+    ball = view.ball
+    edge = goal.mouth_half_width - ball.radius
+    if lane == "shot":
+        rivals = opponents(view, robot)
+        if rivals:
+            shooter = min(rivals, key=lambda r: math.hypot(r.x - ball.x, r.y - ball.y))
+            dx, dy = ball.x - shooter.x, ball.y - shooter.y
+            if (goal.line_x - ball.x) * dx > 1e-9:
+                y = ball.y + (goal.line_x - ball.x) / dx * dy
+                return goal.line_x, max(-edge, min(edge, y))
+        lane = "near"
+    if lane == "near":
+        return goal.line_x, max(-edge, min(edge, ball.y))
     if lane == "centre" or keeper is None:
         return goal.centre
-    edge = goal.mouth_half_width - view.ball.radius
     half = max(keeper.length, keeper.width) / 2
     above = max(-edge, min(edge, keeper.y + half))
     below = max(-edge, min(edge, keeper.y - half))
@@ -215,21 +232,28 @@ class Block:
 
 
 class Pressure:
-    """Pressurize (seed 001, 3.2.6): the first defender challenges the ball, getting goal side
-    of it and pushing it away from its goal, turned ``flank_deg`` degrees toward the nearer
-    side wall (pressure "towards Zone 1 (Flank side)"). The default, 0, is pressure without a
-    direction, which the paper allows ("may or may not have specific direction"): on trial
-    scenarios (not the reported ones) a flank bias let the striker score more often."""
+    """Pressurize (seed 001, 3.2.6): the first defender challenges the ball ("a direct run
+    towards the ball", Appendix 1), getting goal side of it on the lane of shooting and
+    pushing it back out along that lane, away from the point of its goal the lane ends at
+    (:func:`lane_target`), turned ``flank_deg`` degrees toward the nearer side wall (pressure
+    "towards Zone 1 (Flank side)"). The default lane, ``shot``, is the line the ball carrier
+    would drive the ball on, so the challenge meets the carrier head on, standing in its shot;
+    on tuning scenarios (seed 7000's first 480, not the reported ones) the striker scored on
+    10 against it and on 31 against ``chase`` (on the first 120: 2 against it, 5 with the
+    goal's centre as the lane's end, the former default). The default flank, 0, is pressure
+    without a direction, which the paper allows ("may or may not have specific direction"):
+    on trial scenarios a flank bias let the striker score more often."""
 
-    def __init__(self, flank_deg: float = 0.0) -> None:
+    def __init__(self, flank_deg: float = 0.0, lane: Lane = "shot") -> None:
         self.flank = math.radians(flank_deg)
+        self.lane = lane
 
     def reset(self, rng: np.random.Generator) -> None:
         pass
 
     def act(self, observation: Observation) -> Action:
         view, me, ball = observation.view, observation.me, observation.view.ball
-        gx, gy = view.geometry.goal(me.defends).centre
+        gx, gy = lane_target(view, observation.robot, self.lane)
         away = math.atan2(ball.y - gy, ball.x - gx)
         # Turn toward the flank the ball is on: up the field's +y side if it is there.
         toward = 1.0 if ball.y >= 0 else -1.0

@@ -10,6 +10,7 @@ from neatsoccer.control.tactics import (
     Block,
     DefenceFeatures,
     Mark,
+    Pressure,
     ball_carrier,
     blocking_progress,
     defence_features,
@@ -68,6 +69,34 @@ def test_the_gap_lane_ends_beside_the_goalie(wall):
     assert lane_target(view, "defender", "centre") == (-3.0, 0.0)
     x, y = lane_target(view, "defender", "gap")
     assert x == -3.0 and y < 0.0  # the wider gap is below a goalie standing at y = 1
+
+
+def test_the_shot_lane_follows_the_carrier_through_the_ball(wall):
+    # The player behind the ball at (0.5, 0), driving it down and left: its shot crosses the
+    # goal line (x = -3) 3.5 m further on, at y = -1.75.
+    view = view_of(wall, (0.5, 0.0), player=(1.5, 0.5, math.pi), goalie=(-2.6, 0.0, 0.0),
+                   defender=(-1.0, 1.0, 0.0))
+    assert lane_target(view, "defender", "shot") == pytest.approx((-3.0, -1.75))
+    assert lane_target(view, "defender", "near") == pytest.approx((-3.0, 0.0))
+    # Driven steeply, the shot's line meets the goal line beyond the mouth: clamped to it.
+    steep = view_of(wall, (0.5, 0.0), player=(0.9, 0.4, math.pi), goalie=(-2.6, 0.0, 0.0),
+                    defender=(-1.0, 1.0, 0.0))
+    edge = wall.goals[0].mouth_width / 2 - wall.ball.radius
+    assert lane_target(steep, "defender", "shot") == pytest.approx((-3.0, -edge))
+    # A player on the goal side of the ball shoots at no goal: the lane is the nearest point.
+    away = view_of(wall, (0.5, 1.0), player=(-0.5, 1.0, 0.0), goalie=(-2.6, 0.0, 0.0),
+                   defender=(-1.0, 0.0, 0.0))
+    assert lane_target(away, "defender", "shot") == pytest.approx((-3.0, 1.0))
+
+
+def test_pressure_gets_into_the_shot_and_challenges_the_ball(wall):
+    # The striker drives the ball at the goal; pressure meets it from goal side of the ball.
+    trace = run(wall, Pressure(), 40, "striker", seed=(3, 1))
+    assert Pressure().lane == "shot"
+    defender, ball = trace.pose("defender"), trace.ball
+    assert any(e.kind == "touch" and e.robot == "defender" for e in trace.events)
+    touch = next(e.tick for e in trace.events if e.kind == "touch" and e.robot == "defender")
+    assert defender[touch, 0] < ball[touch, 0]  # goal side: nearer its goal at x = -3
 
 
 def features(**changes):
