@@ -843,10 +843,12 @@ def build_parser() -> argparse.ArgumentParser:
     evolve.add_argument("--resume", action="store_true",
                         help="continue the run in --run-dir if there is one")
     for role in ("player", "defender"):
-        evolve.add_argument(f"--{role}-from", metavar="CHECKPOINT",
+        evolve.add_argument(f"--{role}-from", metavar="START",
                             help=f"start the {role}s from another run's population: a "
                             "checkpoint (RUN/checkpoints/gen-NNNNN.json) or a run directory "
-                            "(its newest checkpoint); default: a new population")
+                            "(its newest checkpoint), or from a genome file (it and mutated "
+                            "copies of it); default: the experiment's start_from, else a new "
+                            "population")
     _run_options(evolve, "the experiment's")
     evolve.set_defaults(run=_cmd_evolve)
 

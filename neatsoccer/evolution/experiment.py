@@ -24,6 +24,7 @@ from neatsoccer.control.resolve import resolve_controller
 from neatsoccer.errors import NeatsoccerError, SpecError, missing
 from neatsoccer.evolution.experiment_file import find_experiment, read_experiment
 from neatsoccer.evolution.matches import COMBINE_TRIALS, PlannedCondition
+from neatsoccer.evolution.neat_config import load_neat_config
 from neatsoccer.evolution.start import StartError, load_start
 from neatsoccer.fitness.registry import DEFAULT_MODULES, Fitness, fitness_from_config
 from neatsoccer.strict_toml import FieldCheckError, load_dataclass, to_plain
@@ -57,8 +58,9 @@ class RoleConfig:
     """``{module = ..., weights = {...}, settings = {...}}``; empty: the role's default."""
     start_from: str = ""
     """Start this population from another run's: a checkpoint manifest
-    (``RUN/checkpoints/gen-NNNNN.json``) or a run directory (its newest checkpoint), relative
-    to the experiment file. Empty: a random population. See :mod:`neatsoccer.evolution.start`."""
+    (``RUN/checkpoints/gen-NNNNN.json``) or a run directory (its newest checkpoint), or from a
+    genome file (that genome and mutated copies of it), relative to the experiment file.
+    Empty: a random population. See :mod:`neatsoccer.evolution.start`."""
 
     def __post_init__(self) -> None:
         if self.encoder not in ENCODERS:
@@ -529,7 +531,7 @@ def load_experiment(path: str | Path) -> Experiment:
             role_config.fitness or {"module": DEFAULT_MODULES[role]}, path, f"{key}.fitness")
         if role_config.start_from:
             start = relative_path(path, role_config.start_from)
-            start_states[role] = _load_start(start, world, role, role_config, path,
+            start_states[role] = _load_start(start, world, role, role_config, ini, path,
                                              f"{key}.start_from", role_config.start_from)
     opponents = {role: _check_opponent(path, role, opponent.controller, (world, *more_worlds))
                  for role, opponent in config.opponents.items()}
@@ -630,7 +632,7 @@ def _load_world(path: Path, key: str, name: str) -> WorldSpec:
         raise SpecError(path, key, name, f"cannot load the world ({exc})") from None
 
 
-def _load_start(start: Path, world: WorldSpec, role: str, role_config: RoleConfig,
+def _load_start(start: Path, world: WorldSpec, role: str, role_config: RoleConfig, ini: Path,
                 source: str | Path, key: str, shown: str) -> dict[str, Any]:
     """A role's start population, or a SpecError naming ``source``, ``key`` and ``shown``.
     A population evolved with an encoder that the role's extends is accepted (see
@@ -648,7 +650,7 @@ def _load_start(start: Path, world: WorldSpec, role: str, role_config: RoleConfi
     try:
         return load_start(start, role, role_config.encoder, role_config.kick,
                           role_config.recurrent, len(mine), role_config.outputs.num_outputs,
-                          extends)
+                          extends, ini)
     except StartError as exc:
         raise SpecError(source, key, shown, f"cannot start the {role}s from it: {exc}") from None
 
@@ -778,15 +780,6 @@ def check_neat_counts(parser: configparser.ConfigParser, path: Path) -> None:
                         f"must be from 0 to {MAX_NUM_HIDDEN:,} (the shipped INIs: 0)")
 
 
-def load_neat_config(path: Path) -> Any:
-    """A fresh neat ``Config`` from an INI. Each population gets its own (the innovation
-    tracker lives on it, so two populations must never share one)."""
-    import neat
-
-    return neat.Config(neat.DefaultGenome, neat.DefaultReproduction, neat.DefaultSpeciesSet,
-                       neat.DefaultStagnation, str(path))
-
-
 def with_overrides(experiment: Experiment, **overrides: Any) -> Experiment:
     """The experiment with command-line overrides applied (None means keep); re-validated.
 
@@ -818,7 +811,8 @@ def with_overrides(experiment: Experiment, **overrides: Any) -> Experiment:
                             f"experiment {config.name!r} evolves no {role}")
         roles[role] = dataclasses.replace(roles[role], start_from=str(Path(start).resolve()))
         start_states[role] = _load_start(Path(start), experiment.world, role, roles[role],
-                                         "command line", f"--{role}-from", start)
+                                         experiment.neat_configs[role], "command line",
+                                         f"--{role}-from", start)
     config = dataclasses.replace(config, roles=roles)
     return dataclasses.replace(experiment, config=config, start_states=start_states)
 

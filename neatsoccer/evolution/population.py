@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from neatsoccer.errors import SpecError
-from neatsoccer.evolution.experiment import load_neat_config
+from neatsoccer.evolution.neat_config import load_neat_config
 
 ROLE_STREAM = {"player": 1, "defender": 2}
 
@@ -53,6 +53,31 @@ def _next_value(counter: Any) -> int | None:
     if match is None:
         raise TypeError(f"cannot read counter {counter!r}")
     return int(match.group(1))
+
+
+SEED_STREAM = (0, 0, 0, 3)
+"""The entropy of the mutations that make a population from one genome
+(:meth:`RolePopulation.seed_from`): purpose 3, beside creation (0) and reproduction (1)."""
+
+
+def genome_from_genes(config: Any, genes: dict[str, Any], key: int) -> Any:
+    """A neat-python genome rebuilt from :func:`~neatsoccer.control.genome_file.genome_genes`'
+    plain data, every gene attribute and innovation number as saved."""
+    genome_config = config.genome_config
+    genome = config.genome_type(key)
+    for saved in genes["nodes"]:
+        node = genome_config.node_gene_type(int(saved["key"]))
+        for attribute in node._gene_attributes:
+            setattr(node, attribute.name, saved[attribute.name])
+        genome.nodes[node.key] = node
+    for saved in genes["connections"]:
+        link = tuple(int(k) for k in saved["key"])
+        connection = genome_config.connection_gene_type(link,
+                                                        innovation=int(saved["innovation"]))
+        for attribute in connection._gene_attributes:
+            setattr(connection, attribute.name, saved[attribute.name])
+        genome.connections[link] = connection
+    return genome
 
 
 class RolePopulation:
@@ -81,6 +106,33 @@ class RolePopulation:
         with neat_random(self._entropy(seed, 0, 0)):
             self.genomes = self.reproduction.create_new(
                 self.config.genome_type, self.config.genome_config, self.config.pop_size)
+            self.species.speciate(self.config, self.genomes, 0)
+        self.generation = 0
+
+    def seed_from(self, genes: dict[str, Any]) -> None:
+        """Generation 0 from one genome's genes (a genome file's ``genome``): the genome itself
+        as genome 1, and ``pop_size - 1`` copies of it, each mutated once as neat mutates a
+        child, speciated. The node and innovation counters start above the genome's, so new
+        structure never reuses its numbers. The draws come from a fixed stream
+        (:data:`SEED_STREAM`), not the run seed: every run seed starts from the same
+        population and they part at the first reproduction."""
+        parent = genome_from_genes(self.config, genes, 1)
+        genome_config = self.config.genome_config
+        genome_config.node_indexer = count(max(parent.nodes) + 1)
+        tracker = self.reproduction.innovation_tracker
+        tracker.global_counter = max((c.innovation for c in parent.connections.values()),
+                                     default=0)
+        genome_config.innovation_tracker = tracker
+        self.genomes = {}
+        with neat_random(SEED_STREAM):
+            for _ in range(self.config.pop_size):
+                key = next(self.reproduction.genome_indexer)
+                child = copy.deepcopy(parent)
+                child.key = key
+                if key != parent.key:
+                    child.mutate(genome_config)
+                self.genomes[key] = child
+                self.reproduction.ancestors[key] = ()
             self.species.speciate(self.config, self.genomes, 0)
         self.generation = 0
 

@@ -6,9 +6,12 @@ population keeps its genomes, species and innovation counters; what the new run 
 what belongs to the old task: the genomes' fitness, and each species' fitness history and
 stagnation clock, which restart at the new run's generation 0.
 
-A start is a checkpoint manifest (``checkpoints/gen-NNNNN.json``) or a run directory (its newest
-checkpoint). The new run saves the population it read into its own directory
-(``start/ROLE/``), so it resumes, and can be reproduced, without the source run.
+A start is a checkpoint manifest (``checkpoints/gen-NNNNN.json``), a run directory (its newest
+checkpoint), or a genome file: then generation 0 is that one genome and mutated copies of it
+(:meth:`~neatsoccer.evolution.population.RolePopulation.seed_from`), so a shipped champion
+can seed a new task without the run that made it. The new run saves the population it read
+or made into its own directory (``start/ROLE/``), so it resumes, and can be reproduced,
+without the source.
 """
 
 from __future__ import annotations
@@ -18,6 +21,10 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from neatsoccer.control.genome_file import FORMAT as GENOME_FORMAT
+from neatsoccer.control.genome_file import load_genome_file
+from neatsoccer.errors import SpecError
+from neatsoccer.evolution.population import RolePopulation
 from neatsoccer.evolution.storage import (
     CheckpointError,
     checkpoint_paths,
@@ -48,27 +55,35 @@ def start_manifest(path: Path) -> Path:
     return path
 
 
+def is_genome_file(path: Path) -> bool:
+    """Whether ``path`` is a genome file (JSON whose ``format`` is a genome's), not a
+    checkpoint manifest."""
+    path = Path(path)
+    if path.suffix != ".json" or not path.is_file():
+        return False
+    try:
+        return json.loads(path.read_text()).get("format") == GENOME_FORMAT
+    except (json.JSONDecodeError, UnicodeDecodeError, AttributeError):
+        return False
+
+
 def load_start(path: Path, role: str, encoder: str, kick: bool, recurrent: bool,
                num_inputs: int, num_outputs: int,
-               extends: Callable[[str], bool] | None = None) -> dict[str, Any]:
+               extends: Callable[[str], bool] | None = None,
+               ini: Path | None = None) -> dict[str, Any]:
     """The ``role`` population state in the checkpoint at ``path``, checked against the role
     that adopts it: its encoder, kick output and recurrence (where the source run's config
-    says them), and the genomes' inputs and outputs.
+    says them), and the genomes' inputs and outputs. A genome file at ``path`` gives the
+    population its mutated copies make under the role's NEAT INI ``ini``.
 
     A source evolved with another encoder is refused, unless ``extends`` says this role's
     encoder extends that one (its inputs begin with the other's, as ``blobs_edges_motion``'s
     with ``blobs_edges``'s): then the genomes read the inputs they always did, and the new
     ones start unlinked, for mutation to link."""
-    manifest = start_manifest(path)
-    try:
-        saved = load_checkpoint(manifest)
-    except CheckpointError as exc:
-        raise StartError(str(exc)) from None
-    populations = saved.get("run", {}).get("populations", {})
-    if role not in populations:
-        raise StartError(f"the checkpoint has no {role} population (it has: "
-                         f"{', '.join(sorted(populations)) or 'none'})")
-    source = _source_role(manifest, role)
+    if is_genome_file(path):
+        state, source = _genome_start(Path(path), role, ini)
+    else:
+        state, source = _checkpoint_start(Path(path), role)
     for key, default, want in (("encoder", "paper7", encoder), ("kick", True, kick),
                                ("recurrent", False, recurrent)):
         found = source.get(key, default) if source is not None else want
@@ -77,7 +92,6 @@ def load_start(path: Path, role: str, encoder: str, kick: bool, recurrent: bool,
         if found != want:
             raise StartError(f"its run's {role}s have {key} = {found!r}, "
                              f"this experiment's have {want!r}")
-    state = populations[role]
     for genome in state["genomes"].values():
         inputs = {i for i, _ in genome.connections if i < 0}
         if inputs and min(inputs) < -num_inputs:
@@ -87,6 +101,42 @@ def load_start(path: Path, role: str, encoder: str, kick: bool, recurrent: bool,
             raise StartError(f"genome {genome.key} lacks some of this role's {num_outputs} "
                              "output nodes")
     return state
+
+
+def _checkpoint_start(path: Path, role: str) -> tuple[dict[str, Any], dict[str, Any] | None]:
+    """The role's population state in a checkpoint (or a run directory's newest), and the
+    role's table in its run's config where it can be read."""
+    manifest = start_manifest(path)
+    try:
+        saved = load_checkpoint(manifest)
+    except CheckpointError as exc:
+        raise StartError(str(exc)) from None
+    populations = saved.get("run", {}).get("populations", {})
+    if role not in populations:
+        raise StartError(f"the checkpoint has no {role} population (it has: "
+                         f"{', '.join(sorted(populations)) or 'none'})")
+    return populations[role], _source_role(manifest, role)
+
+
+def _genome_start(path: Path, role: str, ini: Path | None
+                  ) -> tuple[dict[str, Any], dict[str, Any]]:
+    """A generation 0 made from the genome file at ``path`` under the NEAT INI ``ini``, and
+    what the file says of its encoder, kick output and recurrence."""
+    if ini is None:
+        raise StartError("a genome file seeds a population only given the role's NEAT INI")
+    try:
+        record = load_genome_file(path)
+    except SpecError as exc:
+        raise StartError(str(exc)) from None
+    if record.role != role:
+        raise StartError(f"the genome file is a {record.role}'s, not a {role}'s")
+    if not record.genes:
+        raise StartError("the genome file holds no genes (genome), only a network")
+    population = RolePopulation(role, ini)
+    population.seed_from(record.genes)
+    source = {"encoder": record.encoder, "kick": record.outputs.kick,
+              "recurrent": record.network.recurrent}
+    return population.state(), source
 
 
 def _source_role(manifest: Path, role: str) -> dict[str, Any] | None:
