@@ -60,13 +60,11 @@ def test_a_genome_that_does_not_fit_the_role_is_refused(path, encoder, inputs, r
         start(path, encoder, inputs)
 
 
-def test_the_team2v2_experiment_starts_from_the_shipped_phase2_player():
-    experiment = load_experiment("team2v2")
-    state = experiment.start_states["player"]
+def test_an_experiment_file_names_a_genome_file_as_its_start(tmp_path):
+    # docs/baselines.md's team2v2_start.toml, with the shipped player's path made absolute.
+    variant = tmp_path / "team2v2_start.toml"
+    variant.write_text(f'extends = "team2v2"\ngenerations = 10\n[roles.player]\n'
+                       f'start_from = "{PLAYER.as_posix()}"\n')
+    state = load_experiment(variant).start_states["player"]
     assert genome_genes(state["genomes"][1])["connections"] == \
         json.loads(PLAYER.read_text())["genome"]["connections"]
-
-
-def test_the_packaged_start_genome_is_the_shipped_player():
-    packaged = ROOT / "neatsoccer" / "data" / "genomes" / "phase2-seed1-player.json"
-    assert packaged.read_bytes() == PLAYER.read_bytes()
