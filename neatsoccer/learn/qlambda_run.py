@@ -2,8 +2,9 @@
 
 A run directory holds ``run.json`` (world, team, opponent, seed, the learner's settings: fixed
 when the run starts), ``checkpoint.json`` (episodes done, the Q table, the learning curve:
-one record an episode; written atomically every ``checkpoint_every`` episodes and at the end)
-and ``policy.json`` (the policy file of the last checkpoint). Resuming reads the checkpoint
+one record an episode, with its control ticks; the wall seconds of training so far, over
+every session; written atomically every ``checkpoint_every`` episodes and at the end) and
+``policy.json`` (the policy file of the last checkpoint). Resuming reads the checkpoint
 and plays on from the next episode: since an episode depends only on the table it starts with,
 the seed and its index, N episodes straight and N/2 then a resume to N give the same table bit
 for bit (Python writes floats as their shortest repr, which reads back exactly).
@@ -101,11 +102,12 @@ def train(run_dir: str | Path, episodes: int, settings: RunSettings | None = Non
         if settings is None:
             raise ValueError("a new run needs settings")
     spec = load_world(settings.world)
-    table, curve, done = None, [], 0
+    table, curve, done, spent = None, [], 0, 0.0
     if resume and checkpoint_file.is_file():
         checkpoint = _read_json(checkpoint_file)
         table = np.array(checkpoint["table"], dtype=float)
         curve, done = checkpoint["curve"], int(checkpoint["episodes"])
+        spent = float(checkpoint.get("wall_time_s", 0.0))  # older runs did not record it
     trainer = QLambdaTrainer(spec, settings.opponent, settings.team, settings.seed,
                              settings.learner, table)
     if not resume:
@@ -122,7 +124,8 @@ def train(run_dir: str | Path, episodes: int, settings: RunSettings | None = Non
         curve.append(asdict(result))
         finished = episode + 1
         if finished % checkpoint_every == 0 or finished == episodes:
-            _checkpoint(run_dir, trainer, finished, curve)
+            _checkpoint(run_dir, trainer, finished, curve,
+                        spent + time.perf_counter() - started)
             recent = [EpisodeResult(**r).score_rate for r in curve[-checkpoint_every:]]
             say(f"episode {finished}/{episodes}: score-rate {math.fsum(recent) / len(recent):+.2f}"
                 f" over the last {len(recent)}, epsilon {result.epsilon:.3f}, "
@@ -130,16 +133,35 @@ def train(run_dir: str | Path, episodes: int, settings: RunSettings | None = Non
     if done >= episodes:
         say(f"the run has {done} episodes already; nothing to train")
         if not (run_dir / "policy.json").is_file():
-            _checkpoint(run_dir, trainer, done, curve)
+            _checkpoint(run_dir, trainer, done, curve, spent)
     return trainer.policy(max(done, episodes))
 
 
 def _checkpoint(run_dir: Path, trainer: QLambdaTrainer, episodes: int,
-                curve: list[dict[str, Any]]) -> None:
+                curve: list[dict[str, Any]], wall_time_s: float) -> None:
     # the policy first: a checkpoint never names more episodes than the policy beside it
     save_policy_file(trainer.policy(episodes), run_dir / "policy.json")
     atomic_write_text(run_dir / "checkpoint.json", json.dumps(
-        {"episodes": episodes, "table": trainer.learner.table.tolist(), "curve": curve}) + "\n")
+        {"episodes": episodes, "table": trainer.learner.table.tolist(), "curve": curve,
+         "wall_time_s": round(wall_time_s, 4)}) + "\n")
+
+
+@dataclass(frozen=True)
+class TrainingCost:
+    """What a run's training took, as its checkpoint records it."""
+
+    episodes: int
+    ticks: int
+    """Control ticks played in training, over all episodes."""
+    wall_time_s: float | None
+    """Wall seconds of training over every session (None: the run predates the record)."""
+
+
+def training_cost(run_dir: str | Path) -> TrainingCost:
+    """The episodes, simulated control ticks and wall seconds a run's training took."""
+    checkpoint = _read_json(Path(run_dir) / "checkpoint.json")
+    ticks = sum(EpisodeResult(**r).ticks for r in checkpoint["curve"])
+    return TrainingCost(int(checkpoint["episodes"]), ticks, checkpoint.get("wall_time_s"))
 
 
 def learning_curve(run_dir: str | Path, block: int = 10) -> list[tuple[int, float]]:

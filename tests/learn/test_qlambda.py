@@ -24,7 +24,7 @@ from neatsoccer.control.qpolicy import (
 from neatsoccer.control.resolve import resolve_controller
 from neatsoccer.errors import SpecError
 from neatsoccer.learn.qlambda import QLambda, QLambdaSettings, QLambdaTrainer
-from neatsoccer.learn.qlambda_run import RunSettings, play_games, train
+from neatsoccer.learn.qlambda_run import RunSettings, play_games, train, training_cost
 from neatsoccer.sim.trial import TrialOptions, run_trial
 from neatsoccer.world.loading import load_world
 from neatsoccer.world.scenario import draw_scenario
@@ -151,7 +151,9 @@ def test_resume_equals_a_straight_run(tmp_path):
     resumed = train(tmp_path / "b", 6, resume=True, checkpoint_every=2)
     assert straight.table.tobytes() == resumed.table.tobytes()
     a, b = (json.loads((tmp_path / d / "checkpoint.json").read_text()) for d in "ab")
+    walls = a.pop("wall_time_s"), b.pop("wall_time_s")  # seconds differ; the rest may not
     assert a == b and a["episodes"] == 6 and len(a["curve"]) == 6
+    assert all(w > 0 for w in walls)
     saved = load_policy_file(tmp_path / "b" / "policy.json")
     assert saved.table.tobytes() == straight.table.tobytes() and saved.episodes == 6
     with pytest.raises(SpecError, match="already holds a run"):
@@ -259,3 +261,25 @@ def test_cli_resume_without_a_run(tmp_path, capsys):
     assert main(["learn", "qlambda", "--episodes", "2", "--run-dir", str(tmp_path),
                  "--resume"]) == 2
     assert "holds no Q(lambda) run" in capsys.readouterr().err
+
+
+def test_training_cost_sums_the_ticks_and_keeps_the_seconds_over_a_resume(tmp_path):
+    settings = RunSettings(world="team_2v2_wall_v1", opponent="chase", seed=5, learner=SHORT)
+    train(tmp_path / "run", 2, settings, checkpoint_every=1)
+    first = training_cost(tmp_path / "run")
+    train(tmp_path / "run", 4, resume=True, checkpoint_every=1)
+    cost = training_cost(tmp_path / "run")
+    curve = json.loads((tmp_path / "run" / "checkpoint.json").read_text())["curve"]
+    assert cost.episodes == 4 and cost.ticks == sum(r["ticks"] for r in curve)
+    assert 4 <= cost.ticks <= 4 * SHORT.ticks and first.ticks < cost.ticks
+    assert cost.wall_time_s > first.wall_time_s > 0  # the second session adds to the first
+
+
+def test_training_cost_of_a_run_that_predates_the_wall_record(tmp_path):
+    settings = RunSettings(world="team_2v2_wall_v1", opponent="chase", seed=5, learner=SHORT)
+    train(tmp_path / "run", 1, settings)
+    checkpoint = tmp_path / "run" / "checkpoint.json"
+    data = json.loads(checkpoint.read_text())
+    del data["wall_time_s"]
+    checkpoint.write_text(json.dumps(data))
+    assert training_cost(tmp_path / "run").wall_time_s is None
