@@ -17,11 +17,12 @@ from __future__ import annotations
 import functools
 import math
 import multiprocessing
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 from neatsoccer.control.genome_file import load_genome_file
+from neatsoccer.control.protocol import Controller
 from neatsoccer.control.qpolicy import policy_kind
 from neatsoccer.control.resolve import names_genome_file, resolve_controller
 from neatsoccer.errors import SpecError, missing
@@ -181,24 +182,37 @@ def setup_condition(job: EvaluationJob, condition: Condition) -> tuple[Any, dict
     return spec, controllers, cameras, act_every, player
 
 
-def held_out_trial(job: EvaluationJob, index: int, condition: Condition, trial: int
+def held_out_trial(job: EvaluationJob, index: int, condition: Condition, trial: int,
+                   wrap_player: Callable[[Controller], Controller] | None = None
                    ) -> tuple[Trace, str]:
     """Trial ``trial`` of condition number ``index``, exactly as ``evaluate`` plays it: its
-    Trace and the player's robot name."""
+    Trace and the player's robot name. ``wrap_player``, if given, is called with the
+    controller of each robot of role ``player`` and the trial plays what it returns (a
+    benchmark times their decisions so)."""
     spec, controllers, cameras, act_every, player = setup_condition(job, condition)
+    if wrap_player is not None:
+        controllers = {name: wrap_player(c) if spec.robot(name).role == "player" else c
+                       for name, c in controllers.items()}
     trace = run_trial(spec, (HELD_OUT, job.seed, index, trial), controllers, cameras,
                       TrialOptions(ticks=job.ticks, act_every=act_every))
     return trace, player
 
 
-def play_held_out(args: tuple[EvaluationJob, int, Condition, int]
-                  ) -> tuple[int, int, int | None, int]:
-    """One held-out trial, ``(job, condition number, condition, trial)``: (condition number,
-    goals for, first goal tick, goals against). A pool can map it."""
-    job, index, condition, trial = args
-    trace, player = held_out_trial(job, index, condition, trial)
+def held_out_outcome(job: EvaluationJob, index: int, condition: Condition, trial: int,
+                     wrap_player: Callable[[Controller], Controller] | None = None
+                     ) -> tuple[int, int, int | None, int]:
+    """:func:`held_out_trial`'s outcome: (condition number, goals for, first goal tick, goals
+    against) of the player's side."""
+    trace, player = held_out_trial(job, index, condition, trial, wrap_player)
     record = goal_record(trace, player)
     return index, record.goals_for, record.first_goal_tick, record.goals_against
+
+
+def play_held_out(args: tuple[EvaluationJob, int, Condition, int]
+                  ) -> tuple[int, int, int | None, int]:
+    """One held-out trial, ``(job, condition number, condition, trial)``: its
+    :func:`held_out_outcome`. A pool can map it."""
+    return held_out_outcome(*args)
 
 
 _play = play_held_out

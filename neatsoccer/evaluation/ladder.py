@@ -69,9 +69,11 @@ def defender_rung(name: str, source: str = "named") -> Rung:
 
 
 TEAM_WORLDS = {"team_2v2_wall_v1": ("2 vs 2", 20),
-               "team_2v2_goalies_wall_v1": ("2 vs 2, goalies", 21)}
-"""The team worlds the ladder plays, with their labels and held-out scenario numbers (past the
-panel's, so they share no scenario seed with a one-player rung)."""
+               "team_2v2_goalies_wall_v1": ("2 vs 2, goalies", 21),
+               "team_2v1_wall_v1": ("2 vs 1", 22)}
+"""The team worlds a team rung can be in (the ladder plays the two 2 vs 2 ones), with their
+labels and held-out scenario numbers (past the panel's, so they share no scenario seed with a
+one-player rung)."""
 
 
 def team_rung(name: str, source: str = "named", world: str = "team_2v2_wall_v1") -> Rung:
@@ -127,8 +129,8 @@ class Tally(ScoringRate):
                 "score_rate": self.score_rate}
 
 
-def _tally(outcomes: Sequence[tuple[int, int, int | None, int]]) -> Tally:
-    """A Tally of :func:`play_held_out` outcomes."""
+def tally(outcomes: Sequence[tuple[int, int, int | None, int]]) -> Tally:
+    """A Tally of :func:`~neatsoccer.evaluation.benchmark.play_held_out` outcomes."""
     rates = [score_rate(o[1], o[3]) for o in outcomes]
     return Tally(len(outcomes), sum(o[1] > 0 for o in outcomes),
                  sum(o[3] > 0 for o in outcomes), sum(rates) / len(rates))
@@ -198,7 +200,7 @@ def _play(pairings: Sequence[tuple[str, str, Condition, int]], settings: Setting
     found: list[list[tuple[int, int, int | None, int]]] = [[] for _ in pairings]
     for k, outcome in zip(owners, outcomes, strict=True):
         found[k].append(outcome)
-    return [_tally(mine) for mine in found]
+    return [tally(mine) for mine in found]
 
 
 def run_ladder(player: str, settings: Settings, rungs: Sequence[Rung] = LADDER

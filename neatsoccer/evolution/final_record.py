@@ -12,6 +12,9 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+FINAL_FILE = "final.json"
+"""A run directory's record of its final selection."""
+
 
 @dataclass
 class ConditionTally:
@@ -88,14 +91,19 @@ class FinalSelection:
     """Defender first (it is chosen first), then the player."""
     matches: int
     wall_time_s: float
+    ticks: int | None = None
+    """Control ticks played (None: a record written before they were counted)."""
 
     @classmethod
     def from_json(cls, data: Mapping[str, Any]) -> FinalSelection:
         return cls(data["trials_per_condition"],
                    {role: FinalRole.from_json(r) for role, r in data["roles"].items()},
-                   data["matches"], data["wall_time_s"])
+                   data["matches"], data["wall_time_s"], data.get("ticks"))
 
     def to_json(self) -> dict[str, Any]:
-        return {"trials_per_condition": self.trials_per_condition,
-                "roles": {role: r.to_json() for role, r in self.roles.items()},
-                "matches": self.matches, "wall_time_s": self.wall_time_s}
+        found = {"trials_per_condition": self.trials_per_condition,
+                 "roles": {role: r.to_json() for role, r in self.roles.items()},
+                 "matches": self.matches, "wall_time_s": self.wall_time_s}
+        if self.ticks is not None:
+            found["ticks"] = self.ticks
+        return found

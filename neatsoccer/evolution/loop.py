@@ -32,6 +32,7 @@ from neatsoccer.evolution.backends import Backend, make_backend
 from neatsoccer.evolution.evaluate import EvaluationContext, RoleSetup
 from neatsoccer.evolution.experiment import Experiment, load_experiment, relative_path
 from neatsoccer.evolution.final_record import (
+    FINAL_FILE,
     ConditionTally,
     FinalCandidate,
     FinalRole,
@@ -51,14 +52,12 @@ from neatsoccer.evolution.matches import (
 )
 from neatsoccer.evolution.population import RolePopulation
 from neatsoccer.evolution.start import save_start
-from neatsoccer.evolution.stats import RoleStats, role_statistics
+from neatsoccer.evolution.stats import STATS_FILE, RoleStats, role_statistics
 from neatsoccer.evolution.storage import latest_checkpoint, save_checkpoint
 from neatsoccer.vision.spec import CameraSpec
 from neatsoccer.world.spec import WorldSpec
 
 RUN_CONFIG = "experiment.json"
-STATS_FILE = "statistics.jsonl"
-FINAL_FILE = "final.json"
 
 
 @dataclass
@@ -447,7 +446,7 @@ class Coevolution:
         rule, state = self.config.final, self.state
         chosen: dict[str, Entrant] = dict(state.champions)
         roles: dict[str, FinalRole] = {}
-        matches = 0
+        matches = ticks = 0
         labels = self.experiment.condition_labels
         for role in sorted(self.populations, key=lambda r: r != "defender"):
             seen: dict[int, Entrant] = {}
@@ -464,6 +463,7 @@ class Coevolution:
             tallies = {k: FinalCandidate(k, e.generation) for k, e in seen.items()}
             nets: dict[int, list[tuple[Any, float]]] = {k: [] for k in seen}
             for job, result in zip(jobs, backend.evaluate(jobs), strict=True):
+                ticks += result.ticks
                 if role not in result.goals:
                     continue
                 entrant = job.player if role == "player" else job.defender
@@ -491,7 +491,7 @@ class Coevolution:
                 tuple(tallies[k] for k in order))
             self._keep_chosen(role, seen[best], roles[role].chosen_candidate)
         record = FinalSelection(rule.trials, roles, matches,
-                                round(perf_counter() - started, 4))
+                                round(perf_counter() - started, 4), ticks)
         state.selected = record.to_json()
         atomic_write_text(self.run_dir / FINAL_FILE, json.dumps(state.selected, indent=1)
                           + "\n")

@@ -3,10 +3,17 @@ read back as typed records (:class:`GenerationStats`)."""
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
+
+from neatsoccer.errors import NeatsoccerError
+
+STATS_FILE = "statistics.jsonl"
+"""A run directory's statistics file: one line per generation."""
 
 
 def spread(values: Sequence[float]) -> dict[str, float]:
@@ -193,3 +200,19 @@ class GenerationStats:
         if self.stopped_early is not None:
             found["stopped_early"] = self.stopped_early
         return {**found, **self.extra}
+
+
+def read_statistics(run_dir: str | Path) -> list[GenerationStats]:
+    """A run's statistics lines, as records, in order."""
+    path = Path(run_dir) / STATS_FILE
+    try:
+        lines = path.read_text().splitlines()
+    except FileNotFoundError:
+        raise NeatsoccerError(f"{run_dir}: no statistics.jsonl (not a run directory, or no "
+                              "generation finished yet)") from None
+    try:
+        return [GenerationStats.from_json(json.loads(line)) for line in lines if line.strip()]
+    except json.JSONDecodeError as exc:
+        raise NeatsoccerError(f"{path}: not JSON lines ({exc})") from None
+    except (KeyError, TypeError, AttributeError) as exc:
+        raise NeatsoccerError(f"{path}: not a statistics file (a line lacks {exc})") from None

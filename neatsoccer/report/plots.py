@@ -3,31 +3,14 @@ per-generation champion files)."""
 
 from __future__ import annotations
 
-import json
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 from neatsoccer.errors import NeatsoccerError
-from neatsoccer.evolution.stats import GenerationStats
+from neatsoccer.evolution.stats import GenerationStats, read_statistics
 
 ROLE_COLOURS = {"player": "tab:green", "defender": "tab:grey"}
-
-
-def read_statistics(run_dir: str | Path) -> list[GenerationStats]:
-    """A run's statistics lines, as records, in order."""
-    path = Path(run_dir) / "statistics.jsonl"
-    try:
-        lines = path.read_text().splitlines()
-    except FileNotFoundError:
-        raise NeatsoccerError(f"{run_dir}: no statistics.jsonl (not a run directory, or no "
-                              "generation finished yet)") from None
-    try:
-        return [GenerationStats.from_json(json.loads(line)) for line in lines if line.strip()]
-    except json.JSONDecodeError as exc:
-        raise NeatsoccerError(f"{path}: not JSON lines ({exc})") from None
-    except (KeyError, TypeError, AttributeError) as exc:
-        raise NeatsoccerError(f"{path}: not a statistics file (a line lacks {exc})") from None
 
 
 def _pyplot():

@@ -162,6 +162,10 @@ def test_a_run_with_conditions_and_a_final_selection(conditions_experiment, tmp_
     final = json.loads((run_dir / "final.json").read_text())
     assert FinalSelection.from_json(final).to_json() == final  # the typed record round-trips
     assert FinalSelection.from_json(final).roles["player"].chosen_candidate.matches == 6
+    # every match the selection played is counted, at most the experiment's ticks each
+    assert 0 < final["ticks"] <= final["matches"] * 250
+    del final["ticks"]
+    assert FinalSelection.from_json(final).ticks is None  # a record from before the count
     assert list(final["roles"]) == ["defender", "player"]
     for role, found in final["roles"].items():
         champions = {load_genome_file(run_dir / "champions" / f"{role}-gen{g:04d}.json")
