@@ -20,10 +20,10 @@ Acting: each of the contender's controllers is wrapped in a timer that sums the 
 time of its ``act`` calls (``time.process_time_ns``); ``act_us`` is that sum over the calls.
 One call a control tick; ``uct`` plans on every 5th call (the others run its macro), the
 Q(lambda) policy chooses a behaviour every 5th. The camera's frames are not in it (the trial
-computes them before the robots act). Each worker plays a cell's first game once untimed
-before the timed ones, so one-off costs (compiling, caches) are not in it. A timed trial runs
-in Python, not compiled, as the compiled trial calls no ``act``; it plays the same game
-(tested bit for bit).
+computes them before the robots act). Each worker plays the start of a cell's first game
+once untimed before the timed ones, so one-off costs (compiling, caches) are not in it. A
+timed trial runs in Python, not compiled, as the compiled trial calls no ``act``; it plays
+the same game (tested bit for bit).
 
 Training: the NEAT genomes' wall seconds and control ticks are their run directories' records
 (statistics lines and final selection, :func:`neatsoccer.evolution.cost.evolution_cost`),
@@ -39,6 +39,7 @@ train nothing (0).
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import functools
 import json
 import multiprocessing
@@ -148,11 +149,16 @@ class ActTimer:
         return repr(self.inner)
 
 
+WARM_UP_TICKS = 25
+"""Control ticks of the untimed game a worker plays first in each cell."""
+
+
 @functools.lru_cache(maxsize=64)
 def warmed_up(job: EvaluationJob, number: int, condition: Condition) -> bool:
-    """Play a cell's first game once in this process, untimed and uncounted, so that one-off
-    costs (compiling a network, filling caches) fall outside the timed games."""
-    held_out_outcome(job, number, condition, 0, ActTimer)
+    """Play the start of a cell's first game once in this process, untimed and uncounted, so
+    that one-off costs (compiling, filling caches) fall outside the timed games."""
+    held_out_outcome(dataclasses.replace(job, ticks=min(job.ticks, WARM_UP_TICKS)), number,
+                     condition, 0, ActTimer)
     return True
 
 

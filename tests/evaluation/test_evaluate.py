@@ -1,6 +1,7 @@
 """The held-out benchmark: reproducible numbers, a correct interval, clear errors."""
 
 import json
+from pathlib import Path
 
 import pytest
 
@@ -14,6 +15,7 @@ from neatsoccer.evaluation.benchmark import (
     EvaluationJob,
     conditions_for,
     evaluate,
+    held_out_outcome,
     held_out_trial,
     scored_by_trial,
 )
@@ -61,6 +63,40 @@ def test_held_out_trial_is_the_trial_evaluate_plays():
     by_trial = scored_by_trial("chase", conditions, trials=5, seed=2, ticks=150)[0]
     assert [trace.goals_for("player") > 0 for trace, _ in traces] == by_trial
     assert len({trace.scenario_seed for trace, _ in traces}) == 5
+
+
+class CountingController:
+    """Plays another controller and counts the ticks it acts on."""
+
+    def __init__(self, inner):
+        self.inner, self.calls = inner, 0
+
+    def reset(self, rng):
+        self.inner.reset(rng)
+
+    def act(self, observation):
+        self.calls += 1
+        return self.inner.act(observation)
+
+
+PLAYER = str(Path(__file__).resolve().parents[2] / "genomes" / "phase2-seed1-player.json")
+
+
+@pytest.mark.parametrize(("world", "players"), [("phase2_wall_v1", 1), ("team_2v1_wall_v1", 2)])
+def test_a_wrapped_player_plays_the_same_games_and_acts_every_tick(world, players):
+    condition = Condition(world, "active", True)
+    job = EvaluationJob.of(PLAYER, "chase", None, 120, 1, 3)
+    for trial in range(2):
+        wrapped = []
+        # the wrapper makes the trial run in Python; the plain one may run compiled
+        plain = held_out_trial(job, 4, condition, trial)[0]
+        trace, _ = held_out_trial(job, 4, condition, trial, lambda c, made=wrapped: (
+            made.append(CountingController(c)) or made[-1]))
+        assert len(wrapped) == players  # only the player's side, every robot of it
+        assert all(w.calls == trace.ticks for w in wrapped)
+        assert trace.poses.tobytes() == plain.poses.tobytes()
+        assert held_out_outcome(job, 4, condition, trial, CountingController) == \
+            held_out_outcome(job, 4, condition, trial)
 
 
 def test_the_default_conditions_are_the_wall_worlds_and_mouth_goals_the_variant(capsys):
