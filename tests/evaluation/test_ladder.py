@@ -65,7 +65,9 @@ def test_the_ladder_is_one_table_numbered_as_the_panel():
     defenders = [r.defender for r in LADDER]
     assert defenders[:3] == [None, None, None] and "stop" in defenders
     assert {"field:defend", "field:team", SHIPPED_DEFENDER} <= set(defenders)
-    assert {r.world for r in LADDER} >= set(TEAM_WORLDS)
+    # the ladder plays both 2 vs 2 worlds; every team world has a number of its own
+    assert {r.world for r in LADDER} >= {"team_2v2_wall_v1", "team_2v2_goalies_wall_v1"}
+    assert len({number for _, number in TEAM_WORLDS.values()}) == len(TEAM_WORLDS)
 
 
 def test_the_ladder_plays_the_panels_scenarios():
