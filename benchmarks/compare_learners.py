@@ -23,7 +23,8 @@ Q(lambda) policy chooses a behaviour every 5th. The camera's frames are not in i
 computes them before the robots act). Each worker plays the start of a cell's first game
 once untimed before the timed ones, so one-off costs (compiling, caches) are not in it. A
 timed trial runs in Python, not compiled, as the compiled trial calls no ``act``; it plays
-the same game (tested bit for bit).
+the same game (tested bit for bit). Each figure holds about one clock read (``clock_pair_ns``
+in the output is the cost of two).
 
 Training: the NEAT genomes' wall seconds and control ticks are their run directories' records
 (statistics lines and final selection, :func:`neatsoccer.evolution.cost.evolution_cost`),
