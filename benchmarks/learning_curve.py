@@ -36,9 +36,9 @@ from neatsoccer.evaluation.panel import (
 )
 from neatsoccer.evolution.experiment import load_experiment, with_overrides
 from neatsoccer.evolution.final_record import FinalSelection
-from neatsoccer.evolution.loop import FINAL_FILE, RUN_CONFIG, STATS_FILE, Coevolution
+from neatsoccer.evolution.loop import FINAL_FILE, RUN_CONFIG, Coevolution
 from neatsoccer.evolution.reporting import ConsoleReporter
-from neatsoccer.evolution.stats import GenerationStats
+from neatsoccer.evolution.stats import read_statistics
 
 
 def evolve(experiment: str, seed: int, generations: int | None, workers: int,
@@ -59,8 +59,7 @@ def evolve(experiment: str, seed: int, generations: int | None, workers: int,
 def judged_points(run_dir: Path, every: int) -> list[tuple[str, float, str, str]]:
     """(label, wall seconds so far, player file, defender file) of the judged generations and
     of the kept champions (label ``final``)."""
-    lines = [GenerationStats.from_json(json.loads(text))
-             for text in (run_dir / STATS_FILE).read_text().splitlines()]
+    lines = read_statistics(run_dir)
     champions = run_dir / "champions"
     points, wall = [], 0.0
     for line in lines:
