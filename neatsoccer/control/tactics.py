@@ -142,8 +142,13 @@ def _angle_to(me: RobotState, x: float, y: float) -> float:
 
 def defence_features(view: WorldView, robot: str, lane: Lane = "centre") -> DefenceFeatures:
     """The progress estimators' state features for ``robot`` in ``view``."""
+    return _features_to(view, robot, lane_target(view, robot, lane))
+
+
+def _features_to(view: WorldView, robot: str, target: tuple[float, float]) -> DefenceFeatures:
+    """:func:`defence_features` with the lane's end, ``target``, already found."""
     me, ball = view.robots[robot], view.ball
-    gx, gy = lane_target(view, robot, lane)
+    gx, gy = target
     carrier = ball_carrier(view, robot)
     rivals = opponents(view, robot)
     lx, ly = gx - ball.x, gy - ball.y
@@ -218,14 +223,14 @@ class Block:
 
     def act(self, observation: Observation) -> Action:
         view, me = observation.view, observation.me
-        features, clearing = _features_or_clear(observation, self.lane, self.reach)
+        features, target, clearing = _features_or_clear(observation, self.lane, self.reach)
         if clearing is not None:
             return clearing
         distance = features.ball_goal_distance
         depth = self.depths[0] if distance > self.far else \
             self.depths[1] if distance > self.near else self.depths[2]
         depth = max(0.3, min(depth, distance - me.length / 2 - view.ball.radius - 0.05))
-        return _stand_on_lane(me, view, lane_target(view, observation.robot, self.lane), depth)
+        return _stand_on_lane(me, view, target, depth)
 
     def __repr__(self) -> str:
         return "block"
@@ -284,25 +289,27 @@ class Mark:
 
     def act(self, observation: Observation) -> Action:
         view, me = observation.view, observation.me
-        features, clearing = _features_or_clear(observation, self.lane, self.reach)
+        features, target, clearing = _features_or_clear(observation, self.lane, self.reach)
         if clearing is not None:
             return clearing
         depth = max(0.3, features.ball_goal_distance - self.distance)
-        return _stand_on_lane(me, view, lane_target(view, observation.robot, self.lane), depth)
+        return _stand_on_lane(me, view, target, depth)
 
     def __repr__(self) -> str:
         return "mark"
 
 
 def _features_or_clear(observation: Observation, lane: Lane, reach: float
-                       ) -> tuple[DefenceFeatures, Action | None]:
-    """The lane tactics' first step: the defender's features, and the clearing kick it makes
-    instead of standing on its lane when it is goal-side of the ball and within ``reach``."""
+                       ) -> tuple[DefenceFeatures, tuple[float, float], Action | None]:
+    """The lane tactics' first step: the defender's features, the lane's end, and the
+    clearing kick it makes instead of standing on its lane when it is goal-side of the ball
+    and within ``reach``."""
     view, me = observation.view, observation.me
-    features = defence_features(view, observation.robot, lane)
+    target = lane_target(view, observation.robot, lane)
+    features = _features_to(view, observation.robot, target)
     if features.goal_side and _near_ball(me, view, features, reach):
-        return features, _clear(me, view, view.geometry.goal(me.defends))
-    return features, None
+        return features, target, _clear(me, view, view.geometry.goal(me.defends))
+    return features, target, None
 
 
 def _near_ball(me: RobotState, view: WorldView, features: DefenceFeatures,

@@ -50,12 +50,7 @@ def composite_counts(fitness: Fitness, trial: LiveTrial, agent: str) -> Composit
 
 class CompositeCounts:
     """Keeps one agent's composite counts up with a LiveTrial: :meth:`reset` after the
-    trial's reset, :meth:`update` after each of its ticks (see the module docstring).
-
-    Each term has a slot: its count and its weighted count (weight times count, the product
-    the module sums) are kept in two lists in the module's term order, a product recomputed
-    only when its count changes, so a tick's value is one ``math.fsum`` over the same products
-    the module adds, and no sum at all on a tick that changed no count."""
+    trial's reset, :meth:`update` after each of its ticks (see the module docstring)."""
 
     def __init__(self, fitness: Fitness, trial: LiveTrial, agent: str) -> None:
         self.fitness = fitness
@@ -66,22 +61,8 @@ class CompositeCounts:
         self.params = params
         self.weights = tuple(fitness.module.weights)
         self._weight_values = [params[name] for name in self.weights]
-        slot = {name: i for i, name in enumerate(self.weights)}.get
-        # the slot of each term (None: not a term of this module)
-        (self._middle, self._left, self._right, self._gripper, self._closer,
-         self._ball_closer, self._scored, self._conceded, self._farther, self._large,
-         self._small, self._clear, self._wild, self._first, self._sight,
-         self._to_goal) = map(slot, (
-             "ball_middle", "ball_left", "ball_right", "ball_in_gripper", "closer_to_ball",
-             "ball_closer_to_goal", "goals_scored", "goals_conceded", "ball_farther_from_goal",
-             "goal_area_large", "goal_area_small", "clear_shots", "wild_kicks",
-             "first_to_ball", "goal_in_sight", "closer_to_goal"))
         self._half = params["middle_half_width"]
         self._progress = params["min_progress"]
-        self._large_area = params.get("goal_area_large_threshold")
-        self._small_area = params.get("goal_area_small_threshold")
-        self._sight_area = params.get("goal_sight_threshold")
-        self._clearance = params.get("shot_clearance")
         # a term of weight 0 adds 0 to the sum whatever its count, so the kick terms' verdicts
         # (a Trace of the trial so far each) are asked for only where one weighs
         self._judge_kicks = self.player and (params["clear_shots"] != 0.0
@@ -94,17 +75,9 @@ class CompositeCounts:
         self.ball_row = trial.colours.index(spec.ball.colour)
         self.goal_row = trial.colours.index(spec.goal(me.attacks).colour)
 
-    @property
-    def counts(self) -> dict[str, float]:
-        """Term -> its count on the trial so far (goals conceded, far balls and wild kicks
-        counted negative, as the module counts them)."""
-        return dict(zip(self.weights, self._counts, strict=True))
-
     def reset(self) -> None:
         """Start a trial (after the LiveTrial's reset): no tick counted yet."""
-        self._counts = [0.0] * len(self.weights)
-        self._products = [w * 0.0 for w in self._weight_values]
-        self._value = self._sum()
+        self.counts = dict.fromkeys(self.weights, 0.0)
         self.first_to_ball: str | None = None
         self.goal_seen = False
         self.events_read = 0
@@ -112,106 +85,73 @@ class CompositeCounts:
         self.goal_x, self.goal_y = float(centre[0]), float(centre[1])
         self.last = self._distances(0)
 
-    def _sum(self) -> float:
-        # the module's arithmetic: weighted terms, their fsum, -0.0 made 0.0
-        return math.fsum(self._products) + 0.0
-
-    def _set(self, slot: int, count: float) -> None:
-        self._counts[slot] = count
-        self._products[slot] = self._weight_values[slot] * count
-
-    def offsets(self, state: int, dx: list[float], dy: list[float]) -> None:
-        """Append to ``dx`` and ``dy`` the offsets whose lengths :meth:`update` reads at
-        ``state``: robot to ball, ball to the target goal, robot to the target goal."""
+    def _distances(self, state: int) -> tuple[float, float, float]:
+        """Robot to ball, ball to the target goal, robot to the target goal at ``state``: the
+        Trace's ``np.hypot`` on the same floats."""
         bx, by, _, _ = self.trial.ball_state(state)
         x, y, _, _ = self.trial.robot_state(state, self.index)
         gx, gy = self.goal_x, self.goal_y
-        dx += (bx - x, bx - gx, x - gx)
-        dy += (by - y, by - gy, y - gy)
+        # one ufunc call over the three; element by element it is the Trace's hypot
+        return tuple(np.hypot((bx - x, bx - gx, x - gx), (by - y, by - gy, y - gy)).tolist())
 
-    def _distances(self, state: int) -> list[float]:
-        """The three lengths of :meth:`offsets` at ``state``: the Trace's ``np.hypot`` on the
-        same floats (element by element, one ufunc call is the Trace's hypot)."""
-        dx: list[float] = []
-        dy: list[float] = []
-        self.offsets(state, dx, dy)
-        return np.hypot(dx, dy).tolist()
-
-    def update(self, distances: list[float] | None = None) -> float:
-        """Count the tick just played; the module's value on the trial so far. ``distances``:
-        the three lengths of :meth:`offsets` after the tick, where the caller computed them
-        (with other agents', in one call); None computes them."""
-        trial, counts, products, weights = self.trial, self._counts, self._products, \
-            self._weight_values
-        changed: list[int] = []
+    def update(self) -> float:
+        """Count the tick just played; the module's value on the trial so far."""
+        trial, counts, params = self.trial, self.counts, self.params
         tick = trial.tick - 1
         rows = trial.blob_row(self.agent, tick)
         ball, goal = rows[self.ball_row].tolist(), rows[self.goal_row].tolist()
+        half = self._half
         if ball[SEEN] > 0.5:
-            x, half = ball[X], self._half
+            x = ball[X]
             if abs(x) <= half:
-                changed.append(self._middle)
+                counts["ball_middle"] += 1.0
             elif x < -half:
-                changed.append(self._left)
+                counts["ball_left"] += 1.0
             elif x > half:
-                changed.append(self._right)
+                counts["ball_right"] += 1.0
         if trial.robot_state(tick, self.index)[3]:
-            changed.append(self._gripper)
-        now = self._distances(tick + 1) if distances is None else distances
+            counts["ball_in_gripper"] += 1.0
+        now = self._distances(tick + 1)
         last, self.last = self.last, now
         progress = self._progress
         if now[0] < last[0] - progress:
-            changed.append(self._closer)
+            counts["closer_to_ball"] += 1.0
         if now[1] < last[1] - progress:
-            changed.append(self._ball_closer)
-        for slot in changed:  # each a count up by one
-            counts[slot] += 1.0
-            products[slot] = weights[slot] * counts[slot]
+            counts["ball_closer_to_goal"] += 1.0
+        events = trial.events[self.events_read:] if len(trial.events) > self.events_read else ()
+        self.events_read = len(trial.events)
         kicked = False
-        if len(trial.events) > self.events_read:
-            events = trial.events[self.events_read:]
-            self.events_read = len(trial.events)
-            for event in events:
-                if event.kind == "goal":
-                    self.goal_seen = True
-                    if event.goal == self.attacks:
-                        self._set(self._scored, counts[self._scored] + 1.0)
-                        changed.append(self._scored)
-                    elif event.goal == self.defends:
-                        self._set(self._conceded, counts[self._conceded] - 1.0)
-                        changed.append(self._conceded)
-                elif event.kind == "kick" and event.hit and event.robot == self.agent:
-                    kicked = True
-                if self.first_to_ball is None and (
-                        event.kind == "touch" or (event.kind == "kick" and event.hit)):
-                    self.first_to_ball = event.robot or ""
-                    if self.player and self.first_to_ball == self.agent:
-                        self._set(self._first, 1.0)
-                        changed.append(self._first)
+        for event in events:
+            if event.kind == "goal":
+                self.goal_seen = True
+                if event.goal == self.attacks:
+                    counts["goals_scored"] += 1.0
+                elif event.goal == self.defends:
+                    counts["goals_conceded"] -= 1.0
+            elif event.kind == "kick" and event.hit and event.robot == self.agent:
+                kicked = True
+            if self.first_to_ball is None and (
+                    event.kind == "touch" or (event.kind == "kick" and event.hit)):
+                self.first_to_ball = event.robot or ""
         if now[1] > last[1] + progress and not self.goal_seen:
-            # only before the trial's first goal
-            self._set(self._farther, counts[self._farther] - 1.0)
-            changed.append(self._farther)
+            counts["ball_farther_from_goal"] -= 1.0  # only before the trial's first goal
         area = goal[AREA] if goal[SEEN] > 0.5 else 0.0
         if self.player:
-            if area > self._large_area:
-                self._set(self._large, counts[self._large] + 1.0)
-                changed.append(self._large)
-            elif area > self._small_area:
-                self._set(self._small, counts[self._small] + 1.0)
-                changed.append(self._small)
+            if area > params["goal_area_large_threshold"]:
+                counts["goal_area_large"] += 1.0
+            elif area > params["goal_area_small_threshold"]:
+                counts["goal_area_small"] += 1.0
             if kicked and self._judge_kicks:  # the module's own verdicts, on the trial so far
                 trace = trial.trace()
-                self._set(self._clear, float(clear_shots(trace, self.agent, self._clearance)))
-                self._set(self._wild, -float(wild_kicks(trace, self.agent)))
-                changed.append(self._clear)
+                counts["clear_shots"] = float(clear_shots(trace, self.agent,
+                                                          params["shot_clearance"]))
+                counts["wild_kicks"] = -float(wild_kicks(trace, self.agent))
+            counts["first_to_ball"] = 1.0 if self.first_to_ball == self.agent else 0.0
         else:
-            if goal[SEEN] > 0.5 and goal[AREA] >= self._sight_area:
-                self._set(self._sight, counts[self._sight] + 1.0)
-                changed.append(self._sight)
+            if goal[SEEN] > 0.5 and goal[AREA] >= params["goal_sight_threshold"]:
+                counts["goal_in_sight"] += 1.0
             if now[2] < last[2] - progress:
-                self._set(self._to_goal, counts[self._to_goal] + 1.0)
-                changed.append(self._to_goal)
-        if changed:
-            self._value = self._sum()
-        return self._value
+                counts["closer_to_goal"] += 1.0
+        # the module's arithmetic: weighted terms, their fsum, -0.0 made 0.0
+        return math.fsum([w * c for w, c in zip(self._weight_values, counts.values(),
+                                                strict=True)]) + 0.0

@@ -22,8 +22,6 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-import numpy as np
-
 from neatsoccer.errors import SpecError
 from neatsoccer.fitness.registry import DEFAULT_MODULES, Fitness, make_fitness
 from neatsoccer.learn.live import LiveTrial
@@ -83,8 +81,6 @@ class TickRewards:
         self.counts = {agent: composite_counts(f, trial, agent)
                        for agent, f in self.fitness.items()}
         """Agent -> its incremental twin, or None where its module is rescored."""
-        self._twins = {a: c for a, c in self.counts.items() if c is not None}
-        self._rescored = [a for a, c in self.counts.items() if c is None]
         self.value: dict[str, float] = dict.fromkeys(self.fitness, 0.0)
         """Agent -> its module's primary value on the trial so far: exact, where the sum of
         the rewards is exact only to rounding."""
@@ -99,21 +95,11 @@ class TickRewards:
 
     def step(self) -> dict[str, float]:
         """The rewards for the tick the trial just played."""
-        value = self.value
         rewards = {}
-        if self._twins:  # their distances in one ufunc call, as numpy's cost is per call
-            dx: list[float] = []
-            dy: list[float] = []
-            state = self.trial.tick
-            for counts in self._twins.values():
-                counts.offsets(state, dx, dy)
-            lengths = np.hypot(dx, dy).tolist()
-            for k, (agent, counts) in enumerate(self._twins.items()):
-                now = counts.update(lengths[3 * k:3 * k + 3])
-                rewards[agent] = now - value[agent]
-                value[agent] = now
-        for agent in self._rescored:
-            now = self.fitness[agent].evaluate(self.trial.trace(), agent).primary
-            rewards[agent] = now - value[agent]
-            value[agent] = now
-        return {agent: rewards[agent] for agent in self.fitness}
+        for agent, fitness in self.fitness.items():
+            counts = self.counts[agent]
+            now = counts.update() if counts is not None else \
+                fitness.evaluate(self.trial.trace(), agent).primary
+            rewards[agent] = now - self.value[agent]
+            self.value[agent] = now
+        return rewards
