@@ -21,7 +21,7 @@ from typing import Any
 
 from neatsoccer.atomic import atomic_write_text
 from neatsoccer.control.encoders import ENCODERS, make_encoder
-from neatsoccer.control.neat_controller import NetworkController, OutputMap
+from neatsoccer.control.neat_controller import DRIVES, NetworkController, OutputMap
 from neatsoccer.control.network import NetworkSpec
 from neatsoccer.errors import NeatsoccerError, SpecError, missing
 from neatsoccer.strict_toml import load_dataclass, to_plain
@@ -93,7 +93,8 @@ class GenomeRecord:
             "robot": self.robot,
             "world": self.world,
             "encoder": self.encoder,
-            "outputs": {"kick": self.outputs.kick, "kick_threshold": self.outputs.kick_threshold},
+            "outputs": {"kick": self.outputs.kick, "kick_threshold": self.outputs.kick_threshold,
+                        "drive": self.outputs.drive},
             **camera,
             "network": self.network.to_json(),
             "genome": self.genes,
@@ -174,9 +175,13 @@ def load_genome_file(path: str | Path) -> GenomeRecord:
         raise SpecError(source, "encoder", encoder, f"unknown encoder; valid: "
                                                     f"{', '.join(ENCODERS)}")
     outputs = _require(data, "outputs", dict, source)
+    drive = outputs.get("drive", "wheels")
+    if drive not in DRIVES:
+        raise SpecError(source, "outputs.drive", drive, f"valid: {', '.join(DRIVES)}")
     try:
         output_map = OutputMap(kick=bool(outputs["kick"]),
-                               kick_threshold=float(outputs.get("kick_threshold", 0.5)))
+                               kick_threshold=float(outputs.get("kick_threshold", 0.5)),
+                               drive=drive)
         network = NetworkSpec.from_json(_require(data, "network", dict, source))
     except (KeyError, TypeError, ValueError) as exc:
         raise SpecError(source, "network", missing(), f"damaged network ({exc})") from None

@@ -15,15 +15,43 @@ from neatsoccer.world.state import Action
 DEFAULT_KICK_THRESHOLD = 0.5
 """The study's: kick when the network's third output exceeds 0.5."""
 
+DRIVES = ("wheels", "steer")
+"""How outputs 0 and 1 drive the wheels: ``wheels``, the study's (left and right wheel
+commands); ``steer``, a turn and a speed (left = speed - turn, right = speed + turn, each
+clipped to [-1, 1]), so that a network drives straight with its turn output at 0 and turns in
+proportion to it, the way the scripts steer."""
+
+
+def steer_wheels(turn: float, speed: float) -> tuple[float, float]:
+    """The ``steer`` drive's wheel commands for a turn and a speed (the compiled trial loop
+    does the same float operations)."""
+    return max(-1.0, min(1.0, speed - turn)), max(-1.0, min(1.0, speed + turn))
+
 
 @dataclass(frozen=True)
 class OutputMap:
     """How a network's outputs become an Action: outputs 0 and 1 are the left and right wheel
-    commands (tanh, already in [-1, 1]); output 2, if ``kick`` is on, fires the kicker when above
+    commands (tanh, already in [-1, 1]), or with ``drive = "steer"`` a turn and a speed (see
+    :data:`DRIVES`); output 2, if ``kick`` is on, fires the kicker when above
     ``kick_threshold``."""
 
     kick: bool = True
     kick_threshold: float = DEFAULT_KICK_THRESHOLD
+    drive: str = "wheels"
+
+    def __post_init__(self) -> None:
+        if self.drive not in DRIVES:
+            raise ValueError(f"drive = {self.drive!r}: must be one of {', '.join(DRIVES)}")
+
+    @property
+    def steer(self) -> bool:
+        return self.drive == "steer"
+
+    def wheels(self, out: list[float]) -> tuple[float, float]:
+        """The left and right wheel commands for a network's outputs."""
+        if self.steer:
+            return steer_wheels(out[0], out[1])
+        return out[0], out[1]
 
     @property
     def num_outputs(self) -> int:
@@ -31,7 +59,8 @@ class OutputMap:
 
     @property
     def output_names(self) -> tuple[str, ...]:
-        return ("left", "right", "kick") if self.kick else ("left", "right")
+        wheels = ("turn", "speed") if self.steer else ("left", "right")
+        return (*wheels, "kick") if self.kick else wheels
 
 
 class NetworkController:
@@ -89,7 +118,8 @@ class NetworkController:
             out = self.network.activate(self.encoder.encode(observation))
         self.last_outputs = out
         kick = self.outputs.kick and out[2] > self.outputs.kick_threshold
-        return Action(out[0], out[1], kick)
+        left, right = self.outputs.wheels(out)
+        return Action(left, right, kick)
 
     def __repr__(self) -> str:
         return self.label

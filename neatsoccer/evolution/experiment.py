@@ -19,7 +19,7 @@ from typing import Any, Literal
 
 from neatsoccer.control.encoders import ENCODERS, make_encoder
 from neatsoccer.control.goalie import GOALIE_MODES
-from neatsoccer.control.neat_controller import OutputMap
+from neatsoccer.control.neat_controller import DRIVES, OutputMap
 from neatsoccer.control.resolve import resolve_controller
 from neatsoccer.errors import NeatsoccerError, SpecError, missing
 from neatsoccer.evolution.experiment_file import find_experiment, read_experiment
@@ -49,6 +49,10 @@ class RoleConfig:
     """Whether the network has a third, kick output."""
     kick_threshold: float = 0.5
     """Kick when the kick output exceeds this (the study: 0.5)."""
+    drive: str = "wheels"
+    """How the first two outputs drive: ``wheels`` (left and right wheel commands, the
+    study's) or ``steer`` (a turn and a speed; see
+    :data:`~neatsoccer.control.neat_controller.DRIVES`)."""
     act_every: int = 1
     """The network acts every k-th control tick and stands still in between (the study's
     defender: 4)."""
@@ -68,10 +72,12 @@ class RoleConfig:
                                   f"unknown encoder; valid: {', '.join(ENCODERS)}")
         if self.act_every < 1:
             raise FieldCheckError("act_every", self.act_every, "must be >= 1")
+        if self.drive not in DRIVES:
+            raise FieldCheckError("drive", self.drive, f"valid: {', '.join(DRIVES)}")
 
     @property
     def outputs(self) -> OutputMap:
-        return OutputMap(kick=self.kick, kick_threshold=self.kick_threshold)
+        return OutputMap(kick=self.kick, kick_threshold=self.kick_threshold, drive=self.drive)
 
 
 @dataclass(frozen=True)
@@ -653,7 +659,7 @@ def _load_start(start: Path, world: WorldSpec, role: str, role_config: RoleConfi
     try:
         return load_start(start, role, role_config.encoder, role_config.kick,
                           role_config.recurrent, len(mine), role_config.outputs.num_outputs,
-                          extends, ini)
+                          extends, ini, role_config.drive)
     except StartError as exc:
         raise SpecError(source, key, shown, f"cannot start the {role}s from it: {exc}") from None
 

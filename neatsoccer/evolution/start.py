@@ -70,9 +70,9 @@ def is_genome_file(path: Path) -> bool:
 def load_start(path: Path, role: str, encoder: str, kick: bool, recurrent: bool,
                num_inputs: int, num_outputs: int,
                extends: Callable[[str], bool] | None = None,
-               ini: Path | None = None) -> dict[str, Any]:
+               ini: Path | None = None, drive: str = "wheels") -> dict[str, Any]:
     """The ``role`` population state in the checkpoint at ``path``, checked against the role
-    that adopts it: its encoder, kick output and recurrence (where the source run's config
+    that adopts it: its encoder, kick output, drive and recurrence (where the source run's config
     says them), and the genomes' inputs and outputs. A genome file at ``path`` gives the
     population its mutated copies make under the role's NEAT INI ``ini``.
 
@@ -85,7 +85,7 @@ def load_start(path: Path, role: str, encoder: str, kick: bool, recurrent: bool,
     else:
         state, source = _checkpoint_start(Path(path), role)
     for key, default, want in (("encoder", "paper7", encoder), ("kick", True, kick),
-                               ("recurrent", False, recurrent)):
+                               ("recurrent", False, recurrent), ("drive", "wheels", drive)):
         found = source.get(key, default) if source is not None else want
         if key == "encoder" and found != want and extends is not None and extends(found):
             continue
@@ -135,7 +135,7 @@ def _genome_start(path: Path, role: str, ini: Path | None
     population = RolePopulation(role, ini)
     population.seed_from(record.genes)
     source = {"encoder": record.encoder, "kick": record.outputs.kick,
-              "recurrent": record.network.recurrent}
+              "recurrent": record.network.recurrent, "drive": record.outputs.drive}
     return population.state(), source
 
 

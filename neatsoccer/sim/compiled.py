@@ -162,7 +162,8 @@ def plan_or_reason(world: World, cameras: Mapping[str, Camera],
             count = len(compiled.net.outputs)
             networks[name] = (controller, column, count)
             packed.append((compiled, names.index(name), slots[name], act_every[name],
-                           controller.outputs.kick, controller.outputs.kick_threshold, rows))
+                           controller.outputs.kick, controller.outputs.kick_threshold,
+                           controller.outputs.steer, rows))
             column += count
     goalie_objects = [c for c in controllers.values() if type(c) is Goalie]
     goalie_names = [n for n, c in controllers.items() if type(c) is Goalie]
@@ -198,17 +199,17 @@ def plan_or_reason(world: World, cameras: Mapping[str, Camera],
 
 def _pack(entries: list[tuple]) -> tuple:
     """The network controllers' arrays, concatenated with offsets, so that one call takes
-    any number of them: per controller (P,) its kind, robot, camera, act_every, kick and
-    threshold; its colour rows and edge flags; its encoder's constants; its network's input
+    any number of them: per controller (P,) its kind, robot, camera, act_every, kick,
+    threshold and steer (its drive); its colour rows and edge flags; its encoder's constants; its network's input
     count, nodes (bias, response, activation), link offsets, links (source, weight) and
     output slots; the offsets of each (the outputs' are also their columns in the outputs
     record); its scratch values; and its latest outputs."""
-    kinds, robot, camera, every, kick, threshold, inputs = ([] for _ in range(7))
+    kinds, robot, camera, every, kick, threshold, steer, inputs = ([] for _ in range(8))
     colour_rows, edges, constants = [], [], []
     bias, response, activation, starts, source, weight, outputs = ([] for _ in range(7))
     offsets = {key: [0] for key in ("colours", "nodes", "starts", "links", "outputs",
                                     "values")}
-    for compiled, r, c, k, kicks, limit, rows in entries:
+    for compiled, r, c, k, kicks, limit, steers, rows in entries:
         net = compiled.net
         kinds.append(compiled.kind)
         robot.append(r)
@@ -216,6 +217,7 @@ def _pack(entries: list[tuple]) -> tuple:
         every.append(k)
         kick.append(kicks)
         threshold.append(limit)
+        steer.append(steers)
         inputs.append(net.inputs)
         colour_rows += rows
         edges += compiled.edges.tolist()
@@ -234,6 +236,7 @@ def _pack(entries: list[tuple]) -> tuple:
     ints = {"dtype": np.int64}
     return (np.array(kinds, **ints), np.array(robot, **ints), np.array(camera, **ints),
             np.array(every, **ints), np.array(kick, dtype=np.bool_), np.array(threshold),
+            np.array(steer, dtype=np.bool_),
             np.array(colour_rows, **ints), np.array(edges, dtype=np.bool_),
             np.array(constants).reshape(-1, 2), np.array(inputs, **ints), np.array(bias),
             np.array(response), np.array(activation, **ints), np.array(starts, **ints),
@@ -360,7 +363,7 @@ def decide_tick(trial, tick):
     Returns how many kicks fire."""
     bodies, counters, rows = trial.bodies, trial.counters, trial.blobs[tick]
     (net_functions, goalie_functions, api, scratch, kinds, robot, camera, every, kick,
-     threshold, colour_rows, edges, constants, inputs, bias, response, activation, starts,
+     threshold, steer, colour_rows, edges, constants, inputs, bias, response, activation, starts,
      source, weight, out_slots, at_colours, at_nodes, at_starts, at_links, at_outputs,
      at_values, values, last, goalie_floats, goalie_ints, hunting, actions, outputs_log,
      actions_log, world_functions, handles, parameters, settings, wheels, kicks) = trial.decide
@@ -384,7 +387,11 @@ def decide_tick(trial, tick):
                    weight[at_links[p]:at_links[p + 1]],
                    out_slots[at_outputs[p]:at_outputs[p + 1]],
                    values[at_values[p]:at_values[p + 1]], out)
-            actions[r, 0], actions[r, 1] = out[0], out[1]
+            if steer[p]:  # OutputMap.wheels for the steer drive: the same float operations
+                actions[r, 0] = max(-1.0, min(1.0, out[1] - out[0]))
+                actions[r, 1] = max(-1.0, min(1.0, out[1] + out[0]))
+            else:
+                actions[r, 0], actions[r, 1] = out[0], out[1]
             actions[r, 2] = 1.0 if kick[p] and out[2] > threshold[p] else 0.0
     for j in range(last.shape[0]):  # every network's latest outputs, acted this tick or not
         outputs_log[tick, j] = last[j]

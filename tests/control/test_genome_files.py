@@ -1,5 +1,6 @@
 """Genome files round-trip; foreign, damaged and misfit files are clear errors."""
 
+import dataclasses
 import json
 import textwrap
 
@@ -36,7 +37,13 @@ def test_round_trip_and_controller(tmp_path, player_record, phase2):
     assert data["format"] == "neatsoccer-genome" and data["version"] == 1
     assert data["provenance"]["neat-python"] == "2.0.0"
     loaded = load_genome_file(path)
-    assert loaded.network == player_record.network
+    assert loaded.network == player_record.network and loaded.outputs.drive == "wheels"
+    steer = dataclasses.replace(player_record, outputs=OutputMap(drive="steer"))
+    assert load_genome_file(save_genome_file(steer, tmp_path / "s.json")).outputs == \
+        OutputMap(drive="steer")
+    del data["outputs"]["drive"]  # files written before the drive setting drive the wheels
+    (tmp_path / "old.json").write_text(json.dumps(data))
+    assert load_genome_file(tmp_path / "old.json").outputs.drive == "wheels"
     assert loaded.generation == 3 and loaded.fitness == {"primary": 12.5}
     controller = loaded.controller(phase2)
     assert isinstance(controller, NetworkController)
@@ -95,6 +102,11 @@ def test_bad_genome_files(tmp_path, player_record, phase2):
     (tmp_path / "misfit.json").write_text(json.dumps(data))
     with pytest.raises(SpecError, match=r"misfit.json: network.inputs = 7: encoder 'blobs'"):
         load_genome_file(tmp_path / "misfit.json").controller(phase2)
+    data = player_record.to_json()
+    data["outputs"]["drive"] = "tank"
+    (tmp_path / "drive.json").write_text(json.dumps(data))
+    with pytest.raises(SpecError, match=r"drive.json: outputs.drive = 'tank': valid: wheels"):
+        load_genome_file(tmp_path / "drive.json")
     data = player_record.to_json()
     del data["network"]["nodes"][0]["bias"]
     (tmp_path / "damaged.json").write_text(json.dumps(data))

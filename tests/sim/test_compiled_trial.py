@@ -262,6 +262,30 @@ def test_the_kick_rule_is_the_controllers_to_the_bit(plans):
     assert fast.outputs["player"][0, 2] == threshold and fast.actions[0, 0, 2] == 0.0
 
 
+def test_the_steer_drive_is_the_controllers_to_the_bit(plans):
+    """The steer drive's turn-and-speed wheels (clipped) in the compiled loop are the
+    controller's; and they are not the wheels drive's."""
+    spec = load_world("phase2_wall_v1")
+    rig = CameraRig(CameraSpec(), ("player", "defender"))
+
+    def trial(drive):
+        controllers = players(spec, "phase2_wall_switch-player.json",
+                              "phase2-seed1-defender.json", "active")
+        for name in ("player", "defender"):
+            robot = controllers[name]
+            robot.outputs = dataclasses.replace(robot.outputs, drive=drive)
+        return run_trial(spec, 3, controllers, rig, TrialOptions(ticks=150))
+
+    fast, wheels = trial("steer"), trial("wheels")
+    plans["off"]()
+    reference = trial("steer")
+    assert_same_trace(fast, reference)
+    out, actions = fast.outputs["player"], fast.actions[:, 0]
+    assert np.array_equal(actions[:, 0], np.clip(out[:, 1] - out[:, 0], -1, 1))
+    assert np.array_equal(actions[:, 1], np.clip(out[:, 1] + out[:, 0], -1, 1))
+    assert not np.array_equal(fast.poses, wheels.poses)
+
+
 def test_cases_the_compiled_loop_would_get_wrong_go_to_python(plans):
     """One controller object for two robots (Python's order of acts decides what it keeps),
     cameras keyed by another robot's name, and a NetworkController subclass all play the
