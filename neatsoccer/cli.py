@@ -489,19 +489,30 @@ def _cmd_learn_qlambda(args: argparse.Namespace) -> int:
     from neatsoccer.learn.qlambda_run import RunSettings, train
 
     settings = None
-    if args.world is not None or not args.resume:
+    fixed = {"--opponent": args.opponent, "--team": args.team, "--seed": args.seed,
+             "--ticks": args.ticks, "--decision-ticks": args.decision_ticks}
+    if args.world is None and args.resume:
+        given = next((flag for flag, value in fixed.items() if value is not None), None)
+        if given is not None:
+            raise NeatsoccerError(f"{given} {fixed[given]}: a resumed run keeps the settings it "
+                                  f"started with; drop it, or give --world too to check them")
+    else:
         if args.world is None:
             raise NeatsoccerError("--world: required for a new run (give --resume to continue "
                                   "one)")
         spec = _learn_world(args.world)
+        team = args.team or "left"
         _learn_opponent(args.opponent or "stop", spec)
-        if args.team not in spec.teams:
-            raise NeatsoccerError(f"--team {args.team}: world {spec.id} has no such team; "
+        if team not in spec.teams:
+            raise NeatsoccerError(f"--team {team}: world {spec.id} has no such team; "
                                   f"teams: {', '.join(spec.teams)}")
-        settings = RunSettings(world=args.world, opponent=args.opponent or "stop",
-                               team=args.team, seed=args.seed,
-                               learner=QLambdaSettings(ticks=args.ticks,
-                                                       decision_ticks=args.decision_ticks))
+        defaults = QLambdaSettings()
+        learner = QLambdaSettings(
+            ticks=defaults.ticks if args.ticks is None else args.ticks,
+            decision_ticks=(defaults.decision_ticks if args.decision_ticks is None
+                            else args.decision_ticks))
+        settings = RunSettings(world=args.world, opponent=args.opponent or "stop", team=team,
+                               seed=args.seed or 0, learner=learner)
     if args.export and not args.export.lower().endswith(".json"):
         raise NeatsoccerError(f"--export {args.export}: give a .json file name")
     policy = train(args.run_dir, args.episodes, settings, resume=args.resume,
@@ -785,22 +796,23 @@ def build_parser() -> argparse.ArgumentParser:
                                          "for a new run)")
     qlambda.add_argument("--episodes", type=_positive_int, required=True,
                          help="train up to this many episodes in all")
-    qlambda.add_argument("--seed", type=_non_negative_int, default=0, help="the run's seed")
+    qlambda.add_argument("--seed", type=_non_negative_int, help="the run's seed (default 0)")
     qlambda.add_argument("--run-dir", required=True, help="the run directory")
     qlambda.add_argument("--resume", action="store_true",
-                         help="continue the run in --run-dir (with its own settings)")
+                         help="continue the run in --run-dir with the settings it started "
+                              "with (with --world, the settings given must be those)")
     qlambda.add_argument("--export", metavar="FILE",
                          help="also write the policy file here (.json)")
     qlambda.add_argument("--opponent", help="the other team's field players (any controller "
                                             "name, or several separated by commas, which take "
                                             "turns by episode: stop,chase; default: stop, "
                                             "the null team)")
-    qlambda.add_argument("--team", choices=("left", "right"), default="left",
-                         help="the team that learns")
-    qlambda.add_argument("--ticks", type=_tick_count, default=250,
-                         help="control ticks an episode (a goal ends it sooner)")
-    qlambda.add_argument("--decision-ticks", type=_positive_int, default=5,
-                         help="control ticks between two choices of behaviour")
+    qlambda.add_argument("--team", choices=("left", "right"),
+                         help="the team that learns (default left)")
+    qlambda.add_argument("--ticks", type=_tick_count,
+                         help="control ticks an episode (a goal ends it sooner; default 250)")
+    qlambda.add_argument("--decision-ticks", type=_positive_int,
+                         help="control ticks between two choices of behaviour (default 5)")
     qlambda.add_argument("--checkpoint-every", type=_positive_int, default=10,
                          help="episodes between checkpoints")
     qlambda.add_argument("--quiet", action="store_true", help="no progress output")

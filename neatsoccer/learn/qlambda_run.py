@@ -68,6 +68,13 @@ class RunSettings:
                    learner=QLambdaSettings.from_json(data["learner"]))
 
 
+def _flat(settings: RunSettings) -> dict[str, Any]:
+    """A run's settings by name, the learner's among them (``learner.ticks``)."""
+    plain = settings.to_json()
+    learner = plain.pop("learner")
+    return {**plain, **{f"learner.{name}": value for name, value in learner.items()}}
+
+
 def _read_json(path: Path) -> dict[str, Any]:
     try:
         return json.loads(path.read_text())
@@ -90,10 +97,10 @@ def train(run_dir: str | Path, episodes: int, settings: RunSettings | None = Non
             raise SpecError(str(run_dir), "--resume", str(run_dir), "holds no Q(lambda) run")
         stored = RunSettings.from_json(_read_json(run_file), str(run_file))
         if settings is not None and settings != stored:
-            for name in ("world", "opponent", "team", "seed"):
-                if getattr(settings, name) != getattr(stored, name):
-                    raise SpecError(str(run_file), name, getattr(settings, name),
-                                    f"the run was started with {getattr(stored, name)!r}")
+            given, kept = _flat(settings), _flat(stored)
+            name = next(name for name in kept if given[name] != kept[name])
+            raise SpecError(str(run_file), name, given[name],
+                            f"the run was started with {kept[name]!r}")
         settings = stored
     else:
         if run_file.exists():

@@ -268,6 +268,29 @@ def test_cli_resume_without_a_run(tmp_path, capsys):
     assert "holds no Q(lambda) run" in capsys.readouterr().err
 
 
+def test_cli_resume_refuses_settings_other_than_the_runs(tmp_path, capsys):
+    """A resumed run keeps what it started with: a setting given that it would not use is an
+    error, not silently dropped, and the run is left as it was."""
+    run = tmp_path / "run"
+    base = ["learn", "qlambda", "--run-dir", str(run), "--quiet"]
+    assert main([*base, "--world", "team_2v2_wall_v1", "--ticks", "30", "--episodes", "2",
+                 "--checkpoint-every", "2"]) == 0
+    before = (run / "checkpoint.json").read_bytes()
+    capsys.readouterr()
+    for extra, needle in ((["--ticks", "40"], "--ticks 40: a resumed run keeps"),
+                          (["--seed", "3"], "--seed 3: a resumed run keeps"),
+                          (["--world", "team_2v2_wall_v1", "--ticks", "40"],
+                           "learner.ticks = 40: the run was started with 30"),
+                          (["--world", "team_2v2_wall_v1"],
+                           "learner.ticks = 250: the run was started with 30")):
+        assert main([*base, "--episodes", "4", "--resume", *extra]) == 2
+        err = capsys.readouterr().err.strip()
+        assert needle in err and len(err.splitlines()) == 1, err
+    assert (run / "checkpoint.json").read_bytes() == before
+    assert main([*base, "--episodes", "4", "--resume", "--world", "team_2v2_wall_v1",
+                 "--ticks", "30"]) == 0
+
+
 def test_several_opponents_take_turns_by_episode(two_v_two):
     assert training_opponents("stop, chase") == ("stop", "chase")
     with pytest.raises(SpecError, match="opponent"):
