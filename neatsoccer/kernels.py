@@ -240,7 +240,7 @@ def status() -> dict[str, PathStatus]:
             "matrix products between two compiled calls"), _fallbacks("camera"))
     network = None
     if not libm_found():
-        network = "the C library's tanh and exp cannot be found"
+        network = "the C library's tanh, exp, sin and log cannot be found"
     elif sys.version_info >= (3, 12):
         network = ("Python 3.12 sums a network's links in another order than the kernel "
                    "does; the networks run in Python")

@@ -2,18 +2,18 @@
 
 Selected by :mod:`neatsoccer.kernels`; this module imports numba. :func:`policy_for` turns a
 :class:`~neatsoccer.control.network.CompiledNetwork` and its encoder into a :class:`Policy`
-when both are of the kinds compiled here (a feed-forward network of ``sum`` nodes with ``tanh``
-or ``sigmoid`` activations, the ones every shipped INI uses; the ``paper7``, ``blobs``,
-``blobs_edges`` and ``blobs_edges_met`` encoders), else None, and the controller keeps its
-Python path. A policy reads the camera's blob rows as they are, without making a
-:class:`~neatsoccer.vision.blobs.Blob` per colour.
+when both are of the kinds compiled here (a feed-forward network of ``sum`` nodes with any of
+neat-python's activations but ``gauss``, ``square`` and ``cube`` (:data:`_ACTIVATIONS`); the
+``paper7``, ``blobs``, ``blobs_edges`` and ``blobs_edges_met`` encoders), else None, and the
+controller keeps its Python path. A policy reads the camera's blob rows as they are, without
+making a :class:`~neatsoccer.vision.blobs.Blob` per colour.
 
 What keeps the bits the same: the encoders' and the generated network code's operations, in
 their order (the network's sums start at 0.0 and add link by link, as the generated code does
-before Python 3.12); Python's ``min`` and ``max`` tie rules; the C library's ``tanh`` and
-``exp``, which Python's ``math`` calls, called by address (:mod:`neatsoccer.ccall`); and the
-ball distance of ``paper7`` computed by Python's ``math.hypot`` outside the kernel (CPython
-computes it its own way, not the C library's).
+before Python 3.12); Python's ``min`` and ``max`` tie rules; the C library's ``tanh``,
+``exp``, ``sin`` and ``log``, which Python's ``math`` calls, called by address
+(:mod:`neatsoccer.ccall`); and the ball distance of ``paper7`` computed by Python's
+``math.hypot`` outside the kernel (CPython computes it its own way, not the C library's).
 """
 
 from __future__ import annotations
@@ -36,16 +36,24 @@ from neatsoccer.vision.blobs import AREA, SEEN, WIDTH, Blobs, X
 
 fresh_caches()  # before any kernel here loads its cache (see neatsoccer.kernels)
 
-TANH, SIGMOID = 0, 1
+TANH, SIGMOID, SINE, RELU, ELU, LELU, SELU, SOFTPLUS, IDENTITY, CLAMPED, INV, LOG, EXP, ABS, \
+    HAT = range(15)
 PAPER7, BLOBS, MET = 0, 1, 2
-_ACTIVATIONS = {"tanh": TANH, "sigmoid": SIGMOID}
+_ACTIVATIONS = {"tanh": TANH, "sigmoid": SIGMOID, "sin": SINE, "relu": RELU, "elu": ELU,
+                "lelu": LELU, "selu": SELU, "softplus": SOFTPLUS, "identity": IDENTITY,
+                "clamped": CLAMPED, "inv": INV, "log": LOG, "exp": EXP, "abs": ABS, "hat": HAT}
+"""neat-python's activations the kernel computes, each as ``neat.activations`` does, operation
+for operation (``gauss``, ``square`` and ``cube`` raise to a power, which CPython leaves to
+the C library's ``pow``: those networks keep the Python path)."""
+_SELU_LAMBDA = 1.0507009873554804934193349852946
+_SELU_ALPHA = 1.6732632423543772848170429916717
 _THIRD = CAMERA_THIRD  # numba's cache sees this file alone: a test checks they agree
 
 
 @functools.cache
 def network_functions() -> np.ndarray:
-    """The C library's ``tanh`` and ``exp``, by address."""
-    table = np.array(libm("tanh", "exp"), dtype=np.intp)
+    """The C library's ``tanh``, ``exp``, ``sin`` and ``log``, by address."""
+    table = np.array(libm("tanh", "exp", "sin", "log"), dtype=np.intp)
     table.setflags(write=False)
     return table
 
@@ -185,7 +193,7 @@ def policy_problem(network: CompiledNetwork, encoder) -> str | None:
     if type(encoder) not in (Paper7Encoder, BlobsEncoder, MetEncoder):
         return f"the {type(encoder).__name__} encoder is not compiled"
     if not libm_found():
-        return "the C library's tanh and exp cannot be found"
+        return "the C library's tanh, exp, sin and log cannot be found"
     if not NetworkArrays.supports(network):
         spec = network.spec
         if spec.recurrent:
@@ -211,6 +219,43 @@ def _smaller(first: float, second: float) -> float:
 def _larger(first: float, second: float) -> float:
     """Python's ``max(first, second)``: the first unless the second is greater."""
     return second if second > first else first
+
+
+@numba.njit(cache=True)
+def _activate(kind, z, functions):
+    """neat-python's activation ``kind`` of ``z``, as ``neat.activations`` computes it (the C
+    library's tanh, exp, sin and log by address, as Python's ``math`` calls them)."""
+    if kind == TANH:
+        return of_double(functions[0], _larger(-60.0, _smaller(60.0, 2.5 * z)))
+    if kind == SIGMOID:
+        return 1.0 / (1.0 + of_double(functions[1], -_larger(-60.0, _smaller(60.0, 5.0 * z))))
+    if kind == SINE:
+        return of_double(functions[2], _larger(-60.0, _smaller(60.0, 5.0 * z)))
+    if kind == RELU:
+        return z if z > 0.0 else 0.0
+    if kind == ELU:
+        return z if z > 0.0 else of_double(functions[1], z) - 1
+    if kind == LELU:
+        return z if z > 0.0 else 0.005 * z
+    if kind == SELU:
+        return _SELU_LAMBDA * z if z > 0.0 else \
+            _SELU_LAMBDA * _SELU_ALPHA * (of_double(functions[1], z) - 1)
+    if kind == SOFTPLUS:
+        return 0.2 * of_double(functions[3], 1 + of_double(
+            functions[1], _larger(-60.0, _smaller(60.0, 5.0 * z))))
+    if kind == IDENTITY:
+        return z
+    if kind == CLAMPED:
+        return _larger(-1.0, _smaller(1.0, z))
+    if kind == INV:
+        return 0.0 if z == 0.0 else 1.0 / z  # Python raises ZeroDivisionError, neat gives 0
+    if kind == LOG:
+        return of_double(functions[3], _larger(1e-7, z))
+    if kind == EXP:
+        return of_double(functions[1], _larger(-60.0, _smaller(60.0, z)))
+    if kind == ABS:
+        return abs(z)
+    return _larger(0.0, 1 - abs(z))  # HAT
 
 
 @numba.njit(cache=True)
@@ -289,13 +334,8 @@ def policy(kind, rows, colour_rows, edges, constants, distance, breakbeam, stall
         total = 0.0
         for link in range(start[n], start[n + 1]):
             total = total + values[source[link]] * weight[link]
-        z = bias[n] + response[n] * total
-        if activation[n] == TANH:
-            values[inputs + n] = of_double(functions[0],
-                                           _larger(-60.0, _smaller(60.0, 2.5 * z)))
-        else:
-            values[inputs + n] = 1.0 / (1.0 + of_double(
-                functions[1], -_larger(-60.0, _smaller(60.0, 5.0 * z))))
+        values[inputs + n] = _activate(activation[n], bias[n] + response[n] * total,
+                                       functions)
     for k in range(output_slots.shape[0]):
         out[k] = values[output_slots[k]]
 

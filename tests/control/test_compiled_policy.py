@@ -84,6 +84,34 @@ def test_compiled_policy_acts_as_python(phase2, encoder_name, role):
             assert all(type(v) is float for v in compiled.last_outputs)
 
 
+def test_every_compiled_activation_is_neats_to_the_bit(phase2):
+    """Each activation the kernel computes, on random networks whose sums reach its clamps,
+    its kinks (relu, hat, inv at 0) and log's floor."""
+    from neatsoccer.control.compiled import _ACTIVATIONS
+
+    rng = np.random.default_rng(21)
+    encoder = make_encoder("blobs_edges", phase2, "player")
+    for name in _ACTIVATIONS:
+        for _ in range(8):
+            network = random_network(rng, len(encoder.input_names), 3, activations=(name,))
+            python, compiled = both(network, encoder, OutputMap())
+            view = World(phase2, draw_scenario(phase2, rng)).view()
+            for _ in range(15):
+                obs = observation(view, "player", random_blobs(rng))
+                assert compiled.act(obs) == python.act(obs), name
+                assert compiled.last_outputs == python.last_outputs, name
+    # Sums of exactly 0 and -0 (unlinked nodes), where inv, relu, hat and log branch.
+    inputs = tuple(range(-1, -len(encoder.input_names) - 1, -1))
+    for name in _ACTIVATIONS:
+        for bias in (0.0, -0.0, 1e-9):
+            nodes = tuple(NodeEval(k, name, "sum", bias, 1.0, ()) for k in range(3))
+            python, compiled = both(NetworkSpec(inputs, (0, 1, 2), nodes), encoder, OutputMap())
+            obs = observation(World(phase2, draw_scenario(phase2, rng)).view(), "player",
+                              random_blobs(rng))
+            assert compiled.act(obs) == python.act(obs), name
+            assert compiled.last_outputs == python.last_outputs, name
+
+
 def test_compiled_met_latch_is_the_encoders_across_ticks_and_trials(phase2):
     """The latch is kept from tick to tick, in the encoder, whichever path encodes: ticks
     with the rival in sight now and then, a tick played in Python (plain blobs) between
@@ -133,12 +161,14 @@ def test_what_the_kernel_does_not_compile_stays_in_python(phase2):
     rng = np.random.default_rng(4)
     paper7 = make_encoder("paper7", phase2, "player")
     network = random_network(rng, 7, 3)
-    # Other activations, recurrent networks and the motion encoder keep the Python path.
-    relu = random_network(rng, 7, 3, activations=("relu",))
+    # Powers (gauss), recurrent networks and the motion encoder keep the Python path.
+    relu = random_network(rng, 7, 3, activations=("gauss",))
     recurrent = NetworkSpec(network.inputs, network.outputs, network.nodes, recurrent=True)
     motion = make_encoder("blobs_edges_motion", phase2, "player")
     wide = random_network(rng, len(motion.input_names), 3)
     for spec, encoder in ((relu, paper7), (recurrent, paper7), (wide, motion)):
+        if spec is relu and not any(n.activation == "gauss" for n in spec.nodes):
+            continue
         assert NetworkController(spec, encoder, kernels="numba").policy is None
     # Blobs without paper7's colours: the Python path answers (and raises its error).
     controller = NetworkController(network, paper7, kernels="numba")
