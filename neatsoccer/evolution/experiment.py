@@ -262,6 +262,10 @@ class TrainingCondition:
     label: str = ""
     """A name for statistics and progress lines; empty: made from world, goalie and
     opponents."""
+    validate_world: str = ""
+    """World id or file the final selection plays this condition in, with the same robots;
+    empty: ``world``. Training can then vary what a world draws (its start regions) while
+    the kept champions are chosen on the scenarios the benchmark judges."""
 
     def __post_init__(self) -> None:
         if self.trials < 1:
@@ -489,6 +493,9 @@ class Experiment:
     *more_worlds)`` (with conditions, ``more_worlds`` holds their worlds), goalie modes, and
     controller names with genome files made absolute."""
     condition_labels: tuple[str, ...] = ()
+    validation_conditions: tuple[PlannedCondition, ...] = ()
+    """The conditions as the final selection plays them: ``conditions`` with each
+    ``validate_world`` in place of its world."""
 
 
 NEAT_SECTIONS = ("NEAT", "DefaultGenome", "DefaultSpeciesSet", "DefaultStagnation",
@@ -511,8 +518,9 @@ def load_experiment(path: str | Path) -> Experiment:
                         for i, name in enumerate(config.more_worlds))
     planned: tuple[PlannedCondition, ...] = ()
     labels: tuple[str, ...] = ()
+    validation: tuple[PlannedCondition, ...] = ()
     if config.conditions:
-        planned, more_worlds, labels = _plan_conditions(path, config, world)
+        planned, more_worlds, labels, validation = _plan_conditions(path, config, world)
     neat_configs, fitness, start_states = {}, {}, {}
     for role in config.evolved:
         role_config = config.roles[role]
@@ -546,29 +554,32 @@ def load_experiment(path: str | Path) -> Experiment:
                  for role, opponent in config.opponents.items()}
     return Experiment(config=config, source=path, world=world, neat_configs=neat_configs,
                       fitness=fitness, more_worlds=more_worlds, opponents=opponents,
-                      start_states=start_states, conditions=planned, condition_labels=labels)
+                      start_states=start_states, conditions=planned, condition_labels=labels,
+                      validation_conditions=validation)
 
 
 def _plan_conditions(path: Path, config: ExperimentConfig, world: WorldSpec
                      ) -> tuple[tuple[PlannedCondition, ...], tuple[WorldSpec, ...],
-                                tuple[str, ...]]:
+                                tuple[str, ...], tuple[PlannedCondition, ...]]:
     """The ``[[conditions]]`` resolved against their worlds: each condition's world index in
-    ``(world, *more)``, the extra worlds ``more`` in order of first use, and labels."""
+    ``(world, *more)``, the extra worlds ``more`` in order of first use, labels, and the
+    conditions as the final selection plays them (``validate_world`` in place)."""
     names: list[str] = []
     specs: list[WorldSpec] = [world]
-    planned, labels = [], []
+    planned, labels, validation = [], [], []
+
+    def world_index(name: str, key: str) -> int:
+        if name == config.world:
+            return 0
+        if name not in names:
+            specs.append(_load_world(path, key, name))
+            names.append(name)
+        return names.index(name) + 1
+
     for i, condition in enumerate(config.conditions):
         key = f"conditions[{i}]"
         name = condition.world or config.world
-        if name == config.world:
-            index = 0
-        elif name in names:
-            index = names.index(name) + 1
-        else:
-            spec = _load_world(path, f"{key}.world", name)
-            names.append(name)
-            specs.append(spec)
-            index = len(specs) - 1
+        index = world_index(name, f"{key}.world")
         spec = specs[index]
         roles: dict[str, str] = {}
         for role in ("player", "defender"):
@@ -600,7 +611,16 @@ def _plan_conditions(path: Path, config: ExperimentConfig, world: WorldSpec
                                         roles["defender"], condition.player_every,
                                         condition.defender_every))
         labels.append(condition.label or _condition_label(spec, goalie, roles))
-    return tuple(planned), tuple(specs[1:]), tuple(labels)
+        validation.append(planned[-1])
+        if condition.validate_world:
+            there = world_index(condition.validate_world, f"{key}.validate_world")
+            robots = {r.name: r.role for r in specs[there].robots}
+            if robots != {r.name: r.role for r in spec.robots}:
+                raise SpecError(path, f"{key}.validate_world", condition.validate_world,
+                                f"its robots ({', '.join(robots)}) are not those of world "
+                                f"{spec.id}")
+            validation[-1] = dataclasses.replace(planned[-1], world=there)
+    return tuple(planned), tuple(specs[1:]), tuple(labels), tuple(validation)
 
 
 def _condition_label(spec: WorldSpec, goalie: str | None, roles: dict[str, str]) -> str:

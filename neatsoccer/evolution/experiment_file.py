@@ -52,7 +52,8 @@ PATH_KEYS: tuple[tuple[tuple[str, ...], str], ...] = (
     (("world",), ".toml"), (("more_worlds", "[]"), ".toml"),
     (("roles", "*", "neat_config"), ""), (("roles", "*", "start_from"), ""),
     (("opponents", "*", "controller"), ".json"),
-    (("conditions", "[]", "world"), ".toml"), (("conditions", "[]", "player"), ".json"),
+    (("conditions", "[]", "world"), ".toml"), (("conditions", "[]", "validate_world"), ".toml"),
+    (("conditions", "[]", "player"), ".json"),
     (("conditions", "[]", "defender"), ".json"),
 )
 """Keys whose values may be paths relative to the file that sets them (``*``: any table key,

@@ -156,12 +156,17 @@ class Coevolution:
             _copy_world(experiment, name, spec, run_dir)
             for name, spec in zip(experiment.config.more_worlds, experiment.more_worlds,
                                   strict=True)] if not experiment.conditions else []
-        for i, (condition, planned) in enumerate(zip(experiment.config.conditions,
-                                                     experiment.conditions, strict=True)):
+        worlds = (experiment.world, *experiment.more_worlds)
+        for i, (condition, planned, validation) in enumerate(zip(
+                experiment.config.conditions, experiment.conditions,
+                experiment.validation_conditions, strict=True)):
             table = resolved["conditions"][i]
             if condition.world:
-                spec = (experiment.world, *experiment.more_worlds)[planned.world]
-                table["world"] = _copy_world(experiment, condition.world, spec, run_dir)
+                table["world"] = _copy_world(experiment, condition.world,
+                                             worlds[planned.world], run_dir)
+            if condition.validate_world:
+                table["validate_world"] = _copy_world(experiment, condition.validate_world,
+                                                      worlds[validation.world], run_dir)
             for role in ("player", "defender"):
                 controller = getattr(planned, role)
                 if controller.endswith(".json"):
@@ -462,7 +467,7 @@ class Coevolution:
                 continue
             other = "player" if role == "defender" else "defender"
             jobs = plan_candidate_matches(
-                self.experiment.conditions, {role: list(seen.values())},
+                self.experiment.validation_conditions, {role: list(seen.values())},
                 {other: chosen[other]} if other in chosen else {}, rule.trials,
                 self.config.seed, 0, VALIDATION_STREAM, fixed_seeds=True)
             tallies = {k: FinalCandidate(k, e.generation) for k, e in seen.items()}

@@ -237,3 +237,46 @@ def test_a_final_selection_needs_conditions(tiny_experiment, capsys):
     path = tiny_experiment(extra="[final]\ncandidates = 2\ntrials = 2\n")
     assert evolve(path, "--run-dir", path.parent / "run") == 2
     assert "a final selection plays the [[conditions]]" in capsys.readouterr().err
+
+
+def test_a_validate_world_changes_the_final_selection_alone(conditions_experiment, tmp_path,
+                                                             monkeypatch):
+    """Training is the same with or without ``validate_world``; the final selection plays
+    the condition in that world, which the run directory keeps; a world with other robots is
+    a clear error."""
+    from neatsoccer.evolution import loop
+    from neatsoccer.evolution.experiment import load_experiment
+
+    played: dict[str, list] = {}
+    original = loop.plan_candidate_matches
+
+    def spy(conditions, *args, **kwargs):
+        jobs = original(conditions, *args, **kwargs)
+        if kwargs.get("fixed_seeds"):
+            played.setdefault(run, []).extend(sorted({j.world for j in jobs}))
+        return jobs
+
+    monkeypatch.setattr(loop, "plan_candidate_matches", spy)
+    plain = conditions_experiment("[final]\ncandidates = 3\ntrials = 2\n")
+    text = plain.read_text().replace('world = "phase1_static_v1"\n',
+                                     'world = "phase1_static_v1"\n'
+                                     'validate_world = "phase1_track_v1"\n', 1)
+    other = plain.parent / "other.toml"
+    other.write_text(text)
+    for run, path in (("plain", plain), ("other", other)):
+        assert evolve(path, "--run-dir", tmp_path / run) == 0
+    assert stats_of(tmp_path / "other") == stats_of(tmp_path / "plain")
+    experiment = load_experiment(other)
+    worlds = (experiment.world, *experiment.more_worlds)
+    assert worlds[experiment.conditions[0].world].id == "phase1_static_v1"
+    assert worlds[experiment.validation_conditions[0].world].id == "phase1_track_v1"
+    assert experiment.validation_conditions[1:] == experiment.conditions[1:]
+    track = experiment.validation_conditions[0].world
+    assert track in played["other"] and track not in played["plain"]
+    assert (tmp_path / "other" / "phase1_track_v1.toml").is_file()
+    bad = plain.parent / "bad.toml"
+    bad.write_text(text.replace('validate_world = "phase1_track_v1"',
+                                'validate_world = "phase2_v1"'))
+    run = "bad"
+    assert evolve(bad, "--run-dir", tmp_path / "bad") == 2
+    assert not (tmp_path / "bad").exists()
