@@ -7,6 +7,12 @@ the sonars, **Patrol** (4.2) a fixed rotation when the ball is not seen, and the
 grid over the image to a rotation (4.3.4). The ball's blob has **perceptual decay** (2.3,
 4.3.3): its last sighting persists, undistinguished from a real one, for ``decay_ticks``.
 
+Team play (section 5.1) adds **Disperse**: a turn away from anything close beside the robot on
+its side sonars, summed with every other rotation. Safety reads the forward beams, Disperse
+the side ones. Where ``bolivia`` plays a robot with field teammates it plays the paper's team
+lineup (:mod:`neatsoccer.control.behaviour_team`), which also gives each fielder the
+Pioneer's sonar ring (:data:`PIONEER_SONAR`) where the world file mounts none.
+
 It is driven by the robot's own senses: camera blobs, sonar ranges and its heading (the
 paper's dead reckoning, exact here). From the global view it reads only fixed facts: which
 colour is the ball and which goal colour is whose. Rotation and translation are decoupled, as in
@@ -28,6 +34,7 @@ import numpy as np
 
 from neatsoccer.control.protocol import BlobReading, Observation
 from neatsoccer.control.steering import wrap_angle
+from neatsoccer.world.sonar import SonarSpec, read_sonar
 from neatsoccer.world.state import Action
 
 Behaviour = Literal["orbit_cw", "orbit_ccw", "kick_ahead"]
@@ -137,6 +144,43 @@ def grid_cell(x: float, y: float) -> tuple[int, int]:
     return index(y), index(x)
 
 
+PIONEER_SONAR = SonarSpec(beams=(90.0, 30.0, 15.0, 0.0, -15.0, -30.0, -90.0), range=3.0)
+"""The Pioneer's sonar ring (section 3.1: "five forward- and two side-facing sonars"), raised
+above the ball (4.1): the ring a seed-003 fielder carries where its world file mounts none
+(:mod:`neatsoccer.control.behaviour_team`). The forward beams' 15-degree steps are ours; the
+paper gives their number, not their angles. Noise-free: it draws nothing."""
+
+SIDE_BEAM = 75.0
+"""Degrees off the heading from which a beam counts as a side beam (Disperse's, section 5.1);
+nearer the heading, a forward beam (Safety's, section 4.1)."""
+
+
+def split_beams(beams: tuple[float, ...] | None, readings: tuple[float, ...]
+                ) -> tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]]:
+    """(forward readings, left-side readings, right-side readings) of a sonar's ``readings``
+    taken along ``beams`` (degrees, counter-clockwise positive); without ``beams`` every
+    reading is a forward one."""
+    if beams is None or len(beams) != len(readings):
+        return tuple(readings), (), ()
+    forward = tuple(r for b, r in zip(beams, readings, strict=True) if abs(b) < SIDE_BEAM)
+    left = tuple(r for b, r in zip(beams, readings, strict=True) if b >= SIDE_BEAM)
+    right = tuple(r for b, r in zip(beams, readings, strict=True) if b <= -SIDE_BEAM)
+    return forward, left, right
+
+
+def disperse_turn(left: tuple[float, ...], right: tuple[float, ...], disperse_range: float,
+                  gain: float) -> float:
+    """Disperse (section 5.1, after Mataric): "when the robots sense something close to their
+    sides through sonar, they move away from it a little bit". A rotation away from each side
+    whose nearest reading is within ``disperse_range`` metres, ``gain`` (a fraction of full
+    rotation) at contact and falling linearly to 0 at the range; + is counter-clockwise."""
+    def push(readings: tuple[float, ...]) -> float:
+        if not readings or disperse_range <= 0:
+            return 0.0
+        return gain * max(0.0, 1.0 - min(readings) / disperse_range)
+    return push(right) - push(left)
+
+
 def safety_speed(sonar: tuple[float, ...] | None, full_speed_range: float,
                  blind_speed: float) -> float:
     """Safety (section 4.1): forward speed, a fraction of full, proportional to the nearest
@@ -222,16 +266,33 @@ class Bolivia:
     relies on the world's stall reflex where it has one, a documented degradation.
     ``kick``: fire the kicker in Kick-Ahead when the ball sits in the bottom row's middle
     cells (our robots have a solenoid kicker; the paper's had only the rear-end kick).
+    ``beams``: the degrees of the world's sonar beams for this robot (None: all forward), so
+    that Safety reads the forward beams and Disperse the side ones (:data:`SIDE_BEAM`).
+    ``carry_sonar``: a sonar ring the robot carries where its world file mounts none (the
+    team lineup's :data:`PIONEER_SONAR`; None, the default: none, and Safety is blind); its
+    readings come from :func:`neatsoccer.world.sonar.read_sonar` on the robot's own pose, as
+    the trial computes a mounted sonar's.
+    ``disperse_range``, ``disperse_gain``: Disperse (section 5.1, :func:`disperse_turn`),
+    summed with every other rotation; it acts only through side beams, so not at all without
+    them.
     """
 
     def __init__(self, patrol_turn: float = 0.4, territory_gain: float = 2.0,
                  home_top: float = -0.15, away_top: float = -0.6, decay_ticks: int = 20,
                  full_speed_range: float = 1.0, blind_speed: float = 0.6,
-                 kick: bool = True, name: str = "bolivia") -> None:
+                 kick: bool = True, name: str = "bolivia",
+                 beams: tuple[float, ...] | None = None, carry_sonar: SonarSpec | None = None,
+                 disperse_range: float = 0.5, disperse_gain: float = 0.3) -> None:
         if not -1.0 <= patrol_turn <= 1.0:
             raise ValueError(f"patrol_turn = {patrol_turn}: must be in [-1, 1]")
         if not full_speed_range > 0:
             raise ValueError(f"full_speed_range = {full_speed_range}: must be > 0")
+        if not disperse_range >= 0:
+            raise ValueError(f"disperse_range = {disperse_range}: must be >= 0 metres")
+        self.beams = None if beams is None else tuple(float(b) for b in beams)
+        self.carry_sonar = carry_sonar
+        self.disperse_range = disperse_range
+        self.disperse_gain = disperse_gain
         self.patrol_turn = patrol_turn
         self.territory_gain = territory_gain
         self.home_top = home_top
@@ -255,10 +316,12 @@ class Bolivia:
         goal = _seen(blobs, view.geometry.goal(me.attacks).colour)
         my_goal = _seen(blobs, view.geometry.goal(me.defends).colour)
         ball = self.ball.see(blobs.get(view.ball.colour), observation.tick)
-        forward = safety_speed(observation.sonar, self.full_speed_range, self.blind_speed)
+        ahead, left, right = self.ranges(observation)
+        forward = safety_speed(ahead or None, self.full_speed_range, self.blind_speed)
+        disperse = disperse_turn(left, right, self.disperse_range, self.disperse_gain)
         if ball is None:
             self.behaviour = "patrol"
-            return wheels(forward, self.patrol(goal, my_goal))
+            return wheels(forward, self.patrol(goal, my_goal) + disperse)
         north = math.pi if me.attacks == "left" else 0.0
         box = Box.of(ball)
         self.behaviour = orient(box, goal and Box.of(goal), my_goal and Box.of(my_goal),
@@ -266,7 +329,19 @@ class Bolivia:
         row, column = grid_cell(ball.x, ball.y)
         kick = (self.kick and me.kick_ready and self.behaviour == "kick_ahead"
                 and row == GRID - 1 and 0 < column < GRID - 1)
-        return wheels(forward, BASIS_TABLES[self.behaviour][row][column], kick)
+        return wheels(forward, BASIS_TABLES[self.behaviour][row][column] + disperse, kick)
+
+    def ranges(self, observation: Observation
+               ) -> tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]]:
+        """(forward, left-side, right-side) sonar readings, metres: the world's sonar if it
+        mounts one, else the carried ring's, else none."""
+        if observation.sonar is not None:
+            return split_beams(self.beams, observation.sonar)
+        if self.carry_sonar is not None:
+            return split_beams(self.carry_sonar.beams,
+                               read_sonar(observation.view, observation.robot,
+                                          self.carry_sonar))
+        return (), (), ()
 
     def patrol(self, goal: BlobReading | None, my_goal: BlobReading | None) -> float:
         """Patrol's rotation (section 4.2): fixed, faster near either goal."""
@@ -278,10 +353,15 @@ class Bolivia:
         return self.name
 
 
-def home_player() -> Bolivia:
-    """The fielder with the territory parameters swapped (section 4.2: "in the reverse case,
-    the player will remain near home"): a defensive profile, ``bolivia:home``."""
-    return Bolivia(home_top=-0.6, away_top=-0.15, name="bolivia:home")
+HOME_TERRITORY = {"home_top": -0.6, "away_top": -0.15}
+"""Patrol's territory ranges swapped (section 4.2: "in the reverse case, the player will
+remain near home")."""
+
+
+def home_player(**settings: object) -> Bolivia:
+    """The fielder with the territory parameters swapped (:data:`HOME_TERRITORY`): a defensive
+    profile, ``bolivia:home``. ``settings``: other :class:`Bolivia` parameters."""
+    return Bolivia(**{**HOME_TERRITORY, "name": "bolivia:home", **settings})  # type: ignore[arg-type]
 
 
 class BoliviaGoalie:

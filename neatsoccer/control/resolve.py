@@ -9,7 +9,9 @@
   team rule (see ``neatsoccer.control.field_play``).
 - ``bolivia``, ``bolivia:home``, ``bolivia:goalie``: seed 003's behaviour-based fielder
   (offensive and home territory) and a goalie in its style, driven by the robot's own camera
-  and sonars (:mod:`neatsoccer.control.behaviour`).
+  and sonars (:mod:`neatsoccer.control.behaviour`); where ``bolivia`` or ``bolivia:home``
+  plays a robot with field teammates, it plays the paper's team lineup
+  (:mod:`neatsoccer.control.behaviour_team`).
 - ``block``, ``pressure``, ``mark``: seed 001's defensive tactics (block the lane of shooting,
   pressurize the ball, delay by marking; :mod:`neatsoccer.control.tactics`).
 - a controller family another package registers in the ``neatsoccer.controllers`` entry-point
@@ -30,6 +32,7 @@ from importlib.metadata import EntryPoint, entry_points
 from pathlib import Path
 
 from neatsoccer.control.behaviour import Bolivia, BoliviaGoalie, home_player
+from neatsoccer.control.behaviour_team import team_controller
 from neatsoccer.control.field_play import FIELD_CONTROLLERS
 from neatsoccer.control.genome_file import load_genome_file
 from neatsoccer.control.goalie import GOALIE_MODES, Goalie
@@ -92,6 +95,8 @@ def resolve_controller(name: str, spec: WorldSpec, robot: str,
         return Chaser()
     if name == "striker":
         return Striker()
+    if name in ("bolivia", "bolivia:home"):
+        return team_controller(name, spec, robot)
     if name in SEED_CONTROLLERS:
         return SEED_CONTROLLERS[name]()
     plugin = controller_plugins().get(name.partition(":")[0])
