@@ -200,10 +200,10 @@ def plan_or_reason(world: World, cameras: Mapping[str, Camera],
 def _pack(entries: list[tuple]) -> tuple:
     """The network controllers' arrays, concatenated with offsets, so that one call takes
     any number of them: per controller (P,) its kind, robot, camera, act_every, kick,
-    threshold and steer (its drive); its colour rows and edge flags; its encoder's constants; its network's input
-    count, nodes (bias, response, activation), link offsets, links (source, weight) and
-    output slots; the offsets of each (the outputs' are also their columns in the outputs
-    record); its scratch values; and its latest outputs."""
+    threshold and steer (its drive); its colour rows and edge flags; its encoder's constants;
+    its network's input count, nodes (bias, response, activation), link offsets, links
+    (source, weight) and output slots; the offsets of each (the outputs' are also their
+    columns in the outputs record); its scratch values; and its latest outputs."""
     kinds, robot, camera, every, kick, threshold, steer, inputs = ([] for _ in range(8))
     colour_rows, edges, constants = [], [], []
     bias, response, activation, starts, source, weight, outputs = ([] for _ in range(7))
