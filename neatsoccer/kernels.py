@@ -148,10 +148,11 @@ def refresh_caches(root: Path) -> bool:
 
 # -- which compiled paths are used, and why not ------------------------------------------------
 
-PATHS = ("world", "camera", "network", "noise draws", "trial")
+PATHS = ("world", "camera", "network", "noise draws", "trial", "rewards")
 """The compiled paths :func:`status` reports: the world's tick, the camera's frame (both
 modes), the network controllers' encoder and network, the camera noise's draws inside the
-compiled trial loop, and that loop itself (every part of a trial compiled)."""
+compiled trial loop, that loop itself (every part of a trial compiled), and the learning
+environments' per-tick composite rewards (:mod:`neatsoccer.learn.compiled`)."""
 
 
 @dataclass(frozen=True)
@@ -261,4 +262,7 @@ def status() -> dict[str, PathStatus]:
         trial or "a trial whose every part has a compiled twin (world, one camera spec "
                  "without perceptual decay, network controllers, the scripted goalie) "
                  "runs its ticks as compiled calls", _fallbacks("trial"), _COMPILED["trial"])
+    found["rewards"] = PathStatus(
+        "rewards", True, "the environments' per-tick counts of player_composite and "
+                         "defender_composite (ball_view_proximity 0)", _fallbacks("rewards"))
     return found

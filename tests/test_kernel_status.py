@@ -71,5 +71,5 @@ def test_the_kernels_verb_prints_every_path(capsys):
     assert main(["kernels"]) == 0
     lines = capsys.readouterr().out.splitlines()
     assert [line.split()[0] for line in lines if not line.startswith(" ")] == \
-        ["world", "camera", "network", "noise", "trial"]
+        ["world", "camera", "network", "noise", "trial", "rewards"]
 

@@ -11,6 +11,11 @@ terms weighted). Kick terms (``clear_shots``, ``wild_kicks``) call the module's 
 the ticks with a new kick that hit the ball: a kick is judged by the state right after it, so
 an old kick's verdict never changes.
 
+With numba (:mod:`neatsoccer.kernels`), :class:`CompiledCounts` does each tick's counting and
+sum in one compiled call (:mod:`neatsoccer.learn.compiled`), the events and the kick verdicts
+in Python as here: the same values bit for bit (tested tick by tick against this class, which
+stays the reference and the path without numba).
+
 Where the counts would not be whole numbers (``ball_view_proximity`` above 0 scales the camera
 terms per tick) or the module would raise (no goal on the attacked side, no such blob colour),
 :func:`composite_counts` gives None and the rewards rescore the trial.
@@ -19,24 +24,33 @@ terms per tick) or the module would raise (no goal on the attacked side, no such
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 
 import numpy as np
 
 from neatsoccer.fitness.composite import defender_composite, player_composite
 from neatsoccer.fitness.registry import Fitness
 from neatsoccer.fitness.signals import clear_shots, wild_kicks
+from neatsoccer.kernels import Kernels, default_kernels, note_fallback
 from neatsoccer.learn.live import LiveTrial
 
 SEEN, X, AREA = 0, 1, 5
 """Columns of a blob row (``BLOB_FIELDS``)."""
 
 
-def composite_counts(fitness: Fitness, trial: LiveTrial, agent: str) -> CompositeCounts | None:
+def composite_counts(fitness: Fitness, trial: LiveTrial, agent: str,
+                     kernels: Kernels | None = None) -> CompositeCounts | None:
     """The incremental twin of ``fitness`` for ``agent`` in ``trial``, or None where there is
-    none (see the module docstring)."""
+    none (see the module docstring). ``kernels``: ``numba`` counts with the compiled kernel
+    (:class:`CompiledCounts`), ``numpy`` in Python; default
+    :func:`~neatsoccer.kernels.default_kernels`."""
     if fitness.module not in (player_composite, defender_composite):
         return None
+    kernels = kernels or default_kernels()
     if fitness.params["ball_view_proximity"] != 0.0:
+        if kernels == "numba":
+            note_fallback("rewards", "ball_view_proximity above 0: the module rescores the "
+                                     "trial every tick")
         return None
     spec = trial.spec
     side = spec.robot(agent).attacks
@@ -45,6 +59,8 @@ def composite_counts(fitness: Fitness, trial: LiveTrial, agent: str) -> Composit
         return None
     if spec.ball.colour not in trial.colours or goal.colour not in trial.colours:
         return None
+    if kernels == "numba":
+        return CompiledCounts(fitness, trial, agent)
     return CompositeCounts(fitness, trial, agent)
 
 
@@ -77,7 +93,12 @@ class CompositeCounts:
 
     def reset(self) -> None:
         """Start a trial (after the LiveTrial's reset): no tick counted yet."""
+        self._start()
         self.counts = dict.fromkeys(self.weights, 0.0)
+
+    def _start(self) -> None:
+        """What both paths keep of a trial: who reached the ball first, whether it has had a
+        goal, the events read, the target goal's centre and the start's distances."""
         self.first_to_ball: str | None = None
         self.goal_seen = False
         self.events_read = 0
@@ -118,21 +139,9 @@ class CompositeCounts:
             counts["closer_to_ball"] += 1.0
         if now[1] < last[1] - progress:
             counts["ball_closer_to_goal"] += 1.0
-        events = trial.events[self.events_read:] if len(trial.events) > self.events_read else ()
-        self.events_read = len(trial.events)
-        kicked = False
-        for event in events:
-            if event.kind == "goal":
-                self.goal_seen = True
-                if event.goal == self.attacks:
-                    counts["goals_scored"] += 1.0
-                elif event.goal == self.defends:
-                    counts["goals_conceded"] -= 1.0
-            elif event.kind == "kick" and event.hit and event.robot == self.agent:
-                kicked = True
-            if self.first_to_ball is None and (
-                    event.kind == "touch" or (event.kind == "kick" and event.hit)):
-                self.first_to_ball = event.robot or ""
+        scored, conceded, kicked = self._read_events()
+        counts["goals_scored"] += scored
+        counts["goals_conceded"] -= conceded
         if now[1] > last[1] + progress and not self.goal_seen:
             counts["ball_farther_from_goal"] -= 1.0  # only before the trial's first goal
         area = goal[AREA] if goal[SEEN] > 0.5 else 0.0
@@ -141,17 +150,105 @@ class CompositeCounts:
                 counts["goal_area_large"] += 1.0
             elif area > params["goal_area_small_threshold"]:
                 counts["goal_area_small"] += 1.0
-            if kicked and self._judge_kicks:  # the module's own verdicts, on the trial so far
-                trace = trial.trace()
-                counts["clear_shots"] = float(clear_shots(trace, self.agent,
-                                                          params["shot_clearance"]))
-                counts["wild_kicks"] = -float(wild_kicks(trace, self.agent))
+            if kicked and self._judge_kicks:
+                counts["clear_shots"], counts["wild_kicks"] = self._kick_verdicts()
             counts["first_to_ball"] = 1.0 if self.first_to_ball == self.agent else 0.0
         else:
             if goal[SEEN] > 0.5 and goal[AREA] >= params["goal_sight_threshold"]:
                 counts["goal_in_sight"] += 1.0
             if now[2] < last[2] - progress:
                 counts["closer_to_goal"] += 1.0
-        # the module's arithmetic: weighted terms, their fsum, -0.0 made 0.0
-        return math.fsum([w * c for w, c in zip(self._weight_values, counts.values(),
+        return self._sum(counts.values())
+
+    def _read_events(self) -> tuple[float, float, bool]:
+        """The events since the last call: goals scored and conceded, and whether the agent
+        kicked the ball; notes the trial's first goal and who reached the ball first."""
+        trial = self.trial
+        if len(trial.events) == self.events_read:
+            return 0.0, 0.0, False
+        events = trial.events[self.events_read:]
+        self.events_read = len(trial.events)
+        scored = conceded = 0.0
+        kicked = False
+        for event in events:
+            if event.kind == "goal":
+                self.goal_seen = True
+                if event.goal == self.attacks:
+                    scored += 1.0
+                elif event.goal == self.defends:
+                    conceded += 1.0
+            elif event.kind == "kick" and event.hit and event.robot == self.agent:
+                kicked = True
+            if self.first_to_ball is None and (
+                    event.kind == "touch" or (event.kind == "kick" and event.hit)):
+                self.first_to_ball = event.robot or ""
+        return scored, conceded, kicked
+
+    def _kick_verdicts(self) -> tuple[float, float]:
+        """The counts of ``clear_shots`` and ``wild_kicks``: the module's own verdicts, on the
+        trial so far (a kick is judged by the state right after it)."""
+        trace, params = self.trial.trace(), self.params
+        return (float(clear_shots(trace, self.agent, params["shot_clearance"])),
+                -float(wild_kicks(trace, self.agent)))
+
+    def _sum(self, counts: Iterable[float]) -> float:
+        """The module's arithmetic on counts in its terms' order: weighted terms, their fsum,
+        -0.0 made 0.0."""
+        return math.fsum([w * c for w, c in zip(self._weight_values, counts,
                                                 strict=True)]) + 0.0
+
+
+class CompiledCounts(CompositeCounts):
+    """:class:`CompositeCounts` with each tick's counting and value in one compiled call
+    (:func:`neatsoccer.learn.compiled.count_tick`); the events and the kick verdicts stay in
+    Python. The same values bit for bit (tested tick by tick)."""
+
+    def __init__(self, fitness: Fitness, trial: LiveTrial, agent: str) -> None:
+        super().__init__(fitness, trial, agent)
+        from neatsoccer.learn import compiled
+
+        self._compiled = compiled
+        self._count = compiled.count_tick
+        slot = {name: i for i, name in enumerate(compiled.TERMS)}
+        self._order = [slot[name] for name in self.weights]
+        self._layout = np.array([1 if self.player else 0, self.ball_row, self.goal_row,
+                                 *self._order], dtype=np.int64)
+        self._slots = (slot["goals_scored"], slot["goals_conceded"], slot["clear_shots"],
+                       slot["wild_kicks"], slot["first_to_ball"])
+
+    def reset(self) -> None:
+        """Start a trial (after the LiveTrial's reset): no tick counted yet."""
+        self._start()
+        compiled = self._compiled
+        me = self.trial.view.robots[self.agent]
+        state = [*self.last, self.goal_x, self.goal_y, 0.0, 1.0 if me.breakbeam else 0.0]
+        settings = [float(self.params.get(name, 0.0)) for name in compiled.SETTINGS]
+        self._tally = np.array([*[0.0] * len(compiled.TERMS), *state, *settings,
+                                *self._weight_values], dtype=float)
+
+    def update(self) -> float:
+        """Count the tick just played; the module's value on the trial so far."""
+        trial = self.trial
+        if len(trial.events) != self.events_read:
+            self._count_events()
+        view = trial.view  # the state after the tick: the floats the record holds
+        me, ball = view.robots[self.agent], view.ball
+        value = self._count(self._tally, self._layout,
+                            trial.blob_row(self.agent, trial.tick - 1), me.breakbeam,
+                            me.x, me.y, ball.x, ball.y)
+        if value != value:  # a term not finite: the module's own sum, and its errors
+            value = self._sum(self._tally[self._order].tolist())
+        return value
+
+    def _count_events(self) -> None:
+        tally = self._tally
+        scored, conceded, kicked = self._read_events()
+        goals_scored, goals_conceded, shots, wild, first = self._slots
+        tally[goals_scored] += scored
+        tally[goals_conceded] -= conceded
+        if self.goal_seen:
+            tally[self._compiled.GOAL_SEEN] = 1.0
+        if self.player:
+            if kicked and self._judge_kicks:
+                tally[shots], tally[wild] = self._kick_verdicts()
+            tally[first] = 1.0 if self.first_to_ball == self.agent else 0.0

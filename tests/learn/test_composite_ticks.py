@@ -1,12 +1,16 @@
 """The composite modules' incremental twin gives the value rescoring gives, every tick, bit for
 bit, with every term weighted; elsewhere the rewards rescore."""
 
+import math
+
 import numpy as np
 import pytest
 
 from neatsoccer.control.resolve import resolve_controller
 from neatsoccer.fitness.composite import DEFENDER_WEIGHTS, PLAYER_WEIGHTS
 from neatsoccer.fitness.registry import make_fitness
+from neatsoccer.kernels import numba_imports
+from neatsoccer.learn.composite_ticks import CompiledCounts, CompositeCounts, composite_counts
 from neatsoccer.learn.episode import Episode
 from neatsoccer.sim.trial import trial_streams
 from neatsoccer.world.loading import load_world
@@ -83,3 +87,79 @@ def test_default_weights_sum_to_the_trial_total_without_judging_kicks():
         value = make_fitness(module).evaluate(trace, agent).primary
         assert episode.rewards.value[agent] == value
         assert totals[agent] == pytest.approx(value, abs=1e-9)
+
+
+def _twins(fitness, path, episode):
+    return {agent: path(one, episode.trial, agent) for agent, one in fitness.items()}
+
+
+@pytest.mark.skipif(not numba_imports(), reason="numba is not installed")
+@pytest.mark.parametrize("weights", ["all", "default", "overflowing"])
+def test_the_compiled_counts_give_the_python_floats_every_tick(weights):
+    # several episodes, goals for and against among them, each tick's value both ways (a
+    # weight of 1e308 makes a term infinite, which the Python path sums)
+    spec = load_world("phase2_wall_v1")
+    chosen = {"all": (ALL_PLAYER, ALL_DEFENDER), "default": (None, None),
+              "overflowing": ({"ball_middle": 1e308}, {"goal_in_sight": 1e308})}[weights]
+    fitness = {"player": make_fitness("player_composite", weights=chosen[0]),
+               "defender": make_fitness("defender_composite", weights=chosen[1])}
+    episode = Episode(spec, fitness={a: "goal_only" for a in fitness}, ticks=200)
+    python = _twins(fitness, CompositeCounts, episode)
+    compiled = _twins(fitness, CompiledCounts, episode)
+    scripts = ({"player": "striker", "defender": "chase"},
+               {"player": "chase", "defender": "striker"},
+               {"player": "striker", "defender": "stop"})
+    goals = ticks = infinite = 0
+    for seed in range(9):
+        acting = {a: resolve_controller(s, spec, a) for a, s in scripts[seed % 3].items()}
+        streams = trial_streams(seed, spec.robot_names)
+        episode.reset(seed)
+        for twin in (*python.values(), *compiled.values()):
+            twin.reset()
+        for agent, controller in acting.items():
+            controller.reset(streams[agent])
+        while not episode.trial.over:
+            episode.step({a: c.act(episode.trial.observation(a)) for a, c in acting.items()})
+            ticks += 1
+            for agent in fitness:
+                reference, twin = python[agent].update(), compiled[agent].update()
+                assert twin == reference or (math.isnan(twin) and math.isnan(reference)), (
+                    seed, agent, episode.trial.tick)
+                assert math.copysign(1.0, twin) == math.copysign(1.0, reference)
+                infinite += math.isinf(reference)
+        goals += episode.trial.goal
+    assert goals >= 2 and ticks > 1000
+    assert (infinite > 0) == (weights == "overflowing")
+
+
+@pytest.mark.skipif(not numba_imports(), reason="numba is not installed")
+def test_the_compiled_fsum_is_pythons():
+    from neatsoccer.learn.compiled import fsum
+
+    rng = np.random.default_rng(0)
+    cases = [[], [0.0], [-0.0], [1e-16, 1.0, 1e16], [1e308, 1e308, -1e308], [0.1] * 10,
+             [2.0 ** 53, 1.0, -(2.0 ** 53)], [1.0, 1e100, 1.0, -1e100]]
+    cases += [list(rng.normal(size=16) * 10.0 ** rng.integers(-20, 20, size=16))
+              for _ in range(300)]
+    cases += [list(rng.integers(-250, 250, size=14) * rng.choice([0.1, 1 / 3, 6.0, 1e-3],
+                                                                 size=14))
+              for _ in range(300)]
+    for values in cases:
+        found = fsum(np.array(values, dtype=float))
+        try:
+            expected = math.fsum(values)
+        except OverflowError:
+            assert math.isnan(found), values  # the Python path then raises
+            continue
+        assert found == expected and math.copysign(1, found + 0.0) == \
+            math.copysign(1, expected + 0.0), values
+
+
+def test_the_kernels_choose_the_counting_path():
+    spec = load_world("phase2_wall_v1")
+    episode = Episode(spec, ticks=5)
+    fitness = episode.rewards.fitness["player"]
+    assert type(composite_counts(fitness, episode.trial, "player", "numpy")) is CompositeCounts
+    if numba_imports():
+        assert type(composite_counts(fitness, episode.trial, "player", "numba")) is \
+            CompiledCounts
