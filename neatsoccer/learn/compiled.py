@@ -1,4 +1,5 @@
-"""The composite modules' per-tick counts in one numba-compiled call a tick per agent.
+"""The environments' per-tick work in numba-compiled calls: each agent's composite counts
+(:func:`count_tick`) and its ``blobs`` observation (:func:`observe_blobs`).
 
 Selected by :mod:`neatsoccer.kernels`; this module imports numba.
 :class:`~neatsoccer.learn.composite_ticks.CompiledCounts` keeps an agent's counts in an array
@@ -14,6 +15,11 @@ function, not CPython's own); and the value as ``math.fsum`` gives it: :func:`fs
 CPython's algorithm, operation for operation, over the weighted terms in the module's order.
 Where a term is not finite (a weight of ``inf``) the kernel gives NaN and the Python path sums
 (and raises) as the module does. A test compares both paths tick by tick.
+
+:func:`observe_blobs` is the ``blobs`` and ``blobs_edges`` encoders' kernel that a network
+controller's compiled policy runs (:mod:`neatsoccer.control.compiled`), then the float32 array
+a learner gets: the inputs of :func:`~neatsoccer.learn.fast_blobs.rows_encoder`, bit for bit
+(tested every tick).
 """
 
 from __future__ import annotations
@@ -23,6 +29,7 @@ import math
 import numba
 import numpy as np
 
+from neatsoccer.control.compiled import _blobs
 from neatsoccer.kernels import fresh_caches
 
 fresh_caches()  # before any kernel here loads its cache (see neatsoccer.kernels)
@@ -162,3 +169,15 @@ def count_tick(tally, layout, rows, breakbeam, x, y, ball_x, ball_y):
     for k in range(terms):
         products[k] = tally[WEIGHTS + k] * tally[layout[ORDER + k]]
     return fsum(products) + 0.0
+
+
+@numba.njit(cache=True)
+def observe_blobs(rows, plan, breakbeam, stalled, observation):
+    """A ``blobs`` encoder's inputs from a camera's (C, 6) ``rows`` into the float32 array
+    ``observation``. ``plan``: (2, T) per target its row (-1 where the camera lacks its
+    colour), then 1 where it has edge inputs. (Filling an array made in Python costs less
+    than returning a new one.)"""
+    values = np.empty(observation.shape[0])
+    _blobs(rows, plan[0], plan[1] != 0, breakbeam, stalled, values)
+    for k in range(values.shape[0]):
+        observation[k] = values[k]

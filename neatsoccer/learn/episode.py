@@ -26,7 +26,7 @@ from neatsoccer.errors import SpecError
 from neatsoccer.frozen import frozen
 from neatsoccer.layout import BLOB_FIELDS
 from neatsoccer.learn.bounds import BLOB_TABLE, blob_table_bounds, encoder_bounds
-from neatsoccer.learn.fast_blobs import rows_encoder
+from neatsoccer.learn.fast_blobs import compiled_rows_encoder, rows_encoder
 from neatsoccer.learn.live import SOURCE, LiveTrial
 from neatsoccer.learn.rewards import FitnessChoice, TickRewards, fitness_for_agents
 from neatsoccer.sim.trial import DEFAULT_TICKS, TrialOptions
@@ -92,6 +92,10 @@ class Episode:
             agent: make_encoder(encoder, spec, agent) for agent in self.agents}
         self._encode = {a: rows_encoder(e, self.trial.colours) or e.encode
                         for a, e in self.encoders.items()}
+        compiled = {a: compiled_rows_encoder(e, self.trial.colours)
+                    for a, e in self.encoders.items()}
+        self._compiled_encode = compiled if all(compiled.values()) and compiled else {}
+        """Agent -> its encoder's compiled twin, where every agent's has one (else empty)."""
         if encoder is None:
             empty = np.zeros(0, dtype=np.float32)
             self.bounds = dict.fromkeys(self.agents, (empty, empty))
@@ -149,6 +153,10 @@ class Episode:
         if not self.encoders:
             return {a: trial.blobs(a).as_array(trial.colours).astype(np.float32)
                     for a in self.agents}
+        if self._compiled_encode:
+            robots = trial.view.robots
+            return {a: encode(trial.blobs(a).rows, robots[a].breakbeam, robots[a].stalled)
+                    for a, encode in self._compiled_encode.items()}
         return {a: np.array(encode(trial.observation(a)), dtype=np.float32)
                 for a, encode in self._encode.items()}
 

@@ -5,6 +5,10 @@
 environment step. This reads the camera's rows once and computes the same inputs from the same
 floats, so the result is identical (tested on every tick of trials); the encoders with state
 (``blobs_edges_motion``, ``blobs_edges_met``) and ``paper7`` keep their own ``encode``.
+
+With numba, :func:`compiled_rows_encoder` computes the same inputs, float32 as a learner gets
+them, in one compiled call (:func:`neatsoccer.learn.compiled.observe_blobs`; tested every tick
+against this one).
 """
 
 from __future__ import annotations
@@ -12,8 +16,11 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 
+import numpy as np
+
 from neatsoccer.control.encoders import BlobsEncoder, Encoder
 from neatsoccer.control.protocol import Observation
+from neatsoccer.kernels import Kernels, default_kernels
 
 RowsEncoder = Callable[[Observation], list[float]]
 
@@ -48,3 +55,34 @@ def rows_encoder(encoder: Encoder, colours: tuple[str, ...]) -> RowsEncoder | No
         return inputs
 
     return encode
+
+
+class CompiledRowsEncoder:
+    """The twin of a ``blobs`` or ``blobs_edges`` encoder in one compiled call: called with a
+    camera's (C, 6) rows, the breakbeam and the stall flag, it gives the inputs
+    :func:`rows_encoder` gives, as a new float32 array."""
+
+    def __init__(self, encoder: BlobsEncoder, colours: tuple[str, ...]) -> None:
+        from neatsoccer.learn.compiled import observe_blobs
+
+        index = {name: i for i, name in enumerate(colours)}
+        self._observe = observe_blobs
+        self._plan = np.array([[index.get(colour, -1) for _, colour in encoder.targets],
+                               [prefix in encoder.edges for prefix, _ in encoder.targets]],
+                              dtype=np.int64)
+        self._size = len(encoder.input_names)
+
+    def __call__(self, rows: np.ndarray, breakbeam: bool, stalled: bool) -> np.ndarray:
+        observation = np.empty(self._size, dtype=np.float32)
+        self._observe(rows, self._plan, breakbeam, stalled, observation)
+        return observation
+
+
+def compiled_rows_encoder(encoder: Encoder, colours: tuple[str, ...],
+                          kernels: Kernels | None = None) -> CompiledRowsEncoder | None:
+    """The compiled twin of ``encoder`` for a camera of ``colours``, or None where there is
+    none (an encoder :func:`rows_encoder` does not twin, or ``kernels`` (default
+    :func:`~neatsoccer.kernels.default_kernels`) ``numpy``)."""
+    if type(encoder) is not BlobsEncoder or (kernels or default_kernels()) != "numba":
+        return None
+    return CompiledRowsEncoder(encoder, colours)

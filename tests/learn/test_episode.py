@@ -13,6 +13,7 @@ from neatsoccer.control.encoders import make_encoder
 from neatsoccer.control.resolve import resolve_controller
 from neatsoccer.errors import NeatsoccerError, SpecError
 from neatsoccer.fitness.registry import make_fitness
+from neatsoccer.kernels import numba_imports
 from neatsoccer.learn.bounds import encoder_bounds
 from neatsoccer.learn.episode import Episode, to_action
 from neatsoccer.learn.live import LiveTrial
@@ -229,6 +230,33 @@ def test_the_row_encoder_gives_the_encoders_inputs_every_tick(wall2, name):
             checked += sum(seen.blobs[c].seen for c in seen.blobs)
         episode.step({a: rng.uniform(-1, 1, 3) for a in episode.agents})
     assert checked > 60  # blobs were seen, not only the all-unseen case
+
+
+@pytest.mark.skipif(not numba_imports(), reason="numba is not installed")
+@pytest.mark.parametrize("name", ["blobs", "blobs_edges"])
+def test_the_compiled_row_encoder_gives_the_row_encoders_floats_every_tick(wall2, name):
+    from neatsoccer.learn.fast_blobs import compiled_rows_encoder, rows_encoder
+
+    episode = Episode(wall2, encoder=name, ticks=80, rewards=False)
+    assert episode._compiled_encode  # what the episode's observations come from
+    rng = np.random.default_rng(5)
+    episode.reset(7)
+    checked = 0
+    while not episode.trial.over:
+        observations = episode.observations()
+        for agent, encoder in episode.encoders.items():
+            seen = episode.trial.observation(agent)
+            python = np.array(rows_encoder(encoder, episode.trial.colours)(seen),
+                              dtype=np.float32)
+            twin = compiled_rows_encoder(encoder, episode.trial.colours, "numba")
+            for found in (twin(seen.blobs.rows, seen.breakbeam, seen.stalled),
+                          observations[agent]):
+                assert found.dtype == np.float32 and found.tobytes() == python.tobytes()
+            checked += sum(seen.blobs[c].seen for c in seen.blobs)
+        episode.step({a: rng.uniform(-1, 1, 3) for a in episode.agents})
+    assert checked > 80
+    assert compiled_rows_encoder(episode.encoders["player"], episode.trial.colours,
+                                 "numpy") is None
 
 
 def test_without_an_encoder_the_agents_carry_no_camera_and_play_the_same_trial(wall2):
