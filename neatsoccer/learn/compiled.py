@@ -1,5 +1,6 @@
 """The environments' per-tick work in numba-compiled calls: each agent's composite counts
-(:func:`count_tick`) and its ``blobs`` observation (:func:`observe_blobs`).
+(:func:`count_tick`) and its ``blobs`` observation (:func:`observe_blobs`), or both in one
+call (:func:`agent_tick`).
 
 Selected by :mod:`neatsoccer.kernels`; this module imports numba.
 :class:`~neatsoccer.learn.composite_ticks.CompiledCounts` keeps an agent's counts in an array
@@ -60,10 +61,10 @@ HALF, PROGRESS, LARGE, SMALL, SIGHT = range(TO_BALL + len(STATE),
 WEIGHTS = SIGHT + 1
 """Where a tally's weights begin."""
 
-PLAYER, BALL_ROW, GOAL_ROW, ORDER = range(4)
+PLAYER, BALL_ROW, GOAL_ROW, TERM_COUNT, ORDER = range(5)
 """The slots of a layout: 1 for ``player_composite``'s terms (0 ``defender_composite``'s),
-the camera rows of the ball and the target goal, then the module's terms' slots in its
-order."""
+the camera rows of the ball and the target goal, the module's number of terms, then their
+slots in its order (and for :func:`agent_tick`, the encoder's plan)."""
 
 SEEN, X, AREA = 0, 1, 5
 """Columns of a blob row (``BLOB_FIELDS``)."""
@@ -164,7 +165,7 @@ def count_tick(tally, layout, rows, breakbeam, x, y, ball_x, ball_y):
         if to_goal < tally[TO_GOAL] - progress:
             tally[CLOSER_TO_GOAL] += 1.0
     tally[TO_BALL], tally[BALL_TO_GOAL], tally[TO_GOAL] = to_ball, ball_to_goal, to_goal
-    terms = layout.shape[0] - ORDER
+    terms = layout[TERM_COUNT]
     products = np.empty(terms)
     for k in range(terms):
         products[k] = tally[WEIGHTS + k] * tally[layout[ORDER + k]]
@@ -181,3 +182,21 @@ def observe_blobs(rows, plan, breakbeam, stalled, observation):
     _blobs(rows, plan[0], plan[1] != 0, breakbeam, stalled, values)
     for k in range(values.shape[0]):
         observation[k] = values[k]
+
+
+@numba.njit(cache=True)
+def agent_tick(tally, layout, rows, breakbeam, stalled, x, y, ball_x, ball_y, look,
+               observation):
+    """:func:`count_tick` and :func:`observe_blobs` in one call, for an agent whose rewards
+    and observation are both compiled: counts the tick chosen on ``rows`` and gives the
+    module's value; encodes the next tick's ``look`` into ``observation``. ``layout``: the
+    counts' layout (:data:`PLAYER`), then the encoder's (2, T) plan, flattened; ``stalled``:
+    the agent's stall flag after the tick."""
+    start = ORDER + layout[TERM_COUNT]
+    targets = (layout.shape[0] - start) // 2
+    values = np.empty(observation.shape[0])
+    _blobs(look, layout[start:start + targets], layout[start + targets:] != 0, breakbeam,
+           stalled, values)
+    for k in range(values.shape[0]):
+        observation[k] = values[k]
+    return count_tick(tally, layout, rows, breakbeam, x, y, ball_x, ball_y)

@@ -32,6 +32,7 @@ from neatsoccer.fitness.composite import defender_composite, player_composite
 from neatsoccer.fitness.registry import Fitness
 from neatsoccer.fitness.signals import clear_shots, wild_kicks
 from neatsoccer.kernels import Kernels, default_kernels, note_fallback
+from neatsoccer.learn.fast_blobs import CompiledRowsEncoder
 from neatsoccer.learn.live import LiveTrial
 
 SEEN, X, AREA = 0, 1, 5
@@ -62,6 +63,11 @@ def composite_counts(fitness: Fitness, trial: LiveTrial, agent: str,
     if kernels == "numba":
         return CompiledCounts(fitness, trial, agent)
     return CompositeCounts(fitness, trial, agent)
+
+
+_UNCOUNTED = frozenset(("stall", "collision"))
+"""The event kinds no composite term counts (the most frequent: most ticks with events have
+only these)."""
 
 
 class CompositeCounts:
@@ -163,24 +169,26 @@ class CompositeCounts:
     def _read_events(self) -> tuple[float, float, bool]:
         """The events since the last call: goals scored and conceded, and whether the agent
         kicked the ball; notes the trial's first goal and who reached the ball first."""
-        trial = self.trial
-        if len(trial.events) == self.events_read:
+        events = self.trial.events
+        if len(events) == self.events_read:
             return 0.0, 0.0, False
-        events = trial.events[self.events_read:]
-        self.events_read = len(trial.events)
+        new, self.events_read = events[self.events_read:], len(events)
         scored = conceded = 0.0
         kicked = False
-        for event in events:
-            if event.kind == "goal":
+        for event in new:
+            kind = event.kind
+            if kind in _UNCOUNTED:
+                continue
+            if kind == "goal":
                 self.goal_seen = True
                 if event.goal == self.attacks:
                     scored += 1.0
                 elif event.goal == self.defends:
                     conceded += 1.0
-            elif event.kind == "kick" and event.hit and event.robot == self.agent:
+            elif kind == "kick" and event.hit and event.robot == self.agent:
                 kicked = True
             if self.first_to_ball is None and (
-                    event.kind == "touch" or (event.kind == "kick" and event.hit)):
+                    kind == "touch" or (kind == "kick" and event.hit)):
                 self.first_to_ball = event.robot or ""
         return scored, conceded, kicked
 
@@ -212,7 +220,7 @@ class CompiledCounts(CompositeCounts):
         slot = {name: i for i, name in enumerate(compiled.TERMS)}
         self._order = [slot[name] for name in self.weights]
         self._layout = np.array([1 if self.player else 0, self.ball_row, self.goal_row,
-                                 *self._order], dtype=np.int64)
+                                 len(self._order), *self._order], dtype=np.int64)
         self._slots = (slot["goals_scored"], slot["goals_conceded"], slot["clear_shots"],
                        slot["wild_kicks"], slot["first_to_ball"])
 
@@ -240,15 +248,75 @@ class CompiledCounts(CompositeCounts):
             value = self._sum(self._tally[self._order].tolist())
         return value
 
+    def _tally_layout(self, encoder: CompiledRowsEncoder) -> np.ndarray:
+        """The layout (:data:`neatsoccer.learn.compiled.PLAYER`), then ``encoder``'s plan:
+        what :func:`~neatsoccer.learn.compiled.agent_tick` reads."""
+        return np.concatenate([self._layout, encoder.plan.ravel()])
+
     def _count_events(self) -> None:
-        tally = self._tally
+        """The events' counts into the tally, where they changed (most ticks' events are
+        stalls and collisions, which change none)."""
+        first, goal_seen = self.first_to_ball, self.goal_seen
         scored, conceded, kicked = self._read_events()
-        goals_scored, goals_conceded, shots, wild, first = self._slots
-        tally[goals_scored] += scored
-        tally[goals_conceded] -= conceded
-        if self.goal_seen:
+        goals_scored, goals_conceded, shots, wild, first_slot = self._slots
+        tally = self._tally
+        if scored or conceded:
+            tally[goals_scored] += scored
+            tally[goals_conceded] -= conceded
+        if self.goal_seen != goal_seen:
             tally[self._compiled.GOAL_SEEN] = 1.0
         if self.player:
             if kicked and self._judge_kicks:
                 tally[shots], tally[wild] = self._kick_verdicts()
-            tally[first] = 1.0 if self.first_to_ball == self.agent else 0.0
+            if self.first_to_ball != first:
+                tally[first_slot] = 1.0 if self.first_to_ball == self.agent else 0.0
+
+
+class AgentTicks:
+    """Each agent's reward and observation in one compiled call a tick
+    (:func:`neatsoccer.learn.compiled.agent_tick`), for agents that all have compiled counts
+    and a compiled ``blobs`` encoder: :meth:`step` gives what
+    :meth:`TickRewards.step <neatsoccer.learn.rewards.TickRewards.step>` and the encoders
+    give, the same floats (tested)."""
+
+    def __init__(self, agents: tuple[tuple[CompiledCounts, CompiledRowsEncoder], ...],
+                 trial: LiveTrial) -> None:
+        from neatsoccer.learn.compiled import agent_tick
+
+        self.trial = trial
+        self._agent_tick = agent_tick
+        self._agents = tuple((twin.agent, twin, twin._tally_layout(encoder), encoder.size)
+                             for twin, encoder in agents)
+
+    def step(self, value: dict[str, float]) -> tuple[dict[str, np.ndarray], dict[str, float]]:
+        """The observations and the rewards of the tick the trial just played; ``value``
+        (agent -> its module's value so far) is kept up."""
+        trial = self.trial
+        view = trial.view  # the state after the tick: the floats the record holds
+        robots, ball = view.robots, view.ball
+        tick = trial.tick - 1
+        events = trial.events
+        read = self._agents[0][1].events_read  # every twin has read as far
+        if len(events) != read:
+            counted = False
+            for event in events[read:]:
+                if event.kind not in _UNCOUNTED:
+                    counted = True
+                    break
+            for _, twin, _, _ in self._agents:
+                if counted:
+                    twin._count_events()
+                else:
+                    twin.events_read = len(events)
+        observations, rewards = {}, {}
+        for agent, twin, layout, size in self._agents:
+            me = robots[agent]
+            observations[agent] = observation = np.empty(size, dtype=np.float32)
+            now = self._agent_tick(twin._tally, layout, trial.blob_row(agent, tick),
+                                   me.breakbeam, me.stalled, me.x, me.y, ball.x, ball.y,
+                                   trial.blobs(agent).rows, observation)
+            if now != now:  # a term not finite: the module's own sum, and its errors
+                now = twin._sum(twin._tally[twin._order].tolist())
+            rewards[agent] = now - value[agent]
+            value[agent] = now
+        return observations, rewards

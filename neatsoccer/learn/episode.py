@@ -26,6 +26,7 @@ from neatsoccer.errors import SpecError
 from neatsoccer.frozen import frozen
 from neatsoccer.layout import BLOB_FIELDS
 from neatsoccer.learn.bounds import BLOB_TABLE, blob_table_bounds, encoder_bounds
+from neatsoccer.learn.composite_ticks import AgentTicks, CompiledCounts
 from neatsoccer.learn.fast_blobs import compiled_rows_encoder, rows_encoder
 from neatsoccer.learn.live import SOURCE, LiveTrial
 from neatsoccer.learn.rewards import FitnessChoice, TickRewards, fitness_for_agents
@@ -108,6 +109,13 @@ class Episode:
         self.rewards = TickRewards(fitness_for_agents(fitness, spec, self.agents, SOURCE)
                                    if rewards else {}, self.trial)
         self._agent_set = frozenset(self.agents)
+        twins = self.rewards.counts
+        self._agent_ticks = AgentTicks(
+            tuple((twins[agent], self._compiled_encode[agent]) for agent in self.agents),
+            self.trial) if self._compiled_encode and rewards and all(
+            type(twins[agent]) is CompiledCounts for agent in self.agents) else None
+        """Where every agent has compiled counts and a compiled encoder: the tick's reward
+        and observation in one compiled call each."""
         self.seed: int | tuple[int, ...] | None = None
         """The trial seed of the current episode."""
         self._base: int | None = None
@@ -155,7 +163,8 @@ class Episode:
                     for a in self.agents}
         if self._compiled_encode:
             robots = trial.view.robots
-            return {a: encode(trial.blobs(a).rows, robots[a].breakbeam, robots[a].stalled)
+            blobs = trial.blobs
+            return {a: encode(blobs(a).rows, robots[a].breakbeam, robots[a].stalled)
                     for a, encode in self._compiled_encode.items()}
         return {a: np.array(encode(trial.observation(a)), dtype=np.float32)
                 for a, encode in self._encode.items()}
@@ -167,6 +176,12 @@ class Episode:
         if agent in self.rewards.value:
             info["fitness"] = self.rewards.value[agent]
         return info
+
+    def infos(self, agents: Sequence[str]) -> dict[str, dict[str, Any]]:
+        """:meth:`info` of each of ``agents``, each a new dict."""
+        tick, value = self.trial.tick, self.rewards.value
+        return {agent: {"tick": tick, "fitness": value[agent]} if agent in value else
+                {"tick": tick} for agent in agents}
 
     def step(self, actions: Mapping[str, Any]) -> tuple[dict[str, np.ndarray],
                                                         dict[str, float], bool, bool]:
@@ -184,10 +199,14 @@ class Episode:
         chosen = {a: to_action(actions[a], a) for a in self.agents}
         trial = self.trial
         trial.step(chosen)
-        rewards = self.rewards.step() if self.rewards.fitness else \
-            dict.fromkeys(self.agents, 0.0)
+        if self._agent_ticks is not None:
+            observations, rewards = self._agent_ticks.step(self.rewards.value)
+        else:
+            rewards = self.rewards.step() if self.rewards.fitness else \
+                dict.fromkeys(self.agents, 0.0)
+            observations = self.observations()
         ended_by_goal = trial.goal and trial.options.stop_on_goal
-        return self.observations(), rewards, ended_by_goal, not ended_by_goal and trial.over
+        return observations, rewards, ended_by_goal, not ended_by_goal and trial.over
 
 
 def to_action(value: Any, agent: str) -> Action:

@@ -67,14 +67,17 @@ class CompiledRowsEncoder:
 
         index = {name: i for i, name in enumerate(colours)}
         self._observe = observe_blobs
-        self._plan = np.array([[index.get(colour, -1) for _, colour in encoder.targets],
-                               [prefix in encoder.edges for prefix, _ in encoder.targets]],
-                              dtype=np.int64)
-        self._size = len(encoder.input_names)
+        self.plan = np.array([[index.get(colour, -1) for _, colour in encoder.targets],
+                              [prefix in encoder.edges for prefix, _ in encoder.targets]],
+                             dtype=np.int64)
+        """(2, T) per target its camera row (-1 where the camera lacks its colour), then 1
+        where it has edge inputs."""
+        self.size = len(encoder.input_names)
+        """The observation's length."""
 
     def __call__(self, rows: np.ndarray, breakbeam: bool, stalled: bool) -> np.ndarray:
-        observation = np.empty(self._size, dtype=np.float32)
-        self._observe(rows, self._plan, breakbeam, stalled, observation)
+        observation = np.empty(self.size, dtype=np.float32)
+        self._observe(rows, self.plan, breakbeam, stalled, observation)
         return observation
 
 

@@ -95,7 +95,7 @@ class SoccerParallelEnv(ParallelEnv):
         pass
 
     def _infos(self) -> dict[str, dict]:
-        return {agent: self.episode.info(agent) for agent in self.agents}
+        return self.episode.infos(self.agents)
 
 
 def parallel_env(world: Any = "phase2_wall_v1", **settings: Any) -> SoccerParallelEnv:

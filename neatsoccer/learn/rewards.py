@@ -96,10 +96,11 @@ class TickRewards:
     def step(self) -> dict[str, float]:
         """The rewards for the tick the trial just played."""
         rewards = {}
+        value, counts = self.value, self.counts
         for agent, fitness in self.fitness.items():
-            counts = self.counts[agent]
-            now = counts.update() if counts is not None else \
+            twin = counts[agent]
+            now = twin.update() if twin is not None else \
                 fitness.evaluate(self.trial.trace(), agent).primary
-            rewards[agent] = now - self.value[agent]
-            self.value[agent] = now
+            rewards[agent] = now - value[agent]
+            value[agent] = now
         return rewards

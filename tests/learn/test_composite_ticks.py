@@ -163,3 +163,47 @@ def test_the_kernels_choose_the_counting_path():
     if numba_imports():
         assert type(composite_counts(fitness, episode.trial, "player", "numba")) is \
             CompiledCounts
+
+
+@pytest.mark.skipif(not numba_imports(), reason="numba is not installed")
+@pytest.mark.parametrize("encoder", ["blobs", "blobs_edges"])
+def test_the_one_call_a_tick_gives_the_python_rewards_and_observations(encoder):
+    # the episode's own path (AgentTicks: counts and observation in one compiled call)
+    # against the Python twin and the row encoder, tick by tick, goals included
+    from neatsoccer.learn.fast_blobs import rows_encoder
+
+    spec = load_world("phase2_wall_v1")
+    fitness = {"player": make_fitness("player_composite", weights=ALL_PLAYER),
+               "defender": make_fitness("defender_composite", weights=ALL_DEFENDER)}
+    episode = Episode(spec, fitness=fitness, encoder=encoder, ticks=200)
+    assert episode._agent_ticks is not None
+    python = _twins(fitness, CompositeCounts, episode)
+    encoders = {a: rows_encoder(e, episode.trial.colours) for a, e in episode.encoders.items()}
+    goals = 0
+    for seed, scripts in enumerate(({"player": "striker", "defender": "chase"},
+                                    {"player": "chase", "defender": "striker"},
+                                    {"player": "striker", "defender": "stop"},
+                                    {"player": "striker", "defender": "chase"})):
+        acting = {a: resolve_controller(s, spec, a) for a, s in scripts.items()}
+        streams = trial_streams(seed, spec.robot_names)
+        episode.reset(seed)
+        for twin in python.values():
+            twin.reset()
+        for agent, controller in acting.items():
+            controller.reset(streams[agent])
+        total = dict.fromkeys(fitness, 0.0)
+        while not episode.trial.over:
+            observations, rewards, _, _ = episode.step(
+                {a: c.act(episode.trial.observation(a)) for a, c in acting.items()})
+            for agent in fitness:
+                assert episode.rewards.value[agent] == python[agent].update()
+                seen = np.array(encoders[agent](episode.trial.observation(agent)),
+                                dtype=np.float32)
+                assert observations[agent].tobytes() == seen.tobytes()
+                total[agent] += rewards[agent]
+        trace = episode.trial.trace()
+        for agent, one in fitness.items():
+            assert episode.rewards.value[agent] == one.evaluate(trace, agent).primary
+            assert total[agent] == pytest.approx(episode.rewards.value[agent], abs=1e-9)
+        goals += episode.trial.goal
+    assert goals >= 1
