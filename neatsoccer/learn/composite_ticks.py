@@ -309,12 +309,14 @@ class AgentTicks:
                 else:
                     twin.events_read = len(events)
         observations, rewards = {}, {}
+        agent_tick, empty, blob_row, blobs = self._agent_tick, np.empty, trial.blob_row, \
+            trial.blobs
         for agent, twin, layout, size in self._agents:
             me = robots[agent]
-            observations[agent] = observation = np.empty(size, dtype=np.float32)
-            now = self._agent_tick(twin._tally, layout, trial.blob_row(agent, tick),
-                                   me.breakbeam, me.stalled, me.x, me.y, ball.x, ball.y,
-                                   trial.blobs(agent).rows, observation)
+            observations[agent] = observation = empty(size, dtype=np.float32)
+            now = agent_tick(twin._tally, layout, blob_row(agent, tick), me.breakbeam,
+                             me.stalled, me.x, me.y, ball.x, ball.y, blobs(agent).rows,
+                             observation)
             if now != now:  # a term not finite: the module's own sum, and its errors
                 now = twin._sum(twin._tally[twin._order].tolist())
             rewards[agent] = now - value[agent]

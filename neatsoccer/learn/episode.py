@@ -162,10 +162,12 @@ class Episode:
             return {a: trial.blobs(a).as_array(trial.colours).astype(np.float32)
                     for a in self.agents}
         if self._compiled_encode:
-            robots = trial.view.robots
-            blobs = trial.blobs
-            return {a: encode(blobs(a).rows, robots[a].breakbeam, robots[a].stalled)
-                    for a, encode in self._compiled_encode.items()}
+            robots, blobs = trial.view.robots, trial.blobs
+            observations = {}
+            for agent, encode in self._compiled_encode.items():
+                me = robots[agent]
+                observations[agent] = encode(blobs(agent).rows, me.breakbeam, me.stalled)
+            return observations
         return {a: np.array(encode(trial.observation(a)), dtype=np.float32)
                 for a, encode in self._encode.items()}
 
