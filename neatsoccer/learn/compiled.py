@@ -173,14 +173,13 @@ def count_tick(tally, layout, rows, breakbeam, x, y, ball_x, ball_y):
 
 
 @numba.njit(cache=True)
-def observe_blobs(rows, plan, breakbeam, stalled, observation):
+def observe_blobs(rows, plan, breakbeam, stalled, values, observation):
     """A ``blobs`` encoder's inputs from a camera's (C, 6) ``rows`` into the float32 array
     ``observation``. ``plan``: (2, T) per target its row (-1 where the camera lacks its
-    colour), then 1 where it has edge inputs. (Filling an array made in Python costs less
-    than returning a new one.)"""
-    values = np.empty(observation.shape[0])
-    _blobs(rows, plan[0], plan[1] != 0, breakbeam, stalled, values)
-    for k in range(values.shape[0]):
+    colour), then 1 where it has edge inputs; ``values``: float64 room for the inputs.
+    (Filling an array made in Python costs less than returning a new one.)"""
+    _blobs(rows, plan[0], plan[1], breakbeam, stalled, values)
+    for k in range(observation.shape[0]):
         observation[k] = values[k]
 
 
@@ -195,8 +194,8 @@ def agent_tick(tally, layout, rows, breakbeam, stalled, x, y, ball_x, ball_y, lo
     start = ORDER + layout[TERM_COUNT]
     targets = (layout.shape[0] - start) // 2
     values = np.empty(observation.shape[0])
-    _blobs(look, layout[start:start + targets], layout[start + targets:] != 0, breakbeam,
-           stalled, values)
+    _blobs(look, layout[start:start + targets], layout[start + targets:], breakbeam, stalled,
+           values)
     for k in range(values.shape[0]):
         observation[k] = values[k]
     return count_tick(tally, layout, rows, breakbeam, x, y, ball_x, ball_y)

@@ -74,10 +74,11 @@ class CompiledRowsEncoder:
         where it has edge inputs."""
         self.size = len(encoder.input_names)
         """The observation's length."""
+        self._values = np.empty(self.size)
 
     def __call__(self, rows: np.ndarray, breakbeam: bool, stalled: bool) -> np.ndarray:
         observation = np.empty(self.size, dtype=np.float32)
-        self._observe(rows, self.plan, breakbeam, stalled, observation)
+        self._observe(rows, self.plan, breakbeam, stalled, self._values, observation)
         return observation
 
 
