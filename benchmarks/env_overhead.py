@@ -8,10 +8,11 @@ in one run:
   modules score it once (what a generation does per match);
 - ``env``: a ``SoccerParallelEnv`` with the player and the defender as agents (``blobs``
   encoder), the same scripts acting for them on ``env.observation_of(agent)`` and handing
-  their actions in as arrays, as a learner would; per-tick rewards rescore the trial so far
-  (:mod:`neatsoccer.learn.rewards`);
+  their actions in as arrays, as a learner would; per-tick rewards from the composite
+  modules' counts (:mod:`neatsoccer.learn.rewards`; with numba, each agent's counts and
+  observation in one compiled call, :mod:`neatsoccer.learn.compiled`);
 - ``env_no_rewards``: the same with ``rewards=False``: observations, actions and the record,
-  without the per-tick rescoring.
+  without the per-tick counts.
 
 Each way's ticks are checked to be the own loop's (the env plays the same trial). Times are the
 process's CPU time (``time.process_time``), so waits on a machine shared with other work do not
