@@ -9,7 +9,7 @@ import pytest
 from neatsoccer.control.resolve import resolve_controller
 from neatsoccer.fitness.composite import DEFENDER_WEIGHTS, PLAYER_WEIGHTS
 from neatsoccer.fitness.registry import make_fitness
-from neatsoccer.kernels import numba_imports
+from neatsoccer.kernels import default_kernels, numba_imports
 from neatsoccer.learn.composite_ticks import CompiledCounts, CompositeCounts, composite_counts
 from neatsoccer.learn.episode import Episode
 from neatsoccer.sim.trial import trial_streams
@@ -165,7 +165,7 @@ def test_the_kernels_choose_the_counting_path():
             CompiledCounts
 
 
-@pytest.mark.skipif(not numba_imports(), reason="numba is not installed")
+@pytest.mark.skipif(default_kernels() != "numba", reason="the numba kernels are off")
 @pytest.mark.parametrize("encoder", ["blobs", "blobs_edges"])
 def test_the_one_call_a_tick_gives_the_python_rewards_and_observations(encoder):
     # the episode's own path (AgentTicks: counts and observation in one compiled call)

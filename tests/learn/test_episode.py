@@ -13,7 +13,7 @@ from neatsoccer.control.encoders import make_encoder
 from neatsoccer.control.resolve import resolve_controller
 from neatsoccer.errors import NeatsoccerError, SpecError
 from neatsoccer.fitness.registry import make_fitness
-from neatsoccer.kernels import numba_imports
+from neatsoccer.kernels import default_kernels
 from neatsoccer.learn.bounds import encoder_bounds
 from neatsoccer.learn.episode import Episode, to_action
 from neatsoccer.learn.live import LiveTrial
@@ -232,7 +232,7 @@ def test_the_row_encoder_gives_the_encoders_inputs_every_tick(wall2, name):
     assert checked > 60  # blobs were seen, not only the all-unseen case
 
 
-@pytest.mark.skipif(not numba_imports(), reason="numba is not installed")
+@pytest.mark.skipif(default_kernels() != "numba", reason="the numba kernels are off")
 @pytest.mark.parametrize("name", ["blobs", "blobs_edges"])
 def test_the_compiled_row_encoder_gives_the_row_encoders_floats_every_tick(wall2, name):
     from neatsoccer.learn.fast_blobs import compiled_rows_encoder, rows_encoder
