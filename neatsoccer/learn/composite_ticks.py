@@ -298,11 +298,16 @@ class AgentTicks:
         events = trial.events
         read = self._agents[0][1].events_read  # every twin has read as far
         if len(events) != read:
+            # only goals, kicks that hit, and touches until someone reached the ball count
+            first_known = self._agents[0][1].first_to_ball is not None
             counted = False
             for event in events[read:]:
-                if event.kind not in _UNCOUNTED:
-                    counted = True
-                    break
+                kind = event.kind
+                if kind in _UNCOUNTED or (kind == "touch" and first_known) or (
+                        kind == "kick" and not event.hit):
+                    continue
+                counted = True
+                break
             for _, twin, _, _ in self._agents:
                 if counted:
                     twin._count_events()
