@@ -14,7 +14,9 @@ an old kick's verdict never changes.
 With numba (:mod:`neatsoccer.kernels`), :class:`CompiledCounts` does each tick's counting and
 sum in one compiled call (:mod:`neatsoccer.learn.compiled`), the events and the kick verdicts
 in Python as here: the same values bit for bit (tested tick by tick against this class, which
-stays the reference and the path without numba).
+stays the reference and the path without numba). Where every agent also observes through a
+compiled ``blobs`` encoder, :class:`AgentTicks` makes that call give the agent's observation
+too, so an environment step costs one compiled call per agent.
 
 Where the counts would not be whole numbers (``ball_view_proximity`` above 0 scales the camera
 terms per tick) or the module would raise (no goal on the attacked side, no such blob colour),
