@@ -17,6 +17,8 @@ from neatsoccer.world.scenario import draw_scenario
 from neatsoccer.world.world import World
 
 SHIPPED = Path(__file__).resolve().parents[1] / "genomes"
+COMPILED = pytest.mark.skipif(kernels.default_kernels() != "numba",
+                              reason="numba is not installed or NEATSOCCER_NUMBA=0")
 GENOMES = {role: str(SHIPPED / f"phase2-seed1-{role}.json") for role in ("player", "defender")}
 
 
@@ -34,7 +36,7 @@ def test_numpy_asked_for_turns_every_path_off_and_says_so(monkeypatch):
         assert not entry.used and "NEATSOCCER_NUMBA=0" in entry.reason
 
 
-@pytest.mark.skipif(not kernels.numba_imports(), reason="numba is not installed")
+@COMPILED
 def test_a_trial_that_falls_back_is_counted_with_its_reason(phase2):
     before = dict(kernels.status()["trial"].fallbacks)
     controllers = {r.name: resolve_controller("chase" if r.role != "goalie" else "goalie",
@@ -46,7 +48,7 @@ def test_a_trial_that_falls_back_is_counted_with_its_reason(phase2):
     assert after.get(reason, 0) == before.get(reason, 0) + 1
 
 
-@pytest.mark.skipif(not kernels.numba_imports(), reason="numba is not installed")
+@COMPILED
 def test_plan_says_why_a_trial_is_not_compiled(phase2):
     from neatsoccer.sim import compiled
 
@@ -57,7 +59,7 @@ def test_plan_says_why_a_trial_is_not_compiled(phase2):
     assert "perceptual decay" in compiled.plan_or_reason(world, camera, goalie, {}, False)
 
 
-@pytest.mark.skipif(not kernels.numba_imports(), reason="numba is not installed")
+@COMPILED
 def test_a_compiled_trial_is_counted(phase2):
     before = kernels.status()["trial"].compiled
     controllers = {r.name: resolve_controller(GENOMES.get(r.role, "goalie"), phase2, r.name)
