@@ -207,9 +207,10 @@ def play_games(player: str, world: str, opponent: str, games: int = 200, seed: i
     options = TrialOptions(ticks=ticks)
     won = lost = 0
     rates = []
+    # made once (a policy file is read once); run_trial resets each at every game's start
+    controllers = {n: resolve_controller(c, spec, n, "--player" if n in learners
+                                         else "--opponent") for n, c in names.items()}
     for i in range(games):
-        controllers = {n: resolve_controller(c, spec, n, "--player" if n in learners
-                                             else "--opponent") for n, c in names.items()}
         trace = run_trial(spec, (HELD_OUT, EVALUATION, seed, i), controllers, None, options)
         goals = [e for e in trace.events if e.kind == "goal"]
         own = sum(1 for g in goals if g.scoring_team == team)
