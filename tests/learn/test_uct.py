@@ -72,7 +72,9 @@ def test_search_needs_exactly_one_budget():
     search, _ = _bandit()
     with pytest.raises(ValueError, match="exactly one"):
         search.run()
-    assert search.run(milliseconds=5.0) == "b" and search.root.visits >= 1
+    # a time budget plays as many rollouts as fit (few on a busy machine): which arm is best
+    # after them is not fixed, only that it is one of the tree's and that one was played
+    assert search.run(milliseconds=5.0) in ARMS and search.root.visits >= 1
 
 
 # -- the model ----------------------------------------------------------------------------
