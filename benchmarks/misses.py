@@ -86,10 +86,11 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"--reach {args.reach}: must be > 0")
     condition = PANEL_CONDITIONS[args.condition]
     job = EvaluationJob.of(args.player, args.defender, None, 250, 1, args.seed)
+    spec = load_world(condition.world)
     trials = []
     for t in range(args.trials):
         trace, player = held_out_trial(job, args.condition, condition, t)
-        speed = load_world(condition.world).robot(player).max_wheel_speed
+        speed = spec.robot(player).max_wheel_speed
         trials.append({"trial": t, **classify(trace, player, args.reach, speed)})
     counts = collections.Counter(t["kind"] for t in trials)
     summary = {kind: counts.get(kind, 0) for kind in KINDS}

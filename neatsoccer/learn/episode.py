@@ -174,10 +174,7 @@ class Episode:
     def info(self, agent: str) -> dict[str, Any]:
         """What the faces report of ``agent`` beside its reward: ``tick`` (control ticks
         played) and, when rewarded, ``fitness`` (its module's value on the trial so far)."""
-        info: dict[str, Any] = {"tick": self.trial.tick}
-        if agent in self.rewards.value:
-            info["fitness"] = self.rewards.value[agent]
-        return info
+        return self.infos((agent,))[agent]
 
     def infos(self, agents: Sequence[str]) -> dict[str, dict[str, Any]]:
         """:meth:`info` of each of ``agents``, each a new dict."""
