@@ -4,8 +4,8 @@ Selected by :mod:`neatsoccer.kernels`; this module imports numba. :func:`policy_
 :class:`~neatsoccer.control.network.CompiledNetwork` and its encoder into a :class:`Policy`
 when both are of the kinds compiled here (a feed-forward network of ``sum`` nodes with any of
 neat-python's activations but ``gauss``, ``square`` and ``cube`` (:data:`_ACTIVATIONS`); the
-``paper7``, ``blobs``, ``blobs_edges`` and ``blobs_edges_met`` encoders), else None, and the
-controller keeps its Python path. A policy reads the camera's blob rows as they are, without
+``paper7``, ``blobs``, ``blobs_edges``, ``blobs_edges_met`` and ``blobs_aim`` encoders), else
+None, and the controller keeps its Python path. A policy reads the camera's blob rows as they are, without
 making a :class:`~neatsoccer.vision.blobs.Blob` per colour.
 
 What keeps the bits the same: the encoders' and the generated network code's operations, in
@@ -28,7 +28,13 @@ import numba
 import numpy as np
 
 from neatsoccer.ccall import call_python, libm, libm_found, of_double
-from neatsoccer.control.encoders import CAMERA_THIRD, BlobsEncoder, MetEncoder, Paper7Encoder
+from neatsoccer.control.encoders import (
+    CAMERA_THIRD,
+    AimEncoder,
+    BlobsEncoder,
+    MetEncoder,
+    Paper7Encoder,
+)
 from neatsoccer.control.network import CompiledNetwork
 from neatsoccer.control.protocol import Observation
 from neatsoccer.kernels import fresh_caches, note_fallback
@@ -38,7 +44,7 @@ fresh_caches()  # before any kernel here loads its cache (see neatsoccer.kernels
 
 TANH, SIGMOID, SINE, RELU, ELU, LELU, SELU, SOFTPLUS, IDENTITY, CLAMPED, INV, LOG, EXP, ABS, \
     HAT = range(15)
-PAPER7, BLOBS, MET = 0, 1, 2
+PAPER7, BLOBS, MET, AIM = 0, 1, 2, 3
 _ACTIVATIONS = {"tanh": TANH, "sigmoid": SIGMOID, "sin": SINE, "relu": RELU, "elu": ELU,
                 "lelu": LELU, "selu": SELU, "softplus": SOFTPLUS, "identity": IDENTITY,
                 "clamped": CLAMPED, "inv": INV, "log": LOG, "exp": EXP, "abs": ABS, "hat": HAT}
@@ -107,7 +113,7 @@ class Policy:
     """One controller's encoder and network on the compiled kernel."""
 
     def __init__(self, network: CompiledNetwork,
-                 encoder: Paper7Encoder | BlobsEncoder | MetEncoder) -> None:
+                 encoder: Paper7Encoder | BlobsEncoder | MetEncoder | AimEncoder) -> None:
         self.net = _arrays(network)
         self.encoder = encoder
         self.latch: int | None = None
@@ -118,7 +124,7 @@ class Policy:
             self.constants = np.array([encoder.field_width, encoder.field_diagonal])
             edges = [False] * len(self.colours)
         else:
-            blobs = encoder.base if isinstance(encoder, MetEncoder) else encoder
+            blobs = encoder.base if isinstance(encoder, MetEncoder | AimEncoder) else encoder
             self.colours = tuple(colour for _, colour in blobs.targets)
             edges = [prefix in blobs.edges for prefix, _ in blobs.targets]
             if isinstance(encoder, MetEncoder):
@@ -127,6 +133,11 @@ class Policy:
                 self.kind = MET
                 self.latch = len(blobs.input_names)
                 self.constants = np.array([encoder.seen_input, self.latch], dtype=float)
+            elif isinstance(encoder, AimEncoder):
+                # AIM's constants: where the goal's and the keeper's _seen inputs lie
+                self.kind = AIM
+                self.constants = np.array([encoder.goal_seen, encoder.keeper_seen],
+                                          dtype=float)
             else:
                 self.kind = BLOBS
                 self.constants = np.zeros(2)
@@ -190,7 +201,7 @@ def policy_for(network: CompiledNetwork, encoder) -> Policy | None:
 
 def policy_problem(network: CompiledNetwork, encoder) -> str | None:
     """Why this network and encoder have no compiled policy, or None where they have one."""
-    if type(encoder) not in (Paper7Encoder, BlobsEncoder, MetEncoder):
+    if type(encoder) not in (Paper7Encoder, BlobsEncoder, MetEncoder, AimEncoder):
         return f"the {type(encoder).__name__} encoder is not compiled"
     if not libm_found():
         return "the C library's tanh, exp, sin and log cannot be found"
@@ -315,10 +326,32 @@ def _met(constants, values):
 
 
 @numba.njit(cache=True)
+def _aim(constants, inputs, values):
+    """AimEncoder.encode's two inputs after the base's (``aim_inputs`` and ``aim_x``, the same
+    float operations), into ``values[inputs - 2]`` and ``values[inputs - 1]``."""
+    goal, keeper = int(constants[0]), int(constants[1])
+    aim, offset = 0.0, 0.0
+    if values[goal] != 0.0:
+        goal_left, goal_right = values[goal + 1], values[goal + 2]
+        if values[keeper] == 0.0:
+            aim = 0.5 * (goal_left + goal_right)
+        else:
+            keeper_left, keeper_right = values[keeper + 1], values[keeper + 2]
+            inner_left = keeper_left if keeper_left < goal_right else goal_right
+            inner_right = keeper_right if keeper_right > goal_left else goal_left
+            if inner_left - goal_left >= goal_right - inner_right:
+                aim = 0.5 * (goal_left + inner_left)
+            else:
+                aim = 0.5 * (inner_right + goal_right)
+        offset = aim - values[0] if values[2] != 0.0 else 0.0
+    values[inputs - 2], values[inputs - 1] = aim, offset
+
+
+@numba.njit(cache=True)
 def policy(kind, rows, colour_rows, edges, constants, distance, breakbeam, stalled, functions,
            inputs, bias, response, activation, start, source, weight, output_slots, values,
            out):
-    """Encode (``kind``: PAPER7, BLOBS or MET) into the first ``inputs`` slots of ``values``,
+    """Encode (``kind``: PAPER7, BLOBS, MET or AIM) into the first ``inputs`` slots of ``values``,
     then evaluate the network's nodes in order into the next ones, and copy its outputs into
     ``out``; the generated code's operations in its order (see the module docstring). MET's
     latch is its slot in ``values``, kept from the call before (0 in a new trial's)."""
@@ -328,6 +361,8 @@ def policy(kind, rows, colour_rows, edges, constants, distance, breakbeam, stall
         _blobs(rows, colour_rows, edges, breakbeam, stalled, values)
         if kind == MET:
             _met(constants, values)
+        elif kind == AIM:
+            _aim(constants, inputs, values)
     for k in range(inputs, values.shape[0]):
         values[k] = 0.0
     for n in range(bias.shape[0]):

@@ -13,6 +13,9 @@ Encoders are chosen by name in the experiment config and recorded in every saved
   meets the rival and another after.
 - ``blobs_edges_sonar``: ``blobs_edges`` plus one input per sonar beam (see
   :class:`SonarEncoder`), for robots whose world file gives them sonars.
+- ``blobs_aim``: ``blobs`` with the edges of the attacked goal's and the goalie's blobs, then
+  where in the image to shoot: the middle of the wider gap the goalie leaves in the goal, and
+  how far that lies from the ball (see :class:`AimEncoder`).
 
 ``blobs_edges_motion`` and ``blobs_edges_met`` keep state within a trial.
 
@@ -288,6 +291,70 @@ class MetEncoder:
         return f"MetEncoder({self.name!r}, rival={self.rival!r})"
 
 
+def aim_x(goal_left: float, goal_right: float, keeper_seen: bool, keeper_left: float,
+          keeper_right: float) -> float:
+    """The middle of the wider gap a keeper's blob leaves in a goal's (image x, -1 to +1): the
+    goal's middle where the keeper is unseen; the left gap on a tie. The compiled twin
+    (:func:`neatsoccer.control.compiled._aim`) does the same float operations."""
+    if not keeper_seen:
+        return 0.5 * (goal_left + goal_right)
+    inner_left = keeper_left if keeper_left < goal_right else goal_right
+    inner_right = keeper_right if keeper_right > goal_left else goal_left
+    if inner_left - goal_left >= goal_right - inner_right:
+        return 0.5 * (goal_left + inner_left)
+    return 0.5 * (inner_right + goal_right)
+
+
+class AimEncoder:
+    """A blobs encoder's inputs (with the goal's and the goalie's edges), then ``aim_x``, where
+    in the image to shoot: the middle of the wider gap the goalie's blob leaves in the attacked
+    goal's (the goal's middle with no goalie in view; 0 with no goal in view), and
+    ``aim_offset``, ``aim_x`` less the ball's x (0 unless both are seen).
+
+    With the robot behind the ball on the line to the gap, the ball and the aim point share an
+    image column, so ``aim_offset`` is 0; its sign says to which side of the ball the robot
+    must move. The scripted ``striker`` aims into the wider gap from the world state; this is
+    the same choice made from the robot's own camera, a feature a network can follow without
+    first learning to compare four edges. No state: the inputs depend on this tick alone.
+    """
+
+    def __init__(self, base: BlobsEncoder, goal: str = "goal", keeper: str = "goalie",
+                 name: str = "blobs_aim") -> None:
+        names = base.input_names
+        for prefix in (goal, keeper):
+            if prefix not in base.edges:
+                raise ValueError(f"the aim encoder needs the edges of {prefix!r}")
+        if base.targets[0][0] != "ball":
+            raise ValueError("the aim encoder needs the ball as the first target")
+        self.base = base
+        self.name = name
+        self.goal_seen = names.index(f"{goal}_seen")
+        """Where the goal's ``_seen`` input lies; its ``_left`` and ``_right`` follow it."""
+        self.keeper_seen = names.index(f"{keeper}_seen")
+        self.input_names = (*names, "aim_x", "aim_offset")
+
+    def encode(self, observation: Observation) -> list[float]:
+        """The base inputs, then ``aim_x`` and ``aim_offset``."""
+        inputs = self.base.encode(observation)
+        return [*inputs, *aim_inputs(inputs, self.goal_seen, self.keeper_seen)]
+
+    def reset(self) -> None:
+        """Nothing to forget: the inputs depend on the current observation alone."""
+
+    def __repr__(self) -> str:
+        return f"AimEncoder({self.name!r})"
+
+
+def aim_inputs(inputs: Sequence[float], goal_seen: int, keeper_seen: int) -> tuple[float, float]:
+    """``aim_x`` and ``aim_offset`` from a blobs encoder's inputs (the ball's first: x, size,
+    seen), the goal's and the keeper's ``_seen`` slots each followed by ``_left``, ``_right``."""
+    if inputs[goal_seen] == 0.0:
+        return 0.0, 0.0
+    aim = aim_x(inputs[goal_seen + 1], inputs[goal_seen + 2], inputs[keeper_seen] != 0.0,
+                inputs[keeper_seen + 1], inputs[keeper_seen + 2])
+    return aim, (aim - inputs[0] if inputs[2] != 0.0 else 0.0)
+
+
 @dataclass(frozen=True)
 class SonarEncoder:
     """Another encoder's inputs, then one per sonar beam: ``sonar_<degrees>`` = 1 - reading /
@@ -386,6 +453,11 @@ def _blobs_edges(spec: WorldSpec, robot: str) -> BlobsEncoder:
                         edges=("goal",))
 
 
+def _blobs_aim(spec: WorldSpec, robot: str) -> AimEncoder:
+    return AimEncoder(BlobsEncoder(targets=_blobs(spec, robot).targets, name="blobs_aim",
+                                   edges=("goal", "goalie")))
+
+
 def _blobs_edges_motion(spec: WorldSpec, robot: str) -> MotionEncoder:
     base = _blobs_edges(spec, robot)
     me = spec.robot(robot).role
@@ -400,7 +472,7 @@ def _blobs_edges_met(spec: WorldSpec, robot: str) -> MetEncoder:
 ENCODERS: dict[str, Callable[[WorldSpec, str], Encoder]] = {
     "paper7": _paper7, "blobs": _blobs, "blobs_edges": _blobs_edges,
     "blobs_edges_motion": _blobs_edges_motion, "blobs_edges_met": _blobs_edges_met,
-    "blobs_edges_sonar": _blobs_edges_sonar}
+    "blobs_edges_sonar": _blobs_edges_sonar, "blobs_aim": _blobs_aim}
 
 
 def encoder_names() -> Sequence[str]:

@@ -12,6 +12,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from neatsoccer.control.encoders import (
+    AimEncoder,
     BlobsEncoder,
     Encoder,
     MetEncoder,
@@ -49,6 +50,9 @@ def encoder_bounds(encoder: Encoder) -> Bounds:
         base = _blobs_pairs(encoder.base)
         # the latch is 0 or 1; each copy is a base input times it, so 0 joins its range
         pairs = [*base, (0.0, 1.0), *((min(lo, 0.0), max(hi, 0.0)) for lo, hi in base)]
+    elif isinstance(encoder, AimEncoder):
+        # aim_x lies between the goal's edges; aim_offset is it less the ball's x
+        pairs = [*_blobs_pairs(encoder.base), (-1.0, 1.0), (-2.0, 2.0)]
     elif isinstance(encoder, Paper7Encoder):
         pairs = [(0.0, 1.0)] * len(encoder.input_names)  # flags, a distance ratio, closeness
     else:

@@ -64,7 +64,8 @@ def both(network: NetworkSpec, encoder, outputs: OutputMap):
     return python, compiled
 
 
-@pytest.mark.parametrize("encoder_name", ["paper7", "blobs", "blobs_edges", "blobs_edges_met"])
+@pytest.mark.parametrize("encoder_name", ["paper7", "blobs", "blobs_edges", "blobs_edges_met",
+                                          "blobs_aim"])
 @pytest.mark.parametrize("role", ["player", "defender"])
 def test_compiled_policy_acts_as_python(phase2, encoder_name, role):
     rng = np.random.default_rng(zlib.crc32(f"{encoder_name}-{role}".encode()))

@@ -149,6 +149,46 @@ def test_blobs_edges_on_a_real_camera_tell_the_wider_gap(goalie_y):
     assert wider_on_left == (goalie_y > 0)
 
 
+def test_aim_x_is_the_middle_of_the_wider_gap():
+    from neatsoccer.control.encoders import aim_x
+
+    assert aim_x(-0.5, 0.5, False, 0.0, 0.0) == 0.0  # no keeper in view: the goal's middle
+    assert aim_x(-0.5, 0.5, True, 0.1, 0.3) == pytest.approx(-0.2)  # left gap 0.6, right 0.2
+    assert aim_x(-0.5, 0.5, True, -0.3, -0.1) == pytest.approx(0.2)
+    assert aim_x(-0.5, 0.5, True, -0.1, 0.1) == pytest.approx(-0.3)  # a tie: the left gap
+    assert aim_x(-0.5, 0.5, True, 0.7, 0.9) == 0.0  # a keeper beside the goal leaves it whole
+    assert aim_x(-0.5, 0.5, True, -0.9, -0.7) == 0.0
+
+
+@pytest.mark.parametrize("goalie_y", [0.8, -0.8])
+def test_blobs_aim_points_into_the_wider_gap_on_a_real_camera(goalie_y):
+    from neatsoccer.vision.camera import Camera
+    from neatsoccer.vision.spec import CameraSpec
+
+    spec = load_world("phase1_track_wall_v1")
+    world = World(spec, Scenario(ball=(0.0, 0.0), robots={
+        "player": (1.0, 0.0, math.pi), "goalie": (-2.6, goalie_y, math.pi / 2)}))
+    view = world.view()
+    encoder = make_encoder("blobs_aim", spec, "player")
+    base = make_encoder("blobs_edges", spec, "player")
+    seen = observation(view, "player", Camera(CameraSpec(), "player").observe(view))
+    values = encoder.encode(seen)
+    inputs = dict(zip(encoder.input_names, values, strict=True))
+    assert encoder.input_names[-2:] == ("aim_x", "aim_offset")
+    assert {k: inputs[k] for k in base.input_names} == dict(
+        zip(base.input_names, base.encode(seen), strict=True))
+    left, right = inputs["goal_left"], inputs["goal_right"]
+    assert inputs["goalie_left"] < inputs["goalie_x"] < inputs["goalie_right"]
+    # Facing -x, a goalie at +y is right of the image's centre: the wider gap is on the left.
+    if goalie_y > 0:
+        assert left < inputs["aim_x"] < inputs["goalie_left"]
+    else:
+        assert inputs["goalie_right"] < inputs["aim_x"] < right
+    assert inputs["aim_offset"] == inputs["aim_x"] - inputs["ball_x"]
+    blind = encoder.encode(observation(view, "player", blobs()))
+    assert blind[-2:] == [0.0, 0.0]
+
+
 def _at(obs, tick):
     return dataclasses.replace(obs, tick=tick)
 

@@ -286,6 +286,38 @@ def test_the_steer_drive_is_the_controllers_to_the_bit(plans):
     assert not np.array_equal(fast.poses, wheels.poses)
 
 
+def test_the_aim_encoder_is_the_pythons_to_the_bit(plans):
+    """A network that steers by ``blobs_aim``'s aim inputs plays the same trial in the compiled
+    loop as in Python, and those inputs move it (a copy blind to them plays another)."""
+    from neatsoccer.control.encoders import make_encoder
+    from neatsoccer.control.neat_controller import NetworkController, OutputMap
+    from neatsoccer.control.network import NetworkSpec, NodeEval
+
+    spec = load_world("phase1_track_wall_v1")
+    rig = CameraRig(CameraSpec(), ("player",))
+    encoder = make_encoder("blobs_aim", spec, "player")
+    names = encoder.input_names
+    key = {name: -1 - i for i, name in enumerate(names)}
+
+    def trial(aim_weight):
+        network = NetworkSpec(tuple(key.values()), (0, 1, 2), (
+            NodeEval(0, "tanh", "sum", 0.6, 1.0, ((key["ball_x"], 1.5),
+                                                  (key["aim_offset"], aim_weight))),
+            NodeEval(1, "tanh", "sum", 0.6, 1.0, ((key["ball_x"], -1.5),
+                                                  (key["aim_x"], -aim_weight))),
+            NodeEval(2, "sigmoid", "sum", -1.0, 1.0, ((key["ball_size"], 8.0),))))
+        controllers = {"player": NetworkController(network, encoder, OutputMap(kick=True)),
+                       "goalie": Goalie("track")}
+        return run_trial(spec, 7, controllers, rig, TrialOptions(ticks=200))
+
+    fast, blind = trial(2.0), trial(0.0)
+    plans["off"]()
+    reference = trial(2.0)
+    assert plans["compiled"] == 2
+    assert_same_trace(fast, reference)
+    assert not np.array_equal(fast.poses, blind.poses)
+
+
 def test_cases_the_compiled_loop_would_get_wrong_go_to_python(plans):
     """One controller object for two robots (Python's order of acts decides what it keeps),
     cameras keyed by another robot's name, and a NetworkController subclass all play the
