@@ -5,8 +5,8 @@ Selected by :mod:`neatsoccer.kernels`; this module imports numba. :func:`policy_
 when both are of the kinds compiled here (a feed-forward network of ``sum`` nodes with any of
 neat-python's activations but ``gauss``, ``square`` and ``cube`` (:data:`_ACTIVATIONS`); the
 ``paper7``, ``blobs``, ``blobs_edges``, ``blobs_edges_met`` and ``blobs_aim`` encoders), else
-None, and the controller keeps its Python path. A policy reads the camera's blob rows as they are, without
-making a :class:`~neatsoccer.vision.blobs.Blob` per colour.
+None, and the controller keeps its Python path. A policy reads the camera's blob rows as they
+are, without making a :class:`~neatsoccer.vision.blobs.Blob` per colour.
 
 What keeps the bits the same: the encoders' and the generated network code's operations, in
 their order (the network's sums start at 0.0 and add link by link, as the generated code does
