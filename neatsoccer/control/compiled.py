@@ -4,8 +4,8 @@ Selected by :mod:`neatsoccer.kernels`; this module imports numba. :func:`policy_
 :class:`~neatsoccer.control.network.CompiledNetwork` and its encoder into a :class:`Policy`
 when both are of the kinds compiled here (a feed-forward network of ``sum`` nodes with any of
 neat-python's activations but ``gauss``, ``square`` and ``cube`` (:data:`_ACTIVATIONS`); the
-``paper7``, ``blobs``, ``blobs_edges``, ``blobs_edges_met`` and ``blobs_aim`` encoders), else
-None, and the controller keeps its Python path. A policy reads the camera's blob rows as they
+``paper7``, ``blobs``, ``blobs_edges``, ``blobs_edges_met``, ``blobs_aim`` and
+``blobs_aim_met`` encoders), else None, and the controller keeps its Python path. A policy reads the camera's blob rows as they
 are, without making a :class:`~neatsoccer.vision.blobs.Blob` per colour.
 
 What keeps the bits the same: the encoders' and the generated network code's operations, in
@@ -44,7 +44,7 @@ fresh_caches()  # before any kernel here loads its cache (see neatsoccer.kernels
 
 TANH, SIGMOID, SINE, RELU, ELU, LELU, SELU, SOFTPLUS, IDENTITY, CLAMPED, INV, LOG, EXP, ABS, \
     HAT = range(15)
-PAPER7, BLOBS, MET, AIM = 0, 1, 2, 3
+PAPER7, BLOBS, MET, AIM, AIM_MET = 0, 1, 2, 3, 4
 _ACTIVATIONS = {"tanh": TANH, "sigmoid": SIGMOID, "sin": SINE, "relu": RELU, "elu": ELU,
                 "lelu": LELU, "selu": SELU, "softplus": SOFTPLUS, "identity": IDENTITY,
                 "clamped": CLAMPED, "inv": INV, "log": LOG, "exp": EXP, "abs": ABS, "hat": HAT}
@@ -117,30 +117,29 @@ class Policy:
         self.net = _arrays(network)
         self.encoder = encoder
         self.latch: int | None = None
-        """MET: the latch's slot in ``values``."""
+        """MET and AIM_MET: the latch's slot in ``values``."""
+        # constants: PAPER7's field width and diagonal, or MET's (where the rival's _seen
+        # input lies, where the latch) in the first two; AIM's (where the goal's and the
+        # keeper's _seen inputs lie) in the last two; as floats.
+        self.constants = np.zeros(4)
         if isinstance(encoder, Paper7Encoder):
             self.kind = PAPER7
             self.colours = (encoder.goal_colour, encoder.ball_colour)
-            self.constants = np.array([encoder.field_width, encoder.field_diagonal])
+            self.constants[:2] = encoder.field_width, encoder.field_diagonal
             edges = [False] * len(self.colours)
         else:
-            blobs = encoder.base if isinstance(encoder, MetEncoder | AimEncoder) else encoder
+            met = encoder if isinstance(encoder, MetEncoder) else None
+            inner = met.base if met is not None else encoder
+            aim = inner if isinstance(inner, AimEncoder) else None
+            blobs = aim.base if aim is not None else inner
             self.colours = tuple(colour for _, colour in blobs.targets)
             edges = [prefix in blobs.edges for prefix, _ in blobs.targets]
-            if isinstance(encoder, MetEncoder):
-                # MET's constants: where the rival's _seen input lies, and where the latch
-                # (after the base inputs), as floats.
-                self.kind = MET
-                self.latch = len(blobs.input_names)
-                self.constants = np.array([encoder.seen_input, self.latch], dtype=float)
-            elif isinstance(encoder, AimEncoder):
-                # AIM's constants: where the goal's and the keeper's _seen inputs lie
-                self.kind = AIM
-                self.constants = np.array([encoder.goal_seen, encoder.keeper_seen],
-                                          dtype=float)
-            else:
-                self.kind = BLOBS
-                self.constants = np.zeros(2)
+            if met is not None:
+                self.latch = len(met.base.input_names)
+                self.constants[:2] = met.seen_input, self.latch
+            if aim is not None:
+                self.constants[2:] = aim.goal_seen, aim.keeper_seen
+            self.kind = (AIM_MET if met else AIM) if aim else (MET if met else BLOBS)
         self.edges = np.array(edges, dtype=np.bool_)
         self.rows = np.zeros(len(self.colours), dtype=np.int64)
         self._rows_for: tuple[str, ...] | None = None
@@ -203,6 +202,8 @@ def policy_problem(network: CompiledNetwork, encoder) -> str | None:
     """Why this network and encoder have no compiled policy, or None where they have one."""
     if type(encoder) not in (Paper7Encoder, BlobsEncoder, MetEncoder, AimEncoder):
         return f"the {type(encoder).__name__} encoder is not compiled"
+    if type(encoder) is MetEncoder and type(encoder.base) not in (BlobsEncoder, AimEncoder):
+        return f"the {type(encoder.base).__name__} encoder is not compiled"
     if not libm_found():
         return "the C library's tanh, exp, sin and log cannot be found"
     if not NetworkArrays.supports(network):
@@ -326,10 +327,10 @@ def _met(constants, values):
 
 
 @numba.njit(cache=True)
-def _aim(constants, inputs, values):
+def _aim(constants, at, values):
     """AimEncoder.encode's two inputs after the base's (``aim_inputs`` and ``aim_x``, the same
-    float operations), into ``values[inputs - 2]`` and ``values[inputs - 1]``."""
-    goal, keeper = int(constants[0]), int(constants[1])
+    float operations), into ``values[at]`` and ``values[at + 1]``."""
+    goal, keeper = int(constants[2]), int(constants[3])
     aim, offset = 0.0, 0.0
     if values[goal] != 0.0:
         goal_left, goal_right = values[goal + 1], values[goal + 2]
@@ -344,14 +345,14 @@ def _aim(constants, inputs, values):
             else:
                 aim = 0.5 * (inner_right + goal_right)
         offset = aim - values[0] if values[2] != 0.0 else 0.0
-    values[inputs - 2], values[inputs - 1] = aim, offset
+    values[at], values[at + 1] = aim, offset
 
 
 @numba.njit(cache=True)
 def policy(kind, rows, colour_rows, edges, constants, distance, breakbeam, stalled, functions,
            inputs, bias, response, activation, start, source, weight, output_slots, values,
            out):
-    """Encode (``kind``: PAPER7, BLOBS, MET or AIM) into the first ``inputs`` slots of ``values``,
+    """Encode (``kind``: PAPER7, BLOBS, MET, AIM or AIM_MET) into the first ``inputs`` slots of ``values``,
     then evaluate the network's nodes in order into the next ones, and copy its outputs into
     ``out``; the generated code's operations in its order (see the module docstring). MET's
     latch is its slot in ``values``, kept from the call before (0 in a new trial's)."""
@@ -359,10 +360,12 @@ def policy(kind, rows, colour_rows, edges, constants, distance, breakbeam, stall
         _paper7(rows, colour_rows, constants, distance, breakbeam, values)
     else:
         _blobs(rows, colour_rows, edges, breakbeam, stalled, values)
-        if kind == MET:
+        if kind == AIM:
+            _aim(constants, inputs - 2, values)
+        elif kind == AIM_MET:  # the aim inputs end the base's, before the latch
+            _aim(constants, int(constants[1]) - 2, values)
+        if kind == MET or kind == AIM_MET:
             _met(constants, values)
-        elif kind == AIM:
-            _aim(constants, inputs, values)
     for k in range(inputs, values.shape[0]):
         values[k] = 0.0
     for n in range(bias.shape[0]):

@@ -16,8 +16,9 @@ Encoders are chosen by name in the experiment config and recorded in every saved
 - ``blobs_aim``: ``blobs`` with the edges of the attacked goal's and the goalie's blobs, then
   where in the image to shoot: the middle of the wider gap the goalie leaves in the goal, and
   how far that lies from the ball (see :class:`AimEncoder`).
+- ``blobs_aim_met``: ``blobs_aim`` with ``blobs_edges_met``'s latch and copies.
 
-``blobs_edges_motion`` and ``blobs_edges_met`` keep state within a trial.
+``blobs_edges_motion``, ``blobs_edges_met`` and ``blobs_aim_met`` keep state within a trial.
 
 An encoder is bound to a world and a robot (it needs the colours of the ball, the goals and the
 other robots); ``make_encoder(name, spec, robot)`` does that.
@@ -254,7 +255,8 @@ class MetEncoder:
     base encoder plays the same with this one when the new inputs weigh 0.
     """
 
-    def __init__(self, base: BlobsEncoder, rival: str, name: str = "blobs_edges_met") -> None:
+    def __init__(self, base: BlobsEncoder | AimEncoder, rival: str,
+                 name: str = "blobs_edges_met") -> None:
         prefixes = [prefix for prefix, _ in base.targets]
         if rival not in prefixes:
             raise ValueError(f"rival {rival!r} is not a target; targets: {', '.join(prefixes)}")
@@ -328,6 +330,7 @@ class AimEncoder:
             raise ValueError("the aim encoder needs the ball as the first target")
         self.base = base
         self.name = name
+        self.targets = base.targets
         self.goal_seen = names.index(f"{goal}_seen")
         """Where the goal's ``_seen`` input lies; its ``_left`` and ``_right`` follow it."""
         self.keeper_seen = names.index(f"{keeper}_seen")
@@ -458,6 +461,12 @@ def _blobs_aim(spec: WorldSpec, robot: str) -> AimEncoder:
                                    edges=("goal", "goalie")))
 
 
+def _blobs_aim_met(spec: WorldSpec, robot: str) -> MetEncoder:
+    me = spec.robot(robot).role
+    return MetEncoder(_blobs_aim(spec, robot), "defender" if me == "player" else "player",
+                      name="blobs_aim_met")
+
+
 def _blobs_edges_motion(spec: WorldSpec, robot: str) -> MotionEncoder:
     base = _blobs_edges(spec, robot)
     me = spec.robot(robot).role
@@ -472,7 +481,8 @@ def _blobs_edges_met(spec: WorldSpec, robot: str) -> MetEncoder:
 ENCODERS: dict[str, Callable[[WorldSpec, str], Encoder]] = {
     "paper7": _paper7, "blobs": _blobs, "blobs_edges": _blobs_edges,
     "blobs_edges_motion": _blobs_edges_motion, "blobs_edges_met": _blobs_edges_met,
-    "blobs_edges_sonar": _blobs_edges_sonar, "blobs_aim": _blobs_aim}
+    "blobs_edges_sonar": _blobs_edges_sonar, "blobs_aim": _blobs_aim,
+    "blobs_aim_met": _blobs_aim_met}
 
 
 def encoder_names() -> Sequence[str]:

@@ -47,12 +47,11 @@ def encoder_bounds(encoder: Encoder) -> Bounds:
         # each motion input is a change times MOTION_GAIN, clipped to [-1, 1]
         pairs = [*_blobs_pairs(encoder.base), *[(-1.0, 1.0)] * (len(encoder.moving) + 1)]
     elif isinstance(encoder, MetEncoder):
-        base = _blobs_pairs(encoder.base)
+        base = _pairs(encoder.base)
         # the latch is 0 or 1; each copy is a base input times it, so 0 joins its range
         pairs = [*base, (0.0, 1.0), *((min(lo, 0.0), max(hi, 0.0)) for lo, hi in base)]
     elif isinstance(encoder, AimEncoder):
-        # aim_x lies between the goal's edges; aim_offset is it less the ball's x
-        pairs = [*_blobs_pairs(encoder.base), (-1.0, 1.0), (-2.0, 2.0)]
+        pairs = _pairs(encoder)
     elif isinstance(encoder, Paper7Encoder):
         pairs = [(0.0, 1.0)] * len(encoder.input_names)  # flags, a distance ratio, closeness
     else:
@@ -72,6 +71,14 @@ def blob_table_bounds(colours: Sequence[str]) -> Bounds:
     high = np.array([_BLOB_FIELD[f][1] for f in BLOB_FIELDS], dtype=np.float32)
     rows = len(colours)
     return np.tile(low, (rows, 1)), np.tile(high, (rows, 1))
+
+
+def _pairs(encoder: BlobsEncoder | AimEncoder) -> list[tuple[float, float]]:
+    """A blobs encoder's pairs, or an aim encoder's: aim_x lies between the goal's edges,
+    aim_offset is it less the ball's x."""
+    if isinstance(encoder, AimEncoder):
+        return [*_blobs_pairs(encoder.base), (-1.0, 1.0), (-2.0, 2.0)]
+    return _blobs_pairs(encoder)
 
 
 def _blobs_pairs(encoder: BlobsEncoder) -> list[tuple[float, float]]:

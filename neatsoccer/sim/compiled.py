@@ -238,7 +238,7 @@ def _pack(entries: list[tuple]) -> tuple:
             np.array(every, **ints), np.array(kick, dtype=np.bool_), np.array(threshold),
             np.array(steer, dtype=np.bool_),
             np.array(colour_rows, **ints), np.array(edges, dtype=np.bool_),
-            np.array(constants).reshape(-1, 2), np.array(inputs, **ints), np.array(bias),
+            np.array(constants).reshape(-1, 4), np.array(inputs, **ints), np.array(bias),
             np.array(response), np.array(activation, **ints), np.array(starts, **ints),
             np.array(source, **ints), np.array(weight), np.array(outputs, **ints),
             *(np.array(offsets[key], **ints) for key in (

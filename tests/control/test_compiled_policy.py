@@ -65,7 +65,7 @@ def both(network: NetworkSpec, encoder, outputs: OutputMap):
 
 
 @pytest.mark.parametrize("encoder_name", ["paper7", "blobs", "blobs_edges", "blobs_edges_met",
-                                          "blobs_aim"])
+                                          "blobs_aim", "blobs_aim_met"])
 @pytest.mark.parametrize("role", ["player", "defender"])
 def test_compiled_policy_acts_as_python(phase2, encoder_name, role):
     rng = np.random.default_rng(zlib.crc32(f"{encoder_name}-{role}".encode()))
@@ -113,18 +113,20 @@ def test_every_compiled_activation_is_neats_to_the_bit(phase2):
             assert compiled.last_outputs == python.last_outputs, name
 
 
-def test_compiled_met_latch_is_the_encoders_across_ticks_and_trials(phase2):
+@pytest.mark.parametrize("name", ["blobs_edges_met", "blobs_aim_met"])
+def test_compiled_met_latch_is_the_encoders_across_ticks_and_trials(phase2, name):
     """The latch is kept from tick to tick, in the encoder, whichever path encodes: ticks
     with the rival in sight now and then, a tick played in Python (plain blobs) between
     compiled ones, and a new trial (an earlier tick)."""
     rng = np.random.default_rng(11)
-    encoder = make_encoder("blobs_edges_met", phase2, "player")
+    encoder = make_encoder(name, phase2, "player")
     network = random_network(rng, len(encoder.input_names), 3)
+    base = len(encoder.base.input_names)
     network = NetworkSpec(network.inputs, network.outputs, tuple(
         dataclasses.replace(node, links=node.links + tuple(
-            (k, float(rng.normal())) for k in network.inputs[19:]))
-        for node in network.nodes))  # weigh the latch and its copies
-    python = NetworkController(network, make_encoder("blobs_edges_met", phase2, "player"),
+            (k, float(rng.normal())) for k in network.inputs[base - 2:]))
+        for node in network.nodes))  # weigh the last base inputs, the latch and its copies
+    python = NetworkController(network, make_encoder(name, phase2, "player"),
                                OutputMap(), kernels="numpy")
     compiled = NetworkController(network, encoder, OutputMap(), kernels="numba")
     assert compiled.policy is not None

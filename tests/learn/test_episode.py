@@ -135,7 +135,7 @@ def test_goal_terminates_and_ticks_truncate(wall2):
 
 def test_observations_lie_within_the_encoders_bounds(wall2):
     for encoder in ("paper7", "blobs", "blobs_edges", "blobs_edges_motion", "blobs_edges_met",
-                    "blobs_aim", "blob_table"):
+                    "blobs_aim", "blobs_aim_met", "blob_table"):
         episode = Episode(wall2, encoder=encoder, ticks=30)
         rng = np.random.default_rng(1)
         observations = episode.reset(2)
@@ -151,7 +151,7 @@ def test_observations_lie_within_the_encoders_bounds(wall2):
 
 def test_bounds_match_every_encoder_input(wall2):
     for name in ("paper7", "blobs", "blobs_edges", "blobs_edges_motion", "blobs_edges_met",
-                 "blobs_aim"):
+                 "blobs_aim", "blobs_aim_met"):
         encoder = make_encoder(name, wall2, "player")
         low, high = encoder_bounds(encoder)
         assert low.shape == high.shape == (len(encoder.input_names),)

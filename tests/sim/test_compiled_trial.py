@@ -286,16 +286,17 @@ def test_the_steer_drive_is_the_controllers_to_the_bit(plans):
     assert not np.array_equal(fast.poses, wheels.poses)
 
 
-def test_the_aim_encoder_is_the_pythons_to_the_bit(plans):
-    """A network that steers by ``blobs_aim``'s aim inputs plays the same trial in the compiled
-    loop as in Python, and those inputs move it (a copy blind to them plays another)."""
+@pytest.mark.parametrize("name", ["blobs_aim", "blobs_aim_met"])
+def test_the_aim_encoder_is_the_pythons_to_the_bit(plans, name):
+    """A network that steers by the aim inputs plays the same trial in the compiled loop as in
+    Python, and those inputs move it (a copy blind to them plays another)."""
     from neatsoccer.control.encoders import make_encoder
     from neatsoccer.control.neat_controller import NetworkController, OutputMap
     from neatsoccer.control.network import NetworkSpec, NodeEval
 
     spec = load_world("phase1_track_wall_v1")
     rig = CameraRig(CameraSpec(), ("player",))
-    encoder = make_encoder("blobs_aim", spec, "player")
+    encoder = make_encoder(name, spec, "player")
     names = encoder.input_names
     key = {name: -1 - i for i, name in enumerate(names)}
 
