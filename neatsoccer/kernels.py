@@ -248,7 +248,8 @@ def status() -> dict[str, PathStatus]:
     found["network"] = PathStatus(
         "network", network is None,
         network or "feed-forward sum networks (tanh, sigmoid) with the paper7, blobs, "
-                   "blobs_edges, blobs_edges_met, blobs_aim and blobs_aim_met encoders", _fallbacks("network"))
+                   "blobs_edges, blobs_edges_met, blobs_aim and blobs_aim_met encoders",
+        _fallbacks("network"))
     draws = None if TABLES and libm_found() else (
         "numba's ziggurat tables or the C library are missing; the compiled trial loop "
         "draws the noise in Python before each tick")

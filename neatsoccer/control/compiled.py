@@ -5,8 +5,9 @@ Selected by :mod:`neatsoccer.kernels`; this module imports numba. :func:`policy_
 when both are of the kinds compiled here (a feed-forward network of ``sum`` nodes with any of
 neat-python's activations but ``gauss``, ``square`` and ``cube`` (:data:`_ACTIVATIONS`); the
 ``paper7``, ``blobs``, ``blobs_edges``, ``blobs_edges_met``, ``blobs_aim`` and
-``blobs_aim_met`` encoders), else None, and the controller keeps its Python path. A policy reads the camera's blob rows as they
-are, without making a :class:`~neatsoccer.vision.blobs.Blob` per colour.
+``blobs_aim_met`` encoders), else None, and the controller keeps its Python path. A policy
+reads the camera's blob rows as they are, without making a
+:class:`~neatsoccer.vision.blobs.Blob` per colour.
 
 What keeps the bits the same: the encoders' and the generated network code's operations, in
 their order (the network's sums start at 0.0 and add link by link, as the generated code does
@@ -352,10 +353,11 @@ def _aim(constants, at, values):
 def policy(kind, rows, colour_rows, edges, constants, distance, breakbeam, stalled, functions,
            inputs, bias, response, activation, start, source, weight, output_slots, values,
            out):
-    """Encode (``kind``: PAPER7, BLOBS, MET, AIM or AIM_MET) into the first ``inputs`` slots of ``values``,
-    then evaluate the network's nodes in order into the next ones, and copy its outputs into
-    ``out``; the generated code's operations in its order (see the module docstring). MET's
-    latch is its slot in ``values``, kept from the call before (0 in a new trial's)."""
+    """Encode (``kind``: PAPER7, BLOBS, MET, AIM or AIM_MET) into the first ``inputs`` slots
+    of ``values``, then evaluate the network's nodes in order into the next ones, and copy its
+    outputs into ``out``; the generated code's operations in its order (see the module
+    docstring). The latch (MET, AIM_MET) is its slot in ``values``, kept from the call before
+    (0 in a new trial's)."""
     if kind == PAPER7:
         _paper7(rows, colour_rows, constants, distance, breakbeam, values)
     else:
