@@ -8,9 +8,11 @@ each match is a pure function of its job and the run's context, so ``serial``, `
 from __future__ import annotations
 
 import multiprocessing
+import multiprocessing.pool
 import os
 import signal
 import threading
+import time
 from collections.abc import Sequence
 from typing import Any, Protocol
 
@@ -77,6 +79,27 @@ def _play_chunk(jobs: list[MatchJob]) -> list[MatchResult]:
     return [_PROCESS_WORKER.play(job) for job in jobs]
 
 
+QUEUE_LOCK_WAIT_S = 5.0
+"""How long a stopping pool waits for its task queue's lock before it goes on without."""
+
+
+class StoppablePool(multiprocessing.pool.Pool):
+    """multiprocessing's Pool, whose terminate does not wait forever for the task queue's lock.
+
+    A worker that waits for a task holds that lock; killed meanwhile (SIGTERM to the whole
+    process group: a batch system's time limit, ``timeout``, ``kill -- -PGID``) it holds it
+    for good, and Pool's terminate, which takes the lock to drain the queue before it ends
+    the workers, would wait for ever. This one waits :data:`QUEUE_LOCK_WAIT_S`, then goes on
+    to end the workers without draining (a dead reader leaves nothing to drain for)."""
+
+    @staticmethod
+    def _help_stuff_finish(inqueue, task_handler, size):  # Pool's, with a bounded wait
+        if inqueue._rlock.acquire(timeout=QUEUE_LOCK_WAIT_S):
+            while task_handler.is_alive() and inqueue._reader.poll():
+                inqueue._reader.recv()
+                time.sleep(0)
+
+
 class ProcessBackend:
     """A pool of worker processes started once per run; each builds its worker once."""
 
@@ -88,8 +111,9 @@ class ProcessBackend:
         # spawn: no inherited locks or threads, and the same behaviour on every platform.
         spawn = multiprocessing.get_context("spawn")
         locks = tuple(spawn.Lock() for _ in range(COMPILE_GROUPS))
-        self._pool = spawn.Pool(self.workers, initializer=_init_process,
-                                initargs=(context, locks, spawn.Value("i", 0)))
+        self._pool = StoppablePool(self.workers, initializer=_init_process,
+                                   initargs=(context, locks, spawn.Value("i", 0)),
+                                   context=spawn)
 
     def evaluate(self, jobs: Sequence[MatchJob]) -> list[MatchResult]:
         results: list[MatchResult] = []
