@@ -46,6 +46,9 @@ fresh_caches()  # before any kernel here loads its cache (see neatsoccer.kernels
 TANH, SIGMOID, SINE, RELU, ELU, LELU, SELU, SOFTPLUS, IDENTITY, CLAMPED, INV, LOG, EXP, ABS, \
     HAT = range(15)
 PAPER7, BLOBS, MET, AIM, AIM_MET = 0, 1, 2, 3, 4
+_BLOBS_KINDS = {(False, False): BLOBS, (True, False): MET, (False, True): AIM,
+                (True, True): AIM_MET}
+"""A blobs encoder's kind by (with the latch, with the aim inputs)."""
 _ACTIVATIONS = {"tanh": TANH, "sigmoid": SIGMOID, "sin": SINE, "relu": RELU, "elu": ELU,
                 "lelu": LELU, "selu": SELU, "softplus": SOFTPLUS, "identity": IDENTITY,
                 "clamped": CLAMPED, "inv": INV, "log": LOG, "exp": EXP, "abs": ABS, "hat": HAT}
@@ -140,7 +143,7 @@ class Policy:
                 self.constants[:2] = met.seen_input, self.latch
             if aim is not None:
                 self.constants[2:] = aim.goal_seen, aim.keeper_seen
-            self.kind = (AIM_MET if met else AIM) if aim else (MET if met else BLOBS)
+            self.kind = _BLOBS_KINDS[met is not None, aim is not None]
         self.edges = np.array(edges, dtype=np.bool_)
         self.rows = np.zeros(len(self.colours), dtype=np.int64)
         self._rows_for: tuple[str, ...] | None = None

@@ -330,11 +330,15 @@ class AimEncoder:
             raise ValueError("the aim encoder needs the ball as the first target")
         self.base = base
         self.name = name
-        self.targets = base.targets
         self.goal_seen = names.index(f"{goal}_seen")
         """Where the goal's ``_seen`` input lies; its ``_left`` and ``_right`` follow it."""
         self.keeper_seen = names.index(f"{keeper}_seen")
         self.input_names = (*names, "aim_x", "aim_offset")
+
+    @property
+    def targets(self) -> tuple[tuple[str, str], ...]:
+        """The base's targets (what :class:`MetEncoder` checks its rival against)."""
+        return self.base.targets
 
     def encode(self, observation: Observation) -> list[float]:
         """The base inputs, then ``aim_x`` and ``aim_offset``."""

@@ -41,8 +41,8 @@ def encoder_bounds(encoder: Encoder) -> Bounds:
     declared = getattr(encoder, "input_bounds", None)
     if declared is not None:
         pairs = list(declared)
-    elif isinstance(encoder, BlobsEncoder):
-        pairs = _blobs_pairs(encoder)
+    elif isinstance(encoder, BlobsEncoder | AimEncoder):
+        pairs = _pairs(encoder)
     elif isinstance(encoder, MotionEncoder):
         # each motion input is a change times MOTION_GAIN, clipped to [-1, 1]
         pairs = [*_blobs_pairs(encoder.base), *[(-1.0, 1.0)] * (len(encoder.moving) + 1)]
@@ -50,8 +50,6 @@ def encoder_bounds(encoder: Encoder) -> Bounds:
         base = _pairs(encoder.base)
         # the latch is 0 or 1; each copy is a base input times it, so 0 joins its range
         pairs = [*base, (0.0, 1.0), *((min(lo, 0.0), max(hi, 0.0)) for lo, hi in base)]
-    elif isinstance(encoder, AimEncoder):
-        pairs = _pairs(encoder)
     elif isinstance(encoder, Paper7Encoder):
         pairs = [(0.0, 1.0)] * len(encoder.input_names)  # flags, a distance ratio, closeness
     else:
