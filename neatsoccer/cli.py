@@ -490,7 +490,8 @@ def _cmd_learn_qlambda(args: argparse.Namespace) -> int:
 
     settings = None
     fixed = {"--opponent": args.opponent, "--team": args.team, "--seed": args.seed,
-             "--ticks": args.ticks, "--decision-ticks": args.decision_ticks}
+             "--ticks": args.ticks, "--decision-ticks": args.decision_ticks,
+             "--set": " ".join(args.set) if args.set else None}
     if args.world is None and args.resume:
         given = next((flag for flag, value in fixed.items() if value is not None), None)
         if given is not None:
@@ -510,7 +511,8 @@ def _cmd_learn_qlambda(args: argparse.Namespace) -> int:
         learner = QLambdaSettings(
             ticks=defaults.ticks if args.ticks is None else args.ticks,
             decision_ticks=(defaults.decision_ticks if args.decision_ticks is None
-                            else args.decision_ticks))
+                            else args.decision_ticks),
+            **_learner_settings(args.set or []))
         settings = RunSettings(world=args.world, opponent=args.opponent or "stop", team=team,
                                seed=args.seed or 0, learner=learner)
     if args.export and not args.export.lower().endswith(".json"):
@@ -522,6 +524,43 @@ def _cmd_learn_qlambda(args: argparse.Namespace) -> int:
     if args.export:
         print(f"wrote {save_policy_file(policy, args.export)}")
     return 0
+
+
+FLAGGED_SETTINGS = {"ticks": "--ticks", "decision_ticks": "--decision-ticks"}
+"""Learner settings that have a flag of their own (not ``--set``)."""
+
+
+def _learner_settings(items: list[str]) -> dict[str, int | float]:
+    """``--set NAME=VALUE`` items as Q(lambda) settings by name; a bad one is an error naming
+    it (the values are checked by :class:`~neatsoccer.learn.qlambda.QLambdaSettings`)."""
+    from dataclasses import fields
+
+    from neatsoccer.errors import SpecError
+    from neatsoccer.learn.qlambda import QLambdaSettings
+
+    known = [f.name for f in fields(QLambdaSettings) if f.name not in FLAGGED_SETTINGS]
+    found: dict[str, int | float] = {}
+    for item in items:
+        name, equals, raw = item.partition("=")
+        name = name.strip()
+        if name in FLAGGED_SETTINGS:
+            raise NeatsoccerError(f"--set {item}: give {FLAGGED_SETTINGS[name]} instead")
+        if not equals or name not in known:
+            raise NeatsoccerError(f"--set {item}: expected NAME=VALUE, NAME one of "
+                                  f"{', '.join(known)}")
+        try:
+            value: int | float = int(raw)
+        except ValueError:
+            try:
+                value = float(raw)
+            except ValueError:
+                raise NeatsoccerError(f"--set {item}: {raw!r} is not a number") from None
+        found[name] = value
+    try:
+        QLambdaSettings(**found)
+    except SpecError as exc:
+        raise NeatsoccerError(f"--set {exc.key}={exc.value}: {exc.expected}") from None
+    return found
 
 
 def _cmd_learn_score(args: argparse.Namespace) -> int:
@@ -813,6 +852,11 @@ def build_parser() -> argparse.ArgumentParser:
                          help="control ticks an episode (a goal ends it sooner; default 250)")
     qlambda.add_argument("--decision-ticks", type=_positive_int,
                          help="control ticks between two choices of behaviour (default 5)")
+    qlambda.add_argument("--set", action="append", metavar="NAME=VALUE",
+                         help="a learner setting (repeatable): alpha, gamma, lam, epsilon, "
+                              "epsilon_decay, epsilon_min, immediate, delayed, history, "
+                              "progress, grid_columns, grid_rows (docs/guide.md; default: the "
+                              "module's)")
     qlambda.add_argument("--checkpoint-every", type=_positive_int, default=10,
                          help="episodes between checkpoints")
     qlambda.add_argument("--quiet", action="store_true", help="no progress output")

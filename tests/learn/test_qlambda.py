@@ -246,6 +246,12 @@ def test_cli_trains_resumes_exports_and_plays(tmp_path, capsys):
     (["--episodes", "2", "--opponent", "dancer"], "--opponent"),
     (["--episodes", "2", "--export", "policy.txt"], "--export policy.txt"),
     (["--episodes", "2", "--seed", "-1"], "--seed"),
+    (["--episodes", "2", "--set", "alpha=2"], "--set alpha=2: must be a number in [0, 1]"),
+    (["--episodes", "2", "--set", "history=2.5"], "--set history=2.5: must be a whole"),
+    (["--episodes", "2", "--set", "gamma=fast"], "--set gamma=fast: 'fast' is not a number"),
+    (["--episodes", "2", "--set", "temperature=1"], "--set temperature=1: expected NAME=VALUE"),
+    (["--episodes", "2", "--set", "alpha"], "--set alpha: expected NAME=VALUE"),
+    (["--episodes", "2", "--set", "ticks=30"], "--set ticks=30: give --ticks instead"),
 ])
 def test_cli_bad_values_are_one_line_and_exit_2(argv, needle, tmp_path, capsys):
     base = ["learn", "qlambda", "--run-dir", str(tmp_path / "r")]
@@ -260,6 +266,19 @@ def test_cli_bad_values_are_one_line_and_exit_2(argv, needle, tmp_path, capsys):
     err = capsys.readouterr().err.strip()
     assert needle in err and len(err.splitlines()) == 1
     assert not (tmp_path / "r" / "run.json").exists()
+
+
+def test_cli_sets_the_learners_settings_and_the_run_keeps_them(tmp_path, capsys):
+    run = tmp_path / "run"
+    assert main(["learn", "qlambda", "--world", "team_2v2_wall_v1", "--run-dir", str(run),
+                 "--ticks", "20", "--episodes", "1", "--quiet", "--set", "alpha=0.02",
+                 "--set", "epsilon_min=0.2", "--set", "history=4"]) == 0
+    learner = json.loads((run / "run.json").read_text())["learner"]
+    assert (learner["alpha"], learner["epsilon_min"], learner["history"]) == (0.02, 0.2, 4)
+    assert learner["gamma"] == QLambdaSettings().gamma
+    assert main(["learn", "qlambda", "--run-dir", str(run), "--episodes", "2", "--resume",
+                 "--quiet"]) == 0
+    assert json.loads((run / "run.json").read_text())["learner"] == learner
 
 
 def test_cli_resume_without_a_run(tmp_path, capsys):
@@ -282,7 +301,10 @@ def test_cli_resume_refuses_settings_other_than_the_runs(tmp_path, capsys):
                           (["--world", "team_2v2_wall_v1", "--ticks", "40"],
                            "learner.ticks = 40: the run was started with 30"),
                           (["--world", "team_2v2_wall_v1"],
-                           "learner.ticks = 250: the run was started with 30")):
+                           "learner.ticks = 250: the run was started with 30"),
+                          (["--set", "alpha=0.5"], "--set alpha=0.5: a resumed run keeps"),
+                          (["--world", "team_2v2_wall_v1", "--ticks", "30", "--set",
+                            "alpha=0.5"], "learner.alpha = 0.5: the run was started with 0.1")):
         assert main([*base, "--episodes", "4", "--resume", *extra]) == 2
         err = capsys.readouterr().err.strip()
         assert needle in err and len(err.splitlines()) == 1, err
