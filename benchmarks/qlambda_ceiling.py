@@ -8,8 +8,9 @@ This benchmark looks for it two ways, and judges what it finds on games nothing 
 
 - **rules**: a few hand-written tables (``RULES``: every robot attacks; the robot closest to
   the ball attacks and the other defends; ...);
-- **search**: coordinate ascent from the best rule over the rule's slots (``--keys``: the
-  state parts a slot stands for; by default who is closest and the ball's column, 9 slots):
+- **search**: coordinate ascent over slots (``--keys``: the state parts a slot stands for; by
+  default who is closest and the ball's column, 9 slots), from the best rule those slots can
+  express:
   each sweep tries every other behaviour of ``--actions`` in each slot in turn and keeps a
   change that raises the score-rate on the tuning games.
 
@@ -82,13 +83,15 @@ def slot_rule(slots: dict[tuple, str], keys: tuple[str, ...]) -> Rule:
     return lambda s: slots[tuple(s[k] for k in keys)]
 
 
-def slots_of(rule: Rule, keys: tuple[str, ...], grid: Grid = GRID) -> dict[tuple, str]:
-    """``rule`` read as slots over ``keys`` (a slot takes the rule's behaviour in its first
-    state)."""
+def slots_of(rule: Rule, keys: tuple[str, ...], grid: Grid = GRID) -> dict[tuple, str] | None:
+    """``rule`` as slots over ``keys``, or None if it reads a state part that ``keys`` leave
+    out (two states of one slot get different behaviours)."""
     slots: dict[tuple, str] = {}
     for state in range(grid.states):
         described = describe_state(state, grid)
-        slots.setdefault(tuple(described[k] for k in keys), rule(described))
+        behaviour = rule(described)
+        if slots.setdefault(tuple(described[k] for k in keys), behaviour) != behaviour:
+            return None
     return slots
 
 
@@ -186,7 +189,9 @@ def main(argv: list[str] | None = None) -> int:
                       for name, rule in RULES.items()}
             for name, result in tuning.items():
                 say(f"tuning, {name}: {result['score_rate']:+.3f}")
-            start = max(tuning, key=lambda n: tuning[n]["score_rate"])
+            # the search starts from the best rule its slots can express
+            start = max((n for n in RULES if slots_of(RULES[n], keys) is not None),
+                        key=lambda n: tuning[n]["score_rate"])
             slots, best, tried = search(judge, slots_of(RULES[start], keys), keys, actions,
                                         args.sweeps, args.games, args.seed, say)
             report = {name: judge.score(table_of(rule), args.report_games, args.report_seed)

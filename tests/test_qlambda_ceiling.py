@@ -38,6 +38,8 @@ def test_slots_read_a_rule_back_exactly():
     for state in range(Grid().states):
         described = describe_state(state, Grid())
         assert again(described) == rule(described)
+    # a rule that reads the dominance has no slots over who is closest and the column
+    assert ceiling.slots_of(ceiling.RULES["attack unless we dominate"], keys) is None
 
 
 def run(*args):
@@ -55,6 +57,7 @@ def test_the_script_searches_and_reports_on_other_games():
     # the start, then each action a slot does not hold (the start's may be neither)
     assert 1 + 3 <= search["tables_played"] <= 1 + 3 * 2
     assert set(result["report"]["results"]) == {*ceiling.RULES, "search's pick"}
+    assert ceiling.slots_of(ceiling.RULES[search["start"]], ("closest",)) is not None
     assert result["report"]["seed"] == 4 and result["tuning"]["seed"] == 3
     assert all(r["games"] == 2 for r in result["report"]["results"].values())
 
