@@ -10,8 +10,7 @@ This benchmark looks for it two ways, and judges what it finds on games nothing 
   the ball attacks and the other defends; ...);
 - **search**: coordinate ascent over slots (``--keys``: the state parts a slot stands for; by
   default who is closest and the ball's column, 9 slots), from the best rule those slots can
-  express:
-  each sweep tries every other behaviour of ``--actions`` in each slot in turn and keeps a
+  express: each sweep tries every other behaviour of ``--actions`` in each slot in turn and keeps a
   change that raises the score-rate on the tuning games.
 
 Tuning games are held-out games of scenario seed ``--seed`` (``--games`` each); the rules and
@@ -123,7 +122,9 @@ def search(judge: Judge, start: dict[tuple, str], keys: tuple[str, ...],
     slots, tried = dict(start), 1
     for sweep in range(sweeps):
         changed = False
-        for key in sorted(slots, key=str):
+        for number, key in enumerate(sorted(slots, key=str), 1):
+            say(f"sweep {sweep + 1}, slot {number}/{len(slots)}: best {best:+.3f}, "
+                f"{tried} tables played")
             for action in actions:
                 if action == slots[key]:
                     continue
