@@ -113,13 +113,13 @@ class Judge:
                 "games": result.games}
 
 
-def search(judge: Judge, start: dict[tuple, str], keys: tuple[str, ...],
+def search(judge: Judge, start: dict[tuple, str], start_rate: float, keys: tuple[str, ...],
            actions: tuple[str, ...], sweeps: int, games: int, seed: int,
            say: Callable[[str], None]) -> tuple[dict[tuple, str], float, int]:
-    """Coordinate ascent over ``start``'s slots; returns the slots kept, their tuning
-    score-rate and how many tables were played."""
-    best = judge.score(table_of(slot_rule(start, keys)), games, seed)["score_rate"]
-    slots, tried = dict(start), 1
+    """Coordinate ascent over ``start``'s slots from its tuning score-rate ``start_rate``
+    (played already, as a rule); returns the slots kept, their tuning score-rate and how many
+    tables were played, the start's one among them."""
+    best, slots, tried = start_rate, dict(start), 1
     for sweep in range(sweeps):
         changed = False
         for number, key in enumerate(sorted(slots, key=str), 1):
@@ -193,7 +193,8 @@ def main(argv: list[str] | None = None) -> int:
             # the search starts from the best rule its slots can express
             start = max((n for n in RULES if slots_of(RULES[n], keys) is not None),
                         key=lambda n: tuning[n]["score_rate"])
-            slots, best, tried = search(judge, slots_of(RULES[start], keys), keys, actions,
+            slots, best, tried = search(judge, slots_of(RULES[start], keys),
+                                        tuning[start]["score_rate"], keys, actions,
                                         args.sweeps, args.games, args.seed, say)
             report = {name: judge.score(table_of(rule), args.report_games, args.report_seed)
                       for name, rule in RULES.items()}
